@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.16)
+project(fls3d VERSION 0.1.0 LANGUAGES CXX)
+
+# fls3d: elevation recovery for 2D forward-looking sonar (see README.md).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_TESTING "Build the unit and end-to-end tests" ON)
+option(BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(FLS3D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLS3D_WITH_TORCH "Build the optional LibTorch network" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(FLS3D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Ceres before glog: Ceres exports its own glog target (COLMAP's lesson).
+find_package(Ceres 2.1 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(gflags REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(nlohmann_json 3.9 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/Fls3dHelpers.cmake)
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Absolute path of the read-only shared material, for tests that use the real
+# ARIS beam tables and recordings.
+set(FLS3D_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder holding shared/data (ARIS tables and samples)")
+
+add_subdirectory(solver)
+add_subdirectory(io)
+add_subdirectory(datasets)
+add_subdirectory(apps)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

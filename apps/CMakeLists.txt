@@ -1,0 +1,9 @@
+# apps/: the thin `fls3d` command-line front end.
+add_executable(fls3d
+  command.cc
+  commands.cc
+  common_flags.cc
+  main.cc
+  motion_field_command.cc
+)
+target_link_libraries(fls3d PRIVATE fls3d_io fls3d_solver gflags)

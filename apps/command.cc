@@ -1,0 +1,77 @@
+#include "apps/command.h"
+
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <iostream>
+
+namespace fls3d {
+namespace {
+
+std::string Basename(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+bool Owned(const Command& command, const std::string& file) {
+  const std::string base = Basename(file);
+  return std::find(command.flag_files.begin(), command.flag_files.end(),
+                   base) != command.flag_files.end();
+}
+
+void PrintHelp(const Command& command) {
+  std::cout << "fls3d " << command.name << ": " << command.summary << "\n\n"
+            << "usage: " << command.usage << "\n\nflags:\n";
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const auto& flag : flags) {
+    if (!Owned(command, flag.filename)) continue;
+    std::cout << "  --" << flag.name << " (" << flag.description << ")\n"
+              << "      type: " << flag.type << "  default: \""
+              << flag.default_value << "\"\n";
+  }
+}
+
+}  // namespace
+
+bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
+                       int* exit_code) {
+  for (int i = 1; i < *argc; ++i) {
+    const std::string arg = (*argv)[i];
+    if (arg == "--help" || arg == "-help" || arg == "-h" || arg == "--helpfull") {
+      PrintHelp(command);
+      *exit_code = 0;
+      return false;
+    }
+  }
+  gflags::SetUsageMessage(command.usage);
+  gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
+  if (*argc > 1) {
+    *exit_code = ReportError(command.name, std::string("unexpected argument '") +
+                                               (*argv)[1] + "'");
+    return false;
+  }
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const auto& flag : flags) {
+    if (flag.is_default || Owned(command, flag.filename)) continue;
+    // glog's own flags (--v, --logtostderr, ...) are accepted everywhere.
+    if (flag.filename.find("glog") != std::string::npos ||
+        flag.filename.find("logging") != std::string::npos) {
+      continue;
+    }
+    *exit_code = ReportError(command.name, "flag --" + flag.name +
+                                               " does not apply to this command"
+                                               " (see fls3d " +
+                                               command.name + " --help)");
+    return false;
+  }
+  return true;
+}
+
+int ReportError(const std::string& command, const std::string& message) {
+  std::cerr << "fls3d " << command << ": error: " << message << std::endl;
+  return 2;
+}
+
+}  // namespace fls3d

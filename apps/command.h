@@ -1,0 +1,38 @@
+// The subcommands of the `fls3d` binary. Each command is one short function
+// (parse -> check -> read -> run -> write -> report) in its own file,
+// `<name>_command.cc`, whose gflags are defined in that file.
+#ifndef FLS3D_APPS_COMMAND_H_
+#define FLS3D_APPS_COMMAND_H_
+
+#include <string>
+#include <vector>
+
+namespace fls3d {
+
+struct Command {
+  const char* name;     // as typed: `fls3d <name>`
+  const char* summary;  // one line for `fls3d help`
+  const char* usage;    // the synopsis for `fls3d <name> --help`
+  // The files whose flags this command takes (basenames, e.g.
+  // "motion_field_command.cc"); `--help` lists those flags, and a flag of
+  // another command is rejected.
+  std::vector<std::string> flag_files;
+  int (*run)(int argc, char** argv);  // argv[0] is the command name
+};
+
+// Every command, in the order `fls3d help` lists them.
+const std::vector<Command>& AllCommands();
+
+// Parses the command line for `command` (gflags), handles --help, and rejects
+// flags that belong to other commands. Returns false when the caller should
+// return `*exit_code` at once (help shown, or a bad flag reported).
+bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
+                       int* exit_code);
+
+// Prints "fls3d <command>: error: <message>" on one line to stderr; returns
+// the exit code for bad input (2).
+int ReportError(const std::string& command, const std::string& message);
+
+}  // namespace fls3d
+
+#endif  // FLS3D_APPS_COMMAND_H_

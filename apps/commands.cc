@@ -1,0 +1,21 @@
+// The command table of `fls3d`. Add a command: write `<name>_command.cc`
+// with a `Run<Name>(int, char**)` function, declare it here, add a row.
+#include "apps/command.h"
+
+namespace fls3d {
+
+int RunMotionField(int argc, char** argv);
+
+const std::vector<Command>& AllCommands() {
+  static const std::vector<Command> commands = {
+      {"motion-field",
+       "the motion field of Eq. 9/10 for a motion (CSV + Fig. 4-style plot)",
+       "fls3d motion-field [--sonar sonar.json] --range_m 3.5 "
+       "--elevation_deg 3.5 --wx 10 [--tx ... --wz ...] --output DIR",
+       {"motion_field_command.cc"},
+       &RunMotionField},
+  };
+  return commands;
+}
+
+}  // namespace fls3d

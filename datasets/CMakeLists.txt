@@ -1,0 +1,1 @@
+# datasets/: the sonar simulator and dataset recipes (issue 3).

@@ -1,0 +1,30 @@
+# io/: every file format of fls3d (OpenCV, nlohmann-json live here).
+add_library(fls3d_io
+  atomic_file.cc
+  frames_csv.cc
+  npy_file.cc
+  pictures.cc
+  png_image.cc
+  sequence.cc
+  sonar_json.cc
+  triplets_csv.cc
+)
+target_include_directories(fls3d_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fls3d_io
+  PUBLIC fls3d_solver
+  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+target_include_directories(fls3d_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+if(BUILD_TESTING)
+  fls3d_add_test(NAME io_test
+    SOURCES
+      atomic_file_test.cc
+      frames_csv_test.cc
+      npy_file_test.cc
+      pictures_test.cc
+      png_image_test.cc
+      sequence_test.cc
+      sonar_json_test.cc
+      triplets_csv_test.cc
+    LIBS fls3d_io)
+endif()

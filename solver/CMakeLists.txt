@@ -1,0 +1,20 @@
+# solver/: the maths of fls3d. Eigen and Ceres only: no OpenCV, no files.
+add_library(fls3d_solver
+  inverse_warp.cc
+  motion_field.cc
+  rigid_motion.cc
+  sonar_model.cc
+)
+target_include_directories(fls3d_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fls3d_solver PUBLIC Ceres::ceres Eigen3::Eigen)
+
+if(BUILD_TESTING)
+  fls3d_add_test(NAME solver_test
+    SOURCES
+      bilinear_sampler_test.cc
+      inverse_warp_test.cc
+      motion_field_test.cc
+      rigid_motion_test.cc
+      sonar_model_test.cc
+    LIBS fls3d_solver)
+endif()

@@ -1,0 +1,91 @@
+// The inverse warp of the paper's Algorithm 1: a target pixel (r_t, θ_t) with
+// an elevation φ_t is lifted to 3D (Eq. 3), moved into the source frame by the
+// known motion, projected back to source pixel coordinates (Eq. 4-5), and the
+// source image is sampled there. Templated on the scalar type so that Ceres
+// autodiff differentiates through it with respect to φ.
+#ifndef FLS3D_SOLVER_INVERSE_WARP_H_
+#define FLS3D_SOLVER_INVERSE_WARP_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "solver/bilinear_sampler.h"
+#include "solver/image.h"
+#include "solver/rigid_motion.h"
+#include "solver/sonar_model.h"
+
+namespace fls3d {
+
+// Where a target pixel lands in the source image.
+template <typename T>
+struct WarpedPixel {
+  T row;            // continuous source row
+  T col;            // continuous source column
+  T elevation_rad;  // elevation of the point as seen from the source
+  // True when the point projects into the source fan: in front of the sonar,
+  // inside the range window and azimuth fan, and within the elevation
+  // aperture (the source sonar ensonifies it).
+  bool inside;
+};
+
+class InverseWarp {
+ public:
+  // `sonar` must outlive the warp. The same sensor takes both images.
+  InverseWarp(const SonarModel& sonar, const Rigid3d& source_from_target)
+      : sonar_(&sonar),
+        rotation_(source_from_target.rotation.normalized().toRotationMatrix()),
+        translation_(source_from_target.translation) {}
+
+  const SonarModel& sonar() const { return *sonar_; }
+
+  // Algorithm 1, lines 2-4, for the target pixel (row_t, col_t).
+  template <typename T>
+  WarpedPixel<T> Warp(double row_t, double col_t, const T& elevation_rad) const {
+    const T range_t(sonar_->RangeOfRow(row_t));
+    const T azimuth_t(sonar_->AzimuthOfCol(col_t));
+    const Eigen::Matrix<T, 3, 1> point_in_target =
+        PointFromPolar(range_t, azimuth_t, elevation_rad);
+    const Eigen::Matrix<T, 3, 1> point_in_source =
+        rotation_.cast<T>() * point_in_target + translation_.cast<T>();
+    T range_s, azimuth_s;
+    WarpedPixel<T> out;
+    PolarFromPoint(point_in_source, &range_s, &azimuth_s, &out.elevation_rad);
+    out.row = sonar_->RowOfRange(range_s);
+    out.col = sonar_->ColOfAzimuth(azimuth_s);
+    out.inside = ScalarValue(point_in_source.x()) > 0.0 &&
+                 sonar_->InImage(out.row, out.col) &&
+                 sonar_->InAperture(out.elevation_rad);
+    return out;
+  }
+
+  // Algorithm 1, line 5: the warped pixel and its bilinearly sampled source
+  // intensity. Returns whether the pixel is inside the source fan; the
+  // intensity is set either way (border-clamped) so that callers may decide.
+  template <typename T>
+  bool WarpAndSample(const Image& source, double row_t, double col_t,
+                     const T& elevation_rad, T* intensity,
+                     WarpedPixel<T>* warped = nullptr) const {
+    const WarpedPixel<T> w = Warp(row_t, col_t, elevation_rad);
+    *intensity = SampleBilinear(source, w.row, w.col);
+    if (warped != nullptr) *warped = w;
+    return w.inside;
+  }
+
+ private:
+  const SonarModel* sonar_;
+  Eigen::Matrix3d rotation_;
+  Eigen::Vector3d translation_;
+};
+
+// Algorithm 1 over a whole image: the synthetic target view Ĩ_t from the
+// source image and the target elevation map [rad]. Pixels whose elevation is
+// not finite, or whose warp leaves the source fan, get 0 in `synthetic` and 0
+// in `valid` (1 elsewhere). `valid` may be null.
+void WarpImage(const InverseWarp& warp, const Image& source,
+               const Image& elevation_rad, Image* synthetic,
+               std::vector<uint8_t>* valid);
+
+}  // namespace fls3d
+
+#endif  // FLS3D_SOLVER_INVERSE_WARP_H_

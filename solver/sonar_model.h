@@ -1,0 +1,151 @@
+// The geometry of a 2D forward-looking sonar (FORMAT.md, sonar.json) and its
+// projection model (the paper's Eq. 3-5).
+//
+// Frames: x forward (boresight), y toward positive azimuth, z = x × y. A point
+// at range r, azimuth θ and elevation φ is (r cosφ cosθ, r cosφ sinθ, r sinφ)
+// (Eq. 3); the image keeps (r, θ) and loses φ (Eq. 4-5).
+//
+// Pixels: row i is the range bin centred at r_i = range_min + (i + 0.5) Δr;
+// column j is the beam centred at θ_j (uniform over the fov, or from a beam
+// table). Continuous coordinates use the same convention: integer values are
+// pixel centres, and the imaged fan spans [-0.5, H - 0.5] × [-0.5, W - 0.5].
+#ifndef FLS3D_SOLVER_SONAR_MODEL_H_
+#define FLS3D_SOLVER_SONAR_MODEL_H_
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "solver/scalar.h"
+
+namespace fls3d {
+
+constexpr double kPi = 3.14159265358979323846;
+inline double DegToRad(double deg) { return deg * kPi / 180.0; }
+inline double RadToDeg(double rad) { return rad * 180.0 / kPi; }
+
+// The fields of sonar.json (FORMAT.md). Defaults describe an ARIS Explorer
+// 3000-like sensor: 128 beams over 30°, 14° elevation aperture, 512 bins of
+// about 3 mm starting at 2 m.
+struct SonarGeometry {
+  double range_min_m = 2.0;        // near edge of the imaged range [m]
+  double range_max_m = 3.536;      // far edge of the imaged range [m]
+  int num_range_bins = 512;        // image rows H
+  int num_beams = 128;             // image columns W
+  double azimuth_fov_deg = 30.0;   // total azimuth aperture [deg]
+  // Optional beam-centre azimuths [deg], W strictly increasing values; when
+  // non-empty they override uniform spacing (ARIS beam tables).
+  std::vector<double> beam_angles_deg;
+  double elevation_aperture_deg = 14.0;  // total elevation aperture [deg]
+
+  // False, with a message naming the field, its value and the bound, when a
+  // field is out of range.
+  bool Check(std::string* error) const;
+};
+
+class SonarModel {
+ public:
+  // Requires geometry.Check() to hold (CHECK-fails otherwise: validate user
+  // input with SonarGeometry::Check first).
+  explicit SonarModel(const SonarGeometry& geometry);
+
+  const SonarGeometry& geometry() const { return geometry_; }
+  int rows() const { return geometry_.num_range_bins; }
+  int cols() const { return geometry_.num_beams; }
+  // Range resolution Δr [m] (the paper's ρ).
+  double range_resolution_m() const { return range_step_m_; }
+  // Elevation bound aperture/2 [rad]; φ lies in [-bound, +bound].
+  double max_elevation_rad() const { return max_elevation_rad_; }
+  // Mean beam spacing Δθ [rad]; γ = r Δθ is the tangential resolution.
+  double mean_beam_spacing_rad() const;
+  // Azimuth of the fan edges [rad]: half a beam beyond the outer beam centres.
+  double min_azimuth_rad() const { return AzimuthOfCol(-0.5); }
+  double max_azimuth_rad() const { return AzimuthOfCol(cols() - 0.5); }
+  // Beam-centre azimuths [rad], one per column.
+  const std::vector<double>& beam_azimuths_rad() const { return beam_rad_; }
+
+  // Continuous row <-> range [m].
+  template <typename T>
+  T RangeOfRow(const T& row) const {
+    return T(geometry_.range_min_m) + (row + T(0.5)) * T(range_step_m_);
+  }
+  template <typename T>
+  T RowOfRange(const T& range_m) const {
+    return (range_m - T(geometry_.range_min_m)) / T(range_step_m_) - T(0.5);
+  }
+
+  // Continuous column <-> azimuth [rad]. Between beam centres the mapping is
+  // linear (monotone); beyond the outer centres it continues with the outer
+  // spacing, so the fan edge lies half a beam outside.
+  template <typename T>
+  T AzimuthOfCol(const T& col) const {
+    const int last = cols() - 1;
+    const double c = ScalarValue(col);
+    int j = static_cast<int>(std::floor(c));
+    j = std::min(std::max(j, 0), last - 1);
+    const double a0 = beam_rad_[j];
+    const double a1 = beam_rad_[j + 1];
+    return T(a0) + (col - T(j)) * T(a1 - a0);
+  }
+  template <typename T>
+  T ColOfAzimuth(const T& azimuth_rad) const {
+    const double a = ScalarValue(azimuth_rad);
+    // Index of the first beam centre above a, clamped to an inner segment.
+    const auto it = std::upper_bound(beam_rad_.begin(), beam_rad_.end(), a);
+    int j = static_cast<int>(it - beam_rad_.begin()) - 1;
+    j = std::min(std::max(j, 0), cols() - 2);
+    const double a0 = beam_rad_[j];
+    const double a1 = beam_rad_[j + 1];
+    return T(j) + (azimuth_rad - T(a0)) / T(a1 - a0);
+  }
+
+  // True when continuous pixel coordinates lie inside the imaged fan.
+  template <typename T>
+  bool InImage(const T& row, const T& col) const {
+    const double r = ScalarValue(row), c = ScalarValue(col);
+    return r >= -0.5 && r <= rows() - 0.5 && c >= -0.5 && c <= cols() - 0.5;
+  }
+  // True when the elevation lies inside the aperture.
+  template <typename T>
+  bool InAperture(const T& elevation_rad) const {
+    return std::abs(ScalarValue(elevation_rad)) <= max_elevation_rad_;
+  }
+
+ private:
+  SonarGeometry geometry_;
+  double range_step_m_;
+  double max_elevation_rad_;
+  std::vector<double> beam_rad_;
+};
+
+// Eq. 3: spherical (r, θ, φ) -> Cartesian point in the sonar frame.
+template <typename T>
+Eigen::Matrix<T, 3, 1> PointFromPolar(const T& range_m, const T& azimuth_rad,
+                                      const T& elevation_rad) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(elevation_rad);
+  return Eigen::Matrix<T, 3, 1>(range_m * c * cos(azimuth_rad),
+                                range_m * c * sin(azimuth_rad),
+                                range_m * sin(elevation_rad));
+}
+
+// Inverse of Eq. 3. The azimuth is atan2(y, x) and the elevation
+// atan2(z, |(x, y)|), both well defined in the forward half-space.
+template <typename T>
+void PolarFromPoint(const Eigen::Matrix<T, 3, 1>& point, T* range_m,
+                    T* azimuth_rad, T* elevation_rad) {
+  using std::atan2;
+  using std::sqrt;
+  const T rho2 = point.x() * point.x() + point.y() * point.y();
+  const T rho = sqrt(rho2);
+  *range_m = sqrt(rho2 + point.z() * point.z());
+  *azimuth_rad = atan2(point.y(), point.x());
+  *elevation_rad = atan2(point.z(), rho);
+}
+
+}  // namespace fls3d
+
+#endif  // FLS3D_SOLVER_SONAR_MODEL_H_
