@@ -38,7 +38,8 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
                        int* exit_code) {
   for (int i = 1; i < *argc; ++i) {
     const std::string arg = (*argv)[i];
-    if (arg == "--help" || arg == "-help" || arg == "-h" || arg == "--helpfull") {
+    if (arg == "--help" || arg == "-help" || arg == "-h" ||
+        arg == "--helpfull") {
       PrintHelp(command);
       *exit_code = 0;
       return false;
@@ -47,8 +48,8 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
   gflags::SetUsageMessage(command.usage);
   gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
   if (*argc > 1) {
-    *exit_code = ReportError(command.name, std::string("unexpected argument '") +
-                                               (*argv)[1] + "'");
+    *exit_code = ReportError(
+        command.name, std::string("unexpected argument '") + (*argv)[1] + "'");
     return false;
   }
   std::vector<gflags::CommandLineFlagInfo> flags;

@@ -13,7 +13,9 @@ class Image {
  public:
   Image() = default;
   Image(int rows, int cols, float value = 0.0f)
-      : rows_(rows), cols_(cols), data_(static_cast<size_t>(rows) * cols, value) {
+      : rows_(rows),
+        cols_(cols),
+        data_(static_cast<size_t>(rows) * cols, value) {
     CHECK_GE(rows, 0);
     CHECK_GE(cols, 0);
   }

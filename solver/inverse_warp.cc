@@ -23,7 +23,8 @@ void WarpImage(const InverseWarp& warp, const Image& source,
       double intensity = 0.0;
       if (!warp.WarpAndSample(source, i, j, phi, &intensity)) continue;
       (*synthetic)(i, j) = static_cast<float>(intensity);
-      if (valid != nullptr) (*valid)[static_cast<size_t>(i) * sonar.cols() + j] = 1;
+      if (valid != nullptr)
+        (*valid)[static_cast<size_t>(i) * sonar.cols() + j] = 1;
     }
   }
 }

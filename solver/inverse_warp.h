@@ -41,7 +41,8 @@ class InverseWarp {
 
   // Algorithm 1, lines 2-4, for the target pixel (row_t, col_t).
   template <typename T>
-  WarpedPixel<T> Warp(double row_t, double col_t, const T& elevation_rad) const {
+  WarpedPixel<T> Warp(double row_t, double col_t,
+                      const T& elevation_rad) const {
     const T range_t(sonar_->RangeOfRow(row_t));
     const T azimuth_t(sonar_->AzimuthOfCol(col_t));
     const Eigen::Matrix<T, 3, 1> point_in_target =

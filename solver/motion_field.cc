@@ -44,10 +44,12 @@ Eigen::Matrix<T, 2, 1> MotionField(double r, double theta, const T& phi,
   const double r2 = r * r;
   Eigen::Matrix<T, 2, 1> d;
   d.x() = -tx * inv_cos - (tz * sin_phi / r) * xs - wz * ys +
-          (st * tx / r2) * xs * xs + (st * ty / r2 + tan_phi * wx / r) * xs * ys +
+          (st * tx / r2) * xs * xs +
+          (st * ty / r2 + tan_phi * wx / r) * xs * ys +
           (tan_phi * wy / r) * ys * ys;
   d.y() = -ty * inv_cos - (tz * sin_phi / r) * ys + wz * xs +
-          (st * ty / r2) * ys * ys + (st * tx / r2 - tan_phi * wy / r) * xs * ys -
+          (st * ty / r2) * ys * ys +
+          (st * tx / r2 - tan_phi * wy / r) * xs * ys -
           (tan_phi * wx / r) * xs * xs;
   return d;
 }
@@ -69,8 +71,9 @@ Eigen::Vector2d MotionFieldElevationSensitivity(double range_m,
                                                 double elevation_rad,
                                                 const Twist& twist) {
   using Jet = ceres::Jet<double, 1>;
-  const Eigen::Matrix<Jet, 2, 1> d = MotionField(
-      range_m, azimuth_rad, Jet(elevation_rad, 0), twist, /*approximate=*/false);
+  const Eigen::Matrix<Jet, 2, 1> d =
+      MotionField(range_m, azimuth_rad, Jet(elevation_rad, 0), twist,
+                  /*approximate=*/false);
   return Eigen::Vector2d(d.x().v[0], d.y().v[0]);
 }
 

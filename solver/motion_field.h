@@ -24,7 +24,7 @@ namespace fls3d {
 // A small 6-DoF motion over one time step in the convention above.
 struct Twist {
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();  // (t_x, t_y, t_z)
-  Eigen::Vector3d rotation_rad = Eigen::Vector3d::Zero();   // (ω_x, ω_y, ω_z)
+  Eigen::Vector3d rotation_rad = Eigen::Vector3d::Zero();  // (ω_x, ω_y, ω_z)
 };
 
 // The source_from_target transform whose first-order motion is `twist` over

@@ -47,8 +47,7 @@ bool SonarGeometry::Check(std::string* error) const {
   }
   if (!beam_angles_deg.empty()) {
     if (static_cast<int>(beam_angles_deg.size()) != num_beams) {
-      return Fail(error, "beam_angles_deg has " +
-                             Num(beam_angles_deg.size()) +
+      return Fail(error, "beam_angles_deg has " + Num(beam_angles_deg.size()) +
                              " values, num_beams = " + Num(num_beams));
     }
     for (size_t j = 0; j < beam_angles_deg.size(); ++j) {

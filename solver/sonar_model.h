@@ -30,11 +30,11 @@ inline double RadToDeg(double rad) { return rad * 180.0 / kPi; }
 // 3000-like sensor: 128 beams over 30°, 14° elevation aperture, 512 bins of
 // about 3 mm starting at 2 m.
 struct SonarGeometry {
-  double range_min_m = 2.0;        // near edge of the imaged range [m]
-  double range_max_m = 3.536;      // far edge of the imaged range [m]
-  int num_range_bins = 512;        // image rows H
-  int num_beams = 128;             // image columns W
-  double azimuth_fov_deg = 30.0;   // total azimuth aperture [deg]
+  double range_min_m = 2.0;       // near edge of the imaged range [m]
+  double range_max_m = 3.536;     // far edge of the imaged range [m]
+  int num_range_bins = 512;       // image rows H
+  int num_beams = 128;            // image columns W
+  double azimuth_fov_deg = 30.0;  // total azimuth aperture [deg]
   // Optional beam-centre azimuths [deg], W strictly increasing values; when
   // non-empty they override uniform spacing (ARIS beam tables).
   std::vector<double> beam_angles_deg;
