@@ -13,10 +13,15 @@ std::string Basename(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-bool Owned(const Command& command, const std::string& file) {
-  const std::string base = Basename(file);
-  return std::find(command.flag_files.begin(), command.flag_files.end(),
-                   base) != command.flag_files.end();
+bool Contains(const std::vector<std::string>& list, const std::string& s) {
+  return std::find(list.begin(), list.end(), s) != list.end();
+}
+
+bool Owned(const Command& command, const gflags::CommandLineFlagInfo& flag) {
+  const std::string base = Basename(flag.filename);
+  return Contains(command.flag_files, base) ||
+         (base == "common_flags.cc" &&
+          Contains(command.common_flags, flag.name));
 }
 
 void PrintHelp(const Command& command) {
@@ -25,7 +30,7 @@ void PrintHelp(const Command& command) {
   std::vector<gflags::CommandLineFlagInfo> flags;
   gflags::GetAllFlags(&flags);
   for (const auto& flag : flags) {
-    if (!Owned(command, flag.filename)) continue;
+    if (!Owned(command, flag)) continue;
     std::cout << "  --" << flag.name << " (" << flag.description << ")\n"
               << "      type: " << flag.type << "  default: \""
               << flag.default_value << "\"\n";
@@ -55,7 +60,7 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
   std::vector<gflags::CommandLineFlagInfo> flags;
   gflags::GetAllFlags(&flags);
   for (const auto& flag : flags) {
-    if (flag.is_default || Owned(command, flag.filename)) continue;
+    if (flag.is_default || Owned(command, flag)) continue;
     // glog's own flags (--v, --logtostderr, ...) are accepted everywhere.
     if (flag.filename.find("glog") != std::string::npos ||
         flag.filename.find("logging") != std::string::npos) {

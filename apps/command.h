@@ -17,6 +17,9 @@ struct Command {
   // "motion_field_command.cc"); `--help` lists those flags, and a flag of
   // another command is rejected.
   std::vector<std::string> flag_files;
+  // Flags of common_flags.cc (--dataset, --frame, --output) this command
+  // takes, when it does not take them all.
+  std::vector<std::string> common_flags;
   int (*run)(int argc, char** argv);  // argv[0] is the command name
 };
 

@@ -13,6 +13,7 @@ const std::vector<Command>& AllCommands() {
        "fls3d motion-field [--sonar sonar.json] --range_m 3.5 "
        "--elevation_deg 3.5 --wx 10 [--tx ... --wz ...] --output DIR",
        {"motion_field_command.cc"},
+       {"output"},
        &RunMotionField},
   };
   return commands;

@@ -1,1 +1,6 @@
-# End-to-end tests of the fls3d binary.
+# End-to-end tests: they run the fls3d binary as a user would.
+fls3d_add_test(NAME cli_test
+  SOURCES motion_field_cli_test.cc
+  LIBS fls3d_solver)
+target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(cli_test fls3d)

@@ -1,0 +1,157 @@
+// fls3d motion-field: the sonar motion field of Eq. 9 (exact) and Eq. 10
+// (approximate) over an azimuth sweep, for one range, elevation and motion,
+// with the resolutions ρ and γ that decide whether a displacement shows.
+#include <gflags/gflags.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "io/atomic_file.h"
+#include "io/pictures.h"
+#include "io/sonar_json.h"
+#include "solver/motion_field.h"
+#include "solver/sonar_model.h"
+
+DEFINE_string(sonar, "",
+              "sonar.json for ρ and γ; empty = the built-in ARIS Explorer "
+              "3000-like sensor (128 beams over 30°, 512 bins of 3 mm).");
+DEFINE_double(range_m, 3.5, "Range r of the pixel [m].");
+DEFINE_double(elevation_deg, 3.5, "Elevation φ of the pixel [deg].");
+DEFINE_double(tx, 0.0, "Translation t_x [m].");
+DEFINE_double(ty, 0.0, "Translation t_y [m].");
+DEFINE_double(tz, 0.0, "Translation t_z [m].");
+DEFINE_double(wx, 0.0, "Rotation ω_x [deg].");
+DEFINE_double(wy, 0.0, "Rotation ω_y [deg].");
+DEFINE_double(wz, 0.0, "Rotation ω_z [deg].");
+DEFINE_double(azimuth_min_deg, -15.0, "First azimuth θ of the sweep [deg].");
+DEFINE_double(azimuth_max_deg, 15.0, "Last azimuth θ of the sweep [deg].");
+DEFINE_double(azimuth_step_deg, 0.5, "Azimuth step of the sweep [deg].");
+
+namespace fls3d {
+namespace {
+
+constexpr char kName[] = "motion-field";
+
+bool CheckFlags(std::string* error) {
+  auto finite = [&](const char* name, double v) {
+    if (std::isfinite(v)) return true;
+    *error = std::string("--") + name + " must be a finite number";
+    return false;
+  };
+  if (!finite("range_m", FLAGS_range_m) || !finite("tx", FLAGS_tx) ||
+      !finite("ty", FLAGS_ty) || !finite("tz", FLAGS_tz) ||
+      !finite("wx", FLAGS_wx) || !finite("wy", FLAGS_wy) ||
+      !finite("wz", FLAGS_wz) ||
+      !finite("elevation_deg", FLAGS_elevation_deg) ||
+      !finite("azimuth_min_deg", FLAGS_azimuth_min_deg) ||
+      !finite("azimuth_max_deg", FLAGS_azimuth_max_deg) ||
+      !finite("azimuth_step_deg", FLAGS_azimuth_step_deg)) {
+    return false;
+  }
+  std::ostringstream s;
+  if (FLAGS_range_m <= 0.0) {
+    s << "--range_m = " << FLAGS_range_m << " must be > 0";
+  } else if (std::abs(FLAGS_elevation_deg) >= 90.0) {
+    s << "--elevation_deg = " << FLAGS_elevation_deg << " must be in (-90, 90)";
+  } else if (FLAGS_azimuth_max_deg < FLAGS_azimuth_min_deg ||
+             std::abs(FLAGS_azimuth_min_deg) >= 90.0 ||
+             std::abs(FLAGS_azimuth_max_deg) >= 90.0) {
+    s << "--azimuth_min_deg/--azimuth_max_deg = " << FLAGS_azimuth_min_deg
+      << "/" << FLAGS_azimuth_max_deg << " must satisfy -90 < min <= max < 90";
+  } else if (FLAGS_azimuth_step_deg <= 0.0 ||
+             (FLAGS_azimuth_max_deg - FLAGS_azimuth_min_deg) /
+                     FLAGS_azimuth_step_deg >
+                 1e6) {
+    s << "--azimuth_step_deg = " << FLAGS_azimuth_step_deg
+      << " must be > 0 and give at most 1e6 samples";
+  }
+  *error = s.str();
+  return error->empty();
+}
+
+}  // namespace
+
+int RunMotionField(int /*argc*/, char** /*argv*/) {
+  std::string error;
+  if (!CheckFlags(&error)) return ReportError(kName, error);
+  SonarGeometry geometry;
+  if (!FLAGS_sonar.empty() && !ReadSonarJson(FLAGS_sonar, &geometry, &error)) {
+    return ReportError(kName, error);
+  }
+  const SonarModel sonar(geometry);
+  if (!FLAGS_output.empty() && !MakeDirectories(FLAGS_output, &error)) {
+    return ReportError(kName, error);
+  }
+
+  Twist twist;
+  twist.translation_m = Eigen::Vector3d(FLAGS_tx, FLAGS_ty, FLAGS_tz);
+  twist.rotation_rad = Eigen::Vector3d(DegToRad(FLAGS_wx), DegToRad(FLAGS_wy),
+                                       DegToRad(FLAGS_wz));
+  const double r = FLAGS_range_m;
+  const double phi = DegToRad(FLAGS_elevation_deg);
+  const double rho = sonar.range_resolution_m();
+  const double gamma = r * sonar.mean_beam_spacing_rad();
+
+  std::ostringstream csv;
+  csv << std::setprecision(9);
+  csv << "# motion field (paper Eq. 9 exact, Eq. 10 approximate) at r = " << r
+      << " m, phi = " << FLAGS_elevation_deg << " deg; t = (" << FLAGS_tx
+      << ", " << FLAGS_ty << ", " << FLAGS_tz << ") m, w = (" << FLAGS_wx
+      << ", " << FLAGS_wy << ", " << FLAGS_wz << ") deg\n"
+      << "# range resolution rho = " << rho
+      << " m; tangential resolution gamma = r * dtheta = " << gamma << " m\n"
+      << "theta_deg,dx_exact_m,dy_exact_m,dx_approx_m,dy_approx_m\n";
+  PlotSeries dx_exact{"dx/dt Eq. 9", {}, {}, false};
+  PlotSeries dy_exact{"dy/dt Eq. 9", {}, {}, false};
+  PlotSeries dx_approx{"dx/dt Eq. 10", {}, {}, true};
+  PlotSeries dy_approx{"dy/dt Eq. 10", {}, {}, true};
+  const int n = static_cast<int>(
+                    std::floor((FLAGS_azimuth_max_deg - FLAGS_azimuth_min_deg) /
+                                   FLAGS_azimuth_step_deg +
+                               1e-9)) +
+                1;
+  for (int k = 0; k < n; ++k) {
+    const double deg = FLAGS_azimuth_min_deg + k * FLAGS_azimuth_step_deg;
+    const double theta = DegToRad(deg);
+    const Eigen::Vector2d exact = MotionFieldExact(r, theta, phi, twist);
+    const Eigen::Vector2d approx = MotionFieldApprox(r, theta, phi, twist);
+    csv << deg << "," << exact.x() << "," << exact.y() << "," << approx.x()
+        << "," << approx.y() << "\n";
+    for (PlotSeries* s : {&dx_exact, &dy_exact, &dx_approx, &dy_approx}) {
+      s->x.push_back(deg);
+    }
+    dx_exact.y.push_back(exact.x());
+    dy_exact.y.push_back(exact.y());
+    dx_approx.y.push_back(approx.x());
+    dy_approx.y.push_back(approx.y());
+  }
+
+  if (!FLAGS_output.empty()) {
+    const std::string csv_path = JoinPath(FLAGS_output, "motion_field.csv");
+    const std::string png_path = JoinPath(FLAGS_output, "motion_field.png");
+    std::ostringstream title;
+    title << "Motion field, r = " << r << " m, phi = " << FLAGS_elevation_deg
+          << " deg";
+    const Picture plot =
+        LinePlot(title.str(), "azimuth theta [deg]", "displacement [m]",
+                 {dx_exact, dy_exact, dx_approx, dy_approx},
+                 {{"+rho (range res.)", rho},
+                  {"-rho", -rho},
+                  {"+gamma (tangential)", gamma},
+                  {"-gamma", -gamma}});
+    if (!WriteFileAtomically(csv_path, csv.str(), &error) ||
+        !WritePicture(png_path, plot, &error)) {
+      return ReportError(kName, error);
+    }
+    std::cerr << "fls3d motion-field: wrote " << csv_path << " and " << png_path
+              << "\n";
+  }
+  std::cout << csv.str();
+  return 0;
+}
+
+}  // namespace fls3d
