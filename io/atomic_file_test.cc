@@ -1,0 +1,127 @@
+#include "io/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "io/test_temp_dir.h"
+
+namespace fls3d {
+namespace {
+
+class AtomicFileTest : public TempDirTest {};
+
+TEST_F(AtomicFileTest, WritesAndReadsBinaryBytes) {
+  const std::string bytes("a\0b\n\r\xff", 6);
+  const std::string path = Path("data.bin");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(path, bytes, &error)) << error;
+  std::string read;
+  ASSERT_TRUE(ReadFileToString(path, &read, &error)) << error;
+  EXPECT_EQ(read, bytes);
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"data.bin"});
+}
+
+TEST_F(AtomicFileTest, ReplacesExistingFileWithoutLeavingTemporaries) {
+  const std::string path = WriteText("out.txt", "old contents, longer");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(path, "new", &error)) << error;
+  EXPECT_EQ(ReadText(path), "new");
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"out.txt"});
+}
+
+TEST_F(AtomicFileTest, WritesEmptyFile) {
+  const std::string path = Path("empty");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(path, "", &error)) << error;
+  EXPECT_TRUE(std::filesystem::exists(path));
+  EXPECT_EQ(std::filesystem::file_size(path), 0u);
+}
+
+TEST_F(AtomicFileTest, MissingFolderFailsWithPathAndLeavesNothing) {
+  const std::string path = Path("no_such_folder/out.txt");
+  std::string error;
+  EXPECT_FALSE(WriteFileAtomically(path, "x", &error));
+  EXPECT_TRUE(Contains(error, path));
+  EXPECT_TRUE(IsOneLine(error));
+  EXPECT_TRUE(Entries(dir_).empty());
+}
+
+// rename() cannot replace a non-empty folder, so the failure happens after
+// the temporary file was written: it must be removed and the destination
+// left as it was.
+TEST_F(AtomicFileTest, FailedRenameRemovesTemporaryAndKeepsDestination) {
+  const std::string dest = Path("dest");
+  ASSERT_TRUE(std::filesystem::create_directory(dest));
+  WriteText("dest/keep.txt", "keep");
+  std::string error;
+  EXPECT_FALSE(WriteFileAtomically(dest, "payload", &error));
+  EXPECT_TRUE(Contains(error, dest));
+  EXPECT_TRUE(Contains(error, "rename"));
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"dest"});
+  EXPECT_TRUE(std::filesystem::is_directory(dest));
+  EXPECT_EQ(ReadText(Path("dest/keep.txt")), "keep");
+}
+
+TEST_F(AtomicFileTest, UnwritableFolderKeepsExistingDestination) {
+  if (::geteuid() == 0) {
+    GTEST_SKIP() << "root ignores folder permissions";
+  }
+  const std::string folder = Path("ro");
+  ASSERT_TRUE(std::filesystem::create_directory(folder));
+  const std::string path = Path("ro/out.txt");
+  WriteText("ro/out.txt", "original");
+  ASSERT_EQ(::chmod(folder.c_str(), 0555), 0);
+  std::string error;
+  const bool ok = WriteFileAtomically(path, "replacement", &error);
+  ASSERT_EQ(::chmod(folder.c_str(), 0755), 0);
+  EXPECT_FALSE(ok);
+  EXPECT_TRUE(Contains(error, path));
+  EXPECT_EQ(ReadText(path), "original");
+  EXPECT_EQ(Entries(folder), std::vector<std::string>{"out.txt"});
+}
+
+TEST_F(AtomicFileTest, ReadMissingFileNamesPath) {
+  const std::string path = Path("missing.txt");
+  std::string bytes = "unchanged", error;
+  EXPECT_FALSE(ReadFileToString(path, &bytes, &error));
+  EXPECT_TRUE(Contains(error, path));
+  EXPECT_TRUE(Contains(error, "cannot open"));
+  EXPECT_EQ(bytes, "unchanged");
+}
+
+TEST_F(AtomicFileTest, ReadFolderIsAnError) {
+  std::string bytes, error;
+  EXPECT_FALSE(ReadFileToString(dir_, &bytes, &error));
+  EXPECT_TRUE(Contains(error, dir_));
+  EXPECT_TRUE(Contains(error, "not a regular file"));
+}
+
+TEST_F(AtomicFileTest, MakeDirectoriesCreatesParentsAndAcceptsExisting) {
+  const std::string path = Path("a/b/c");
+  std::string error;
+  ASSERT_TRUE(MakeDirectories(path, &error)) << error;
+  EXPECT_TRUE(std::filesystem::is_directory(path));
+  EXPECT_TRUE(MakeDirectories(path, &error)) << error;
+}
+
+TEST_F(AtomicFileTest, MakeDirectoriesOverFileFails) {
+  const std::string path = WriteText("file", "x");
+  std::string error;
+  EXPECT_FALSE(MakeDirectories(path, &error));
+  EXPECT_TRUE(Contains(error, path));
+}
+
+TEST(JoinPathTest, JoinsWithOneSeparator) {
+  EXPECT_EQ(JoinPath("a", "b"), "a/b");
+  EXPECT_EQ(JoinPath("a/", "b"), "a/b");
+  EXPECT_EQ(JoinPath("a", "/b"), "a/b");
+  EXPECT_EQ(JoinPath("a/", "/b"), "a/b");
+  EXPECT_EQ(JoinPath("", "b"), "b");
+  EXPECT_EQ(JoinPath("a", ""), "a");
+}
+
+}  // namespace
+}  // namespace fls3d
