@@ -15,6 +15,11 @@ struct FramePose {
   Rigid3d world_from_sonar;  // maps sonar-frame points into the world frame
 };
 
+// A frame name is a file stem (images/<name>.png): non-empty, without '/',
+// backslash, ',', control characters or surrounding spaces, not "." or "..".
+// False with a message quoting the name otherwise.
+bool CheckFrameName(const std::string& name, std::string* error);
+
 // Errors name the file, the line number and the column: missing header
 // columns, wrong field count, non-numeric or non-finite values, a quaternion
 // whose norm differs from 1 by more than 1e-3 (it is then normalized exactly),
