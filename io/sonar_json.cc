@@ -1,0 +1,201 @@
+#include "io/sonar_json.h"
+
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+
+namespace fls3d {
+namespace {
+
+using Json = nlohmann::json;
+
+// The value as it appeared, for messages (e.g. "abc" with its quotes).
+std::string Quote(const Json& value) {
+  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+std::string TypeName(const Json& value) { return value.type_name(); }
+
+bool KeyError(const std::string& source, const std::string& key,
+              const std::string& message, std::string* error) {
+  *error = source + ": key '" + key + "': " + message;
+  return false;
+}
+
+bool GetNumber(const Json& root, const std::string& source,
+               const std::string& key, double* value, std::string* error) {
+  const auto it = root.find(key);
+  if (it == root.end()) {
+    *error = source + ": missing key '" + key + "'";
+    return false;
+  }
+  if (!it->is_number()) {
+    return KeyError(source, key,
+                    "value " + Quote(*it) + " is a " + TypeName(*it) +
+                        ", expected a number",
+                    error);
+  }
+  *value = it->get<double>();
+  return true;
+}
+
+// Integers may be written as 128 or 128.0, but not 12.5.
+bool GetInt(const Json& root, const std::string& source, const std::string& key,
+            int* value, std::string* error) {
+  const auto it = root.find(key);
+  if (it == root.end()) {
+    *error = source + ": missing key '" + key + "'";
+    return false;
+  }
+  if (!it->is_number()) {
+    return KeyError(source, key,
+                    "value " + Quote(*it) + " is a " + TypeName(*it) +
+                        ", expected an integer",
+                    error);
+  }
+  const double number = it->get<double>();
+  if (number != std::floor(number)) {
+    return KeyError(source, key, "value " + Quote(*it) + " is not an integer",
+                    error);
+  }
+  bool in_range;
+  if (it->is_number_unsigned()) {
+    in_range = it->get<uint64_t>() <=
+               static_cast<uint64_t>(std::numeric_limits<int>::max());
+  } else if (it->is_number_integer()) {
+    const int64_t v = it->get<int64_t>();
+    in_range = v >= std::numeric_limits<int>::min() &&
+               v <= std::numeric_limits<int>::max();
+  } else {
+    in_range = number >= std::numeric_limits<int>::min() &&
+               number <= std::numeric_limits<int>::max();
+  }
+  if (!in_range) {
+    return KeyError(source, key,
+                    "value " + Quote(*it) + " is out of the integer range",
+                    error);
+  }
+  *value =
+      static_cast<int>(it->is_number_float() ? number : it->get<int64_t>());
+  return true;
+}
+
+// SonarGeometry::Check says "field = value must be ..." (field possibly
+// indexed, "beam_angles_deg[3]"); sonar.json errors say
+// "file: key 'field': value ... must be ...".
+std::string CheckErrorToKeyError(const std::string& source,
+                                 const std::string& check_error) {
+  size_t end = 0;
+  while (end < check_error.size() &&
+         (std::isalnum(static_cast<unsigned char>(check_error[end])) ||
+          check_error[end] == '_' || check_error[end] == '[' ||
+          check_error[end] == ']')) {
+    ++end;
+  }
+  const std::string key = check_error.substr(0, end);
+  const std::string rest = check_error.substr(end);
+  if (key.empty()) return source + ": " + check_error;
+  if (rest.compare(0, 3, " = ") == 0) {
+    return source + ": key '" + key + "': value " + rest.substr(3);
+  }
+  return source + ": key '" + key + "': " + check_error;
+}
+
+}  // namespace
+
+bool ParseSonarJson(const std::string& text, const std::string& source_name,
+                    SonarGeometry* geometry, std::string* error) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::exception& e) {
+    // e.what() is "[json.exception.parse_error.101] parse error at line L,
+    // column C: ...", one line.
+    *error = source_name + ": invalid JSON: " + e.what();
+    return false;
+  }
+  if (!root.is_object()) {
+    *error = source_name + ": expected a JSON object, got a " + TypeName(root);
+    return false;
+  }
+  SonarGeometry result;
+  if (!GetNumber(root, source_name, "range_min_m", &result.range_min_m,
+                 error) ||
+      !GetNumber(root, source_name, "range_max_m", &result.range_max_m,
+                 error) ||
+      !GetInt(root, source_name, "num_range_bins", &result.num_range_bins,
+              error) ||
+      !GetInt(root, source_name, "num_beams", &result.num_beams, error) ||
+      !GetNumber(root, source_name, "azimuth_fov_deg", &result.azimuth_fov_deg,
+                 error) ||
+      !GetNumber(root, source_name, "elevation_aperture_deg",
+                 &result.elevation_aperture_deg, error)) {
+    return false;
+  }
+  const auto beams = root.find("beam_angles_deg");
+  if (beams != root.end()) {
+    if (!beams->is_array()) {
+      return KeyError(source_name, "beam_angles_deg",
+                      "value " + Quote(*beams) + " is a " + TypeName(*beams) +
+                          ", expected a list of numbers",
+                      error);
+    }
+    if (beams->empty()) {
+      return KeyError(source_name, "beam_angles_deg",
+                      "empty list; omit the key for uniformly spaced beams",
+                      error);
+    }
+    for (size_t j = 0; j < beams->size(); ++j) {
+      const Json& angle = (*beams)[j];
+      if (!angle.is_number()) {
+        return KeyError(source_name,
+                        "beam_angles_deg[" + std::to_string(j) + "]",
+                        "value " + Quote(angle) + " is a " + TypeName(angle) +
+                            ", expected a number",
+                        error);
+      }
+      result.beam_angles_deg.push_back(angle.get<double>());
+    }
+  }
+  std::string check_error;
+  if (!result.Check(&check_error)) {
+    *error = CheckErrorToKeyError(source_name, check_error);
+    return false;
+  }
+  *geometry = std::move(result);
+  return true;
+}
+
+bool ReadSonarJson(const std::string& path, SonarGeometry* geometry,
+                   std::string* error) {
+  std::string text;
+  if (!ReadFileToString(path, &text, error)) return false;
+  return ParseSonarJson(text, path, geometry, error);
+}
+
+bool WriteSonarJson(const std::string& path, const SonarGeometry& geometry,
+                    std::string* error) {
+  std::string check_error;
+  if (!geometry.Check(&check_error)) {
+    *error = CheckErrorToKeyError(path, check_error);
+    return false;
+  }
+  // ordered_json keeps FORMAT.md's key order; numbers are written in the
+  // shortest form that reads back exactly.
+  nlohmann::ordered_json root;
+  root["range_min_m"] = geometry.range_min_m;
+  root["range_max_m"] = geometry.range_max_m;
+  root["num_range_bins"] = geometry.num_range_bins;
+  root["num_beams"] = geometry.num_beams;
+  root["azimuth_fov_deg"] = geometry.azimuth_fov_deg;
+  if (!geometry.beam_angles_deg.empty()) {
+    root["beam_angles_deg"] = geometry.beam_angles_deg;
+  }
+  root["elevation_aperture_deg"] = geometry.elevation_aperture_deg;
+  return WriteFileAtomically(path, root.dump(2) + "\n", error);
+}
+
+}  // namespace fls3d
