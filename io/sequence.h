@@ -37,8 +37,9 @@ struct Sequence {
 bool LoadSequence(const std::string& root, Sequence* sequence,
                   std::string* error);
 
-// The triplets to process: all of them when `frame` is empty, else the one
-// whose target is `frame` (error naming the frame when there is none).
+// The triplets to process: all of them when `frame` is empty (an error when
+// the sequence has none), else the one whose target is `frame` (error naming
+// the frame when there is none).
 bool SelectTriplets(const Sequence& sequence, const std::string& frame,
                     std::vector<Triplet>* triplets, std::string* error);
 
