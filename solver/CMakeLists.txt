@@ -1,5 +1,8 @@
 # solver/: the maths of fls3d. Eigen and Ceres only: no OpenCV, no files.
 add_library(fls3d_solver
+  elevation_problem.cc
+  elevation_solver.cc
+  elevation_sweep.cc
   inverse_warp.cc
   motion_field.cc
   rigid_motion.cc
@@ -12,6 +15,7 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME solver_test
     SOURCES
       bilinear_sampler_test.cc
+      elevation_solver_test.cc
       inverse_warp_test.cc
       motion_field_test.cc
       rigid_motion_test.cc

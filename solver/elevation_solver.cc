@@ -1,0 +1,317 @@
+#include "solver/elevation_solver.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "solver/inverse_warp.h"
+#include "solver/photometric_cost.h"
+#include "solver/smoothness_cost.h"
+#include "solver/ssim_cost.h"
+
+namespace fls3d {
+namespace {
+
+double Now() {
+  using Clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+// Cost of a set of residual blocks at the current parameters.
+double EvaluateCost(ceres::Problem* problem,
+                    const std::vector<ceres::ResidualBlockId>& blocks,
+                    int num_threads) {
+  if (blocks.empty()) return 0.0;
+  ceres::Problem::EvaluateOptions options;
+  options.residual_blocks = blocks;
+  options.num_threads = num_threads;
+  double cost = 0.0;
+  problem->Evaluate(options, &cost, nullptr, nullptr, nullptr);
+  return cost;
+}
+
+}  // namespace
+
+bool ElevationSolverOptions::Check(std::string* error) const {
+  std::ostringstream s;
+  if (!(beta >= 0.0 && beta <= 1.0)) {
+    s << "beta = " << beta << " must be in [0, 1]";
+  } else if (!(lambda_r >= 0.0) || !std::isfinite(lambda_r)) {
+    s << "lambda_r = " << lambda_r << " must be >= 0";
+  } else if (!(lambda_s >= 0.0) || !std::isfinite(lambda_s)) {
+    s << "lambda_s = " << lambda_s << " must be >= 0";
+  } else if (!(photometric_l1_scale > 0.0) ||
+             !std::isfinite(photometric_l1_scale)) {
+    s << "photometric_l1_scale = " << photometric_l1_scale << " must be > 0";
+  } else if (!(smoothness_l1_scale > 0.0) ||
+             !std::isfinite(smoothness_l1_scale)) {
+    s << "smoothness_l1_scale = " << smoothness_l1_scale << " must be > 0";
+  } else if (!std::isfinite(initial_elevation_rad)) {
+    s << "initial_elevation_rad = " << initial_elevation_rad
+      << " must be finite";
+  } else if (linear_solver != "sparse_normal_cholesky" &&
+             linear_solver != "cgnr") {
+    s << "linear_solver = '" << linear_solver
+      << "' must be 'sparse_normal_cholesky' or 'cgnr'";
+  } else if (max_iterations < 0) {
+    s << "max_iterations = " << max_iterations << " must be >= 0";
+  } else if (!(function_tolerance > 0.0)) {
+    s << "function_tolerance = " << function_tolerance << " must be > 0";
+  } else if (num_threads < 1) {
+    s << "num_threads = " << num_threads << " must be >= 1";
+  } else {
+    std::string sweep_error;
+    if (!sweep.Check(&sweep_error)) s << "sweep." << sweep_error;
+  }
+  if (error != nullptr) *error = s.str();
+  return s.str().empty();
+}
+
+std::string SolveSummary::BriefReport() const {
+  std::ostringstream s;
+  s << "termination " << termination << ", cost " << initial_cost << " -> "
+    << final_cost << " (photometric " << photometric_cost << ", ssim "
+    << ssim_cost << ", smoothness " << smoothness_cost << "), " << iterations
+    << " iterations, " << total_seconds << " s";
+  return s.str();
+}
+
+bool SolveElevation(const ElevationSolverOptions& options,
+                    const ElevationProblemData& data,
+                    ElevationSolution* solution, SolveSummary* summary,
+                    std::string* error) {
+  const double start = Now();
+  *summary = SolveSummary();
+  std::string why;
+  if (!options.Check(&why)) {
+    *error = "solver options: " + why;
+    return false;
+  }
+  if (!data.Check(&why)) {
+    *error = "problem data: " + why;
+    return false;
+  }
+  if (options.use_refinement && options.linear_solver != "cgnr" &&
+      !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    *error =
+        "linear_solver 'sparse_normal_cholesky' needs Ceres built with "
+        "SuiteSparse, which this Ceres lacks; use linear_solver 'cgnr'";
+    return false;
+  }
+  const SonarModel& sonar = *data.sonar;
+  const int rows = sonar.rows(), cols = sonar.cols();
+  const size_t n = static_cast<size_t>(rows) * cols;
+  const double bound = sonar.max_elevation_rad();
+
+  // Stage 1: initial elevations, and which pixels any source sees.
+  ElevationSweepResult sweep;
+  ElevationSweepOptions sweep_options = options.sweep;
+  sweep_options.num_threads = options.num_threads;
+  SweepElevation(sweep_options, data, &sweep);
+  summary->sweep_seconds = Now() - start;
+
+  // Stage 2: the Ceres problem over the seen mask pixels.
+  const double setup_start = Now();
+  std::vector<int> index(n, -1);
+  std::vector<double> phi;
+  int num_mask = 0, num_unseen = 0;
+  for (size_t p = 0; p < n; ++p) {
+    if (!data.mask[p]) continue;
+    ++num_mask;
+    if (!sweep.seen[p]) {
+      ++num_unseen;
+      continue;
+    }
+    index[p] = static_cast<int>(phi.size());
+    phi.push_back(
+        options.use_sweep
+            ? sweep.elevation_rad.data()[p]
+            : std::min(std::max(options.initial_elevation_rad, -bound), bound));
+  }
+  solution->num_mask_pixels = num_mask;
+  solution->num_unseen_pixels = num_unseen;
+  solution->num_solved_pixels = static_cast<int>(phi.size());
+  if (phi.empty()) {
+    *error =
+        "no mask pixel is seen by any source at any elevation: the "
+        "sources do not overlap the target view";
+    return false;
+  }
+
+  std::vector<InverseWarp> warps;
+  for (const ElevationSource& s : data.sources) {
+    warps.emplace_back(sonar, s.source_from_target);
+  }
+  const int num_sources = static_cast<int>(data.sources.size());
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  for (double& v : phi) {
+    problem.AddParameterBlock(&v, 1);
+    problem.SetParameterLowerBound(&v, 0, -bound);
+    problem.SetParameterUpperBound(&v, 0, bound);
+  }
+  // Losses approximating L1, one per weight (ScaledLoss by w / scale makes
+  // the cost w |r| above the scale). Photometric weights depend on how many
+  // sources see the pixel (the average over sources of Eq. 15).
+  std::vector<std::unique_ptr<ceres::LossFunction>> losses;
+  auto l1_loss = [&](double weight, double scale) {
+    losses.emplace_back(new ceres::ScaledLoss(
+        new ceres::SoftLOneLoss(scale), weight / scale, ceres::TAKE_OWNERSHIP));
+    return losses.back().get();
+  };
+  std::vector<ceres::LossFunction*> photometric_loss(num_sources + 1, nullptr);
+  for (int k = 1; k <= num_sources; ++k) {
+    photometric_loss[k] = l1_loss(options.lambda_r * (1.0 - options.beta) / k,
+                                  options.photometric_l1_scale);
+  }
+  ceres::LossFunction* smoothness_loss =
+      l1_loss(options.lambda_s, options.smoothness_l1_scale);
+
+  std::vector<ceres::ResidualBlockId> photometric_blocks, ssim_blocks,
+      smoothness_blocks;
+  // Which sources see each pixel at its initial elevation.
+  std::vector<std::vector<int>> seen_by(phi.size());
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const int v = index[static_cast<size_t>(i) * cols + j];
+      if (v < 0) continue;
+      for (int s = 0; s < num_sources; ++s) {
+        if (warps[s].Warp(i, j, phi[v]).inside) seen_by[v].push_back(s);
+      }
+    }
+  }
+  const bool ssim = options.use_ssim && options.beta > 0.0;
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const int v = index[static_cast<size_t>(i) * cols + j];
+      if (v < 0) continue;
+      const int k = static_cast<int>(seen_by[v].size());
+      if (options.beta < 1.0) {
+        for (int s : seen_by[v]) {
+          photometric_blocks.push_back(problem.AddResidualBlock(
+              PhotometricCost::Create(&warps[s], &data.sources[s].image, i, j,
+                                      data.target(i, j)),
+              photometric_loss[k], &phi[v]));
+        }
+      }
+      // SSIM on the 3x3 window centred here, when all nine are solved.
+      if (ssim && k > 0 && i > 0 && j > 0 && i < rows - 1 && j < cols - 1) {
+        std::array<int, 9> wr, wc;
+        std::array<double, 9> target;
+        std::array<double*, 9> params;
+        bool complete = true;
+        for (int m = 0; m < 9 && complete; ++m) {
+          wr[m] = i + m / 3 - 1;
+          wc[m] = j + m % 3 - 1;
+          const int u = index[static_cast<size_t>(wr[m]) * cols + wc[m]];
+          complete = u >= 0;
+          if (complete) {
+            target[m] = data.target(wr[m], wc[m]);
+            params[m] = &phi[u];
+          }
+        }
+        if (complete) {
+          const double weight = options.lambda_r * options.beta / k;
+          for (int s : seen_by[v]) {
+            ssim_blocks.push_back(problem.AddResidualBlock(
+                SsimCost::Create(&warps[s], &data.sources[s].image, wr, wc,
+                                 target, weight),
+                nullptr, params[0], params[1], params[2], params[3], params[4],
+                params[5], params[6], params[7], params[8]));
+          }
+        }
+      }
+      // Eq. 16 towards the next pixel in range (row) and azimuth (column).
+      if (options.lambda_s > 0.0) {
+        for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}}) {
+          const int ii = i + di, jj = j + dj;
+          if (ii >= rows || jj >= cols) continue;
+          const int u = index[static_cast<size_t>(ii) * cols + jj];
+          if (u < 0) continue;
+          smoothness_blocks.push_back(problem.AddResidualBlock(
+              SmoothnessCost::Create(SmoothnessCost::EdgeWeight(
+                  data.target(i, j), data.target(ii, jj))),
+              smoothness_loss, &phi[v], &phi[u]));
+        }
+      }
+    }
+  }
+  summary->num_parameters = static_cast<int>(phi.size());
+  summary->num_residual_blocks = problem.NumResidualBlocks();
+  summary->setup_seconds = Now() - setup_start;
+
+  std::vector<ceres::ResidualBlockId> all_blocks;
+  problem.GetResidualBlocks(&all_blocks);
+  summary->initial_cost =
+      EvaluateCost(&problem, all_blocks, options.num_threads);
+  summary->final_cost = summary->initial_cost;
+  summary->termination = "NO_REFINEMENT";
+  summary->usable = true;
+  if (options.use_refinement && !all_blocks.empty()) {
+    ceres::Solver::Options solver_options;
+    solver_options.minimizer_type = ceres::TRUST_REGION;
+    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    if (options.linear_solver == "cgnr") {
+      solver_options.linear_solver_type = ceres::CGNR;
+      solver_options.preconditioner_type = ceres::JACOBI;
+    } else {
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      solver_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    }
+    solver_options.max_num_iterations = options.max_iterations;
+    solver_options.function_tolerance = options.function_tolerance;
+    solver_options.num_threads = options.num_threads;
+    solver_options.minimizer_progress_to_stdout = options.verbose;
+    solver_options.logging_type =
+        options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    const double refine_start = Now();
+    ceres::Solver::Summary ceres_summary;
+    ceres::Solve(solver_options, &problem, &ceres_summary);
+    summary->refine_seconds = Now() - refine_start;
+    summary->termination =
+        ceres::TerminationTypeToString(ceres_summary.termination_type);
+    summary->message = ceres_summary.message;
+    summary->initial_cost = ceres_summary.initial_cost;
+    summary->final_cost = ceres_summary.final_cost;
+    summary->iterations = static_cast<int>(ceres_summary.iterations.size());
+    summary->jacobian_seconds =
+        ceres_summary.jacobian_evaluation_time_in_seconds +
+        ceres_summary.residual_evaluation_time_in_seconds;
+    summary->linear_solver_seconds =
+        ceres_summary.linear_solver_time_in_seconds;
+    summary->usable = ceres_summary.IsSolutionUsable();
+  }
+  summary->photometric_cost =
+      EvaluateCost(&problem, photometric_blocks, options.num_threads);
+  // Remove the constant ε²/2 each SSIM block adds (ssim_cost.h).
+  summary->ssim_cost =
+      EvaluateCost(&problem, ssim_blocks, options.num_threads) -
+      0.5 * SsimCost::kEpsilon * SsimCost::kEpsilon * ssim_blocks.size();
+  summary->smoothness_cost =
+      EvaluateCost(&problem, smoothness_blocks, options.num_threads);
+
+  solution->elevation_rad =
+      Image(rows, cols, std::numeric_limits<float>::quiet_NaN());
+  solution->solved.assign(n, 0);
+  for (size_t p = 0; p < n; ++p) {
+    if (index[p] < 0) continue;
+    const double v = phi[index[p]];
+    if (!std::isfinite(v)) {
+      summary->usable = false;
+      continue;
+    }
+    solution->elevation_rad.data()[p] =
+        static_cast<float>(std::min(std::max(v, -bound), bound));
+    solution->solved[p] = 1;
+  }
+  summary->total_seconds = Now() - start;
+  return true;
+}
+
+}  // namespace fls3d

@@ -1,0 +1,95 @@
+// The per-frame elevation solver: the paper's Eq. 1 and 15-17 minimized
+// directly over the target frame's elevation map with Ceres (no network).
+//
+//   L = λ_r Σ_s Σ_p [β (1 - SSIM_p,s)/2 + (1 - β) |I_t(p) - I_s(π(p, φ))|] / S
+//     + λ_s Σ_p [|∂_r φ| e^{-|∂_r I_t|} + |∂_θ φ| e^{-|∂_θ I_t|}]
+//
+// over the mask pixels p and the S sources s seeing p. Unknowns: one φ per
+// mask pixel, bounded to ±aperture/2 with Ceres's parameter bounds (a
+// bounded trust region, so the bounds hold exactly; no reparameterization).
+// Stages: a discrete elevation sweep (elevation_sweep.h), then Ceres
+// refinement; each can be switched off to measure its value.
+#ifndef FLS3D_SOLVER_ELEVATION_SOLVER_H_
+#define FLS3D_SOLVER_ELEVATION_SOLVER_H_
+
+#include <ceres/solver.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "solver/elevation_problem.h"
+#include "solver/elevation_sweep.h"
+
+namespace fls3d {
+
+struct ElevationSolverOptions {
+  // Loss weights (paper defaults, Eq. 15 and 17).
+  double beta = 0.3;      // SSIM share of the reconstruction loss, [0, 1]
+  double lambda_r = 2.0;  // reconstruction weight, >= 0
+  double lambda_s = 1.0;  // smoothness weight, >= 0
+  // Scales of the robust losses that approximate L1: quadratic below,
+  // linear above.
+  double photometric_l1_scale = 0.01;  // [intensity], > 0
+  double smoothness_l1_scale = 1e-3;   // [rad], > 0
+  bool use_ssim = true;                // the β term; off = pure L1 data term
+
+  // Stages.
+  bool use_sweep = true;  // off: start from initial_elevation_rad
+  ElevationSweepOptions sweep;
+  double initial_elevation_rad = 0.0;  // start without the sweep [rad]
+  bool use_refinement = true;          // off: the sweep's map is the answer
+
+  // Ceres refinement.
+  std::string linear_solver = "sparse_normal_cholesky";  // or "cgnr"
+  int max_iterations = 50;                               // >= 0
+  double function_tolerance = 1e-6;  // > 0, relative cost change
+  int num_threads = 2;               // >= 1
+  bool verbose = false;              // Ceres's per-iteration log
+
+  bool Check(std::string* error) const;
+};
+
+struct ElevationSolution {
+  Image elevation_rad;          // NaN outside the solved pixels
+  std::vector<uint8_t> solved;  // 1 where φ was estimated
+  int num_mask_pixels = 0;
+  int num_solved_pixels = 0;
+  // Mask pixels no source sees at any elevation (left NaN and reported).
+  int num_unseen_pixels = 0;
+};
+
+// What NAME.report.json serializes (our SolveSummary wrapping Ceres's).
+struct SolveSummary {
+  bool usable = false;      // a solution exists and is finite
+  std::string termination;  // Ceres termination type, or the stage that ended
+  std::string message;
+  double initial_cost = 0.0;  // total cost at the start of the refinement
+  double final_cost = 0.0;
+  double photometric_cost = 0.0;  // final per-term costs
+  double ssim_cost = 0.0;
+  double smoothness_cost = 0.0;
+  int iterations = 0;
+  int num_residual_blocks = 0;
+  int num_parameters = 0;
+  double sweep_seconds = 0.0;
+  double setup_seconds = 0.0;
+  double refine_seconds = 0.0;
+  double jacobian_seconds = 0.0;       // Ceres: residual + Jacobian evaluation
+  double linear_solver_seconds = 0.0;  // Ceres: linear solves
+  double total_seconds = 0.0;
+
+  std::string BriefReport() const;
+};
+
+// Solves one frame. Returns false with a message naming the field on bad
+// options or data, or when no mask pixel is seen by any source (e.g. the
+// sources do not overlap the target).
+bool SolveElevation(const ElevationSolverOptions& options,
+                    const ElevationProblemData& data,
+                    ElevationSolution* solution, SolveSummary* summary,
+                    std::string* error);
+
+}  // namespace fls3d
+
+#endif  // FLS3D_SOLVER_ELEVATION_SOLVER_H_

@@ -1,0 +1,151 @@
+#include "solver/elevation_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/test_scene.h"
+
+namespace fls3d {
+namespace {
+
+SonarGeometry SmallSonar() {
+  SonarGeometry g;
+  g.num_range_bins = 128;
+  g.num_beams = 32;
+  return g;
+}
+
+Twist Roll(double deg) {
+  Twist t;
+  t.rotation_rad.x() = DegToRad(deg);
+  return t;
+}
+
+// Mean absolute error over pixels with truth and an estimate.
+double Mae(const Image& estimate, const Image& truth, int* count) {
+  double sum = 0.0;
+  *count = 0;
+  for (size_t p = 0; p < truth.size(); ++p) {
+    const double e = estimate.data()[p], t = truth.data()[p];
+    if (!std::isfinite(e) || !std::isfinite(t)) continue;
+    sum += std::abs(e - t);
+    ++*count;
+  }
+  return *count > 0 ? sum / *count : std::nan("");
+}
+
+TEST(ElevationSolverTest, RecoversAPlaneFromARollTriplet) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  ASSERT_TRUE(SolveElevation(ElevationSolverOptions(), data, &solution,
+                             &summary, &error))
+      << error;
+  EXPECT_TRUE(summary.usable);
+  EXPECT_LE(summary.final_cost, summary.initial_cost);
+  int count = 0;
+  const double mae = Mae(solution.elevation_rad, truth, &count);
+  EXPECT_GT(count, 0.9 * solution.num_mask_pixels);
+  // Measured 0.0028 rad (128x32, ±8° roll, noise-free plane): a tenth of a
+  // degree on 0.94° beams.
+  EXPECT_LT(mae, 0.004) << summary.BriefReport();
+  // Bounds hold.
+  for (float v : solution.elevation_rad.values()) {
+    if (std::isfinite(v)) {
+      ASSERT_LE(std::abs(v), sonar.max_elevation_rad() + 1e-7);
+    }
+  }
+}
+
+TEST(ElevationSolverTest, EachStageImprovesOnTheOneBefore) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  auto solve = [&](bool sweep, bool refine) {
+    ElevationSolverOptions options;
+    options.use_ssim = false;  // the L1 + smoothness problem, 8x faster
+    options.use_sweep = sweep;
+    options.use_refinement = refine;
+    ElevationSolution solution;
+    SolveSummary summary;
+    std::string error;
+    EXPECT_TRUE(SolveElevation(options, data, &solution, &summary, &error));
+    int count;
+    return Mae(solution.elevation_rad, truth, &count);
+  };
+  const double flat = solve(false, false);  // φ = 0 everywhere
+  const double swept = solve(true, false);
+  const double refined = solve(true, true);
+  EXPECT_LT(swept, 0.5 * flat);
+  EXPECT_LT(refined, swept);
+}
+
+TEST(ElevationSolverTest, NonOverlappingSourcesFailWithAClearMessage) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  // Turn both sources 90° away: nothing of the target is in their fans.
+  for (ElevationSource& s : data.sources) {
+    s.source_from_target = RigidFromRotationVector(
+        Eigen::Vector3d(0, 0, DegToRad(90.0)), Eigen::Vector3d::Zero());
+  }
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  EXPECT_FALSE(SolveElevation(ElevationSolverOptions(), data, &solution,
+                              &summary, &error));
+  EXPECT_NE(error.find("do not overlap"), std::string::npos) << error;
+}
+
+TEST(ElevationSolverTest, BadOptionsAndDataNameTheField) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  ElevationSolverOptions options;
+  options.beta = 1.5;
+  EXPECT_FALSE(SolveElevation(options, data, &solution, &summary, &error));
+  EXPECT_NE(error.find("beta"), std::string::npos) << error;
+  options = ElevationSolverOptions();
+  options.sweep.num_hypotheses = 1;
+  EXPECT_FALSE(SolveElevation(options, data, &solution, &summary, &error));
+  EXPECT_NE(error.find("sweep.num_hypotheses"), std::string::npos) << error;
+  options = ElevationSolverOptions();
+  options.linear_solver = "dense_qr";
+  EXPECT_FALSE(SolveElevation(options, data, &solution, &summary, &error));
+  EXPECT_NE(error.find("linear_solver"), std::string::npos) << error;
+  data.sources[1].image = Image(3, 3);
+  EXPECT_FALSE(SolveElevation(ElevationSolverOptions(), data, &solution,
+                              &summary, &error));
+  EXPECT_NE(error.find("source 1"), std::string::npos) << error;
+}
+
+TEST(ElevationSolverTest, CgnrReachesTheSameSolution) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  ElevationSolverOptions options;
+  options.linear_solver = "cgnr";
+  options.use_ssim = false;
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error));
+  int count;
+  EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004);
+}
+
+}  // namespace
+}  // namespace fls3d
