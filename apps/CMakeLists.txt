@@ -3,7 +3,8 @@ add_executable(fls3d
   command.cc
   commands.cc
   common_flags.cc
+  import_aris_command.cc
   main.cc
   motion_field_command.cc
 )
-target_link_libraries(fls3d PRIVATE fls3d_io fls3d_solver gflags)
+target_link_libraries(fls3d PRIVATE fls3d_aris fls3d_io fls3d_solver gflags)

@@ -5,6 +5,7 @@
 namespace fls3d {
 
 int RunMotionField(int argc, char** argv);
+int RunImportAris(int argc, char** argv);
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
@@ -15,6 +16,14 @@ const std::vector<Command>& AllCommands() {
        {"motion_field_command.cc"},
        {"output"},
        &RunMotionField},
+      {"import-aris",
+       "convert a Sound Metrics ARIS .aris recording into a sequence folder",
+       "fls3d import-aris --input FILE.aris --output SEQ [--range-bins N] "
+       "[--frames a:b] [--poses poses.tum] [--beam-table CSV] "
+       "[--elevation-aperture-deg X] [--model 1200|1800|3000]",
+       {"import_aris_command.cc"},
+       {"output"},
+       &RunImportAris},
   };
   return commands;
 }

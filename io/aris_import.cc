@@ -1,5 +1,6 @@
 #include "io/aris_import.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -120,6 +121,14 @@ bool MatchPoses(const ArisImportOptions& options, ArisImportPlan* plan,
   return true;
 }
 
+// The shortest text that reads back as the same float ("nan" for NaN).
+std::string FormatFloat(float value) {
+  char buffer[32];
+  const std::to_chars_result result =
+      std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
 std::string ArisFramesCsv(const ArisImportPlan& plan) {
   using csv_internal::FormatDouble;
   std::string text =
@@ -131,7 +140,7 @@ std::string ArisFramesCsv(const ArisImportPlan& plan) {
             FormatDouble(h.frame_time_s());
     for (float v : {h.depth_m, h.pitch_deg, h.roll_deg, h.heading_deg,
                     h.sonar_pan_deg, h.sonar_tilt_deg, h.sonar_roll_deg}) {
-      text += "," + FormatDouble(v);
+      text += "," + FormatFloat(v);
     }
     text += "\n";
   }

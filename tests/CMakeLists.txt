@@ -4,3 +4,9 @@ fls3d_add_test(NAME cli_test
   LIBS fls3d_solver)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(cli_test fls3d)
+
+fls3d_add_test(NAME import_aris_cli_test
+  SOURCES import_aris_cli_test.cc
+  LIBS fls3d_io)
+target_include_directories(import_aris_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(import_aris_cli_test fls3d)
