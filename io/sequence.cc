@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <filesystem>
+
 #include "io/atomic_file.h"
 #include "io/npy_file.h"
 #include "io/png_image.h"
@@ -168,8 +170,18 @@ bool WriteSequenceMetadata(const std::string& root, const SonarGeometry& sonar,
       !WriteFramesCsv(JoinPath(root, "frames.csv"), frames, error)) {
     return false;
   }
-  if (triplets.empty()) return true;
-  return WriteTripletsCsv(JoinPath(root, "triplets.csv"), triplets, error);
+  const std::string triplets_path = JoinPath(root, "triplets.csv");
+  if (!triplets.empty())
+    return WriteTripletsCsv(triplets_path, triplets, error);
+  // No triplets means FORMAT.md's default ones: a triplets.csv left by an
+  // earlier write would silently override them, so it goes.
+  std::error_code ec;
+  std::filesystem::remove(triplets_path, ec);
+  if (ec) {
+    *error = triplets_path + ": cannot remove stale file: " + ec.message();
+    return false;
+  }
+  return true;
 }
 
 bool WriteFrame(const std::string& root, const std::string& name,

@@ -292,3 +292,20 @@ TEST_F(SequenceTest, WriteMetadataRefusesInvalidSonar) {
 
 }  // namespace
 }  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+TEST_F(SequenceTest, RewritingWithoutTripletsDropsAStaleTripletsCsv) {
+  WriteSequence({{"f1", "f0", "f3"}});
+  ASSERT_EQ(Load().triplets.size(), 1u);
+  EXPECT_EQ(Load().triplets[0].next, "f3");
+  WriteSequence();  // default triplets now: (f1, f0, f2) and (f2, f1, f3)
+  const Sequence sequence = Load();
+  EXPECT_FALSE(std::filesystem::exists(root_ + "/triplets.csv"));
+  ASSERT_EQ(sequence.triplets.size(), 2u);
+  EXPECT_EQ(sequence.triplets[0].next, "f2");
+}
+
+}  // namespace
+}  // namespace fls3d
