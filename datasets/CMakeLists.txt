@@ -1,1 +1,30 @@
 # datasets/: the sonar simulator and dataset recipes (issue 3).
+add_library(fls3d_datasets
+  albedo.cc
+  dataset_generator.cc
+  motion_sampler.cc
+  mount.cc
+  noise.cc
+  parallel.cc
+  random.cc
+  recipe.cc
+  scene.cc
+  sensor_noise.cc
+  sonar_renderer.cc
+  terrain.cc
+)
+target_include_directories(fls3d_datasets PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fls3d_datasets
+  PUBLIC fls3d_solver fls3d_io Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
+
+if(BUILD_TESTING)
+  fls3d_add_test(NAME datasets_test
+    SOURCES
+      dataset_generator_test.cc
+      noise_test.cc
+      recipe_test.cc
+      sonar_renderer_test.cc
+      warp_consistency_test.cc
+    LIBS fls3d_datasets fls3d_io)
+endif()

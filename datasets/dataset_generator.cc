@@ -1,0 +1,239 @@
+#include "datasets/dataset_generator.h"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "datasets/random.h"
+#include "datasets/scene.h"
+#include "datasets/sensor_noise.h"
+#include "datasets/sonar_renderer.h"
+#include "io/atomic_file.h"
+#include "io/npy_file.h"
+#include "io/pictures.h"
+#include "io/sequence.h"
+
+namespace fls3d {
+namespace {
+
+bool Exists(const std::string& path) {
+  struct stat info;
+  return stat(path.c_str(), &info) == 0;
+}
+
+std::string IndexName(int i) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof(buffer), "%06d", i);
+  return buffer;
+}
+
+int SplitIndex(const std::string& name) {
+  return name == "train" ? 0 : name == "val" ? 1 : 2;
+}
+
+Scene BuildScene(const Recipe& recipe, uint64_t terrain_seed, int num_threads) {
+  Scene scene(
+      GenerateTerrain(recipe.terrain, DeriveSeed(terrain_seed, 0), num_threads),
+      AlbedoTexture(recipe.albedo, DeriveSeed(terrain_seed, 1)));
+  const ObjectOptions& objects = recipe.objects;
+  if (objects.per_100m2 <= 0.0) return scene;
+  Random random(DeriveSeed(terrain_seed, 2));
+  const double extent = recipe.terrain.extent_m;
+  const int count = static_cast<int>(
+      std::lround(objects.per_100m2 * extent * extent / 100.0));
+  for (int k = 0; k < count; ++k) {
+    const double x = random.Uniform(0.0, extent),
+                 y = random.Uniform(0.0, extent);
+    const double yaw = random.Uniform(0.0, 2.0 * kPi);
+    const double size = random.Uniform(objects.min_size_m, objects.max_size_m);
+    const double aspect = random.Uniform(0.6, 1.0),
+                 tall = random.Uniform(0.4, 1.0);
+    const std::string& kind =
+        objects.kinds[static_cast<size_t>(random.Uniform() *
+                                          objects.kinds.size()) %
+                      objects.kinds.size()];
+    if (kind == "box") {
+      scene.AddObjectOnSeabed(SceneObject::Kind::kBox, x, y,
+                              Eigen::Vector3d(size, aspect * size, tall * size),
+                              yaw, objects.reflectivity);
+    } else if (kind == "cylinder") {
+      scene.AddObjectOnSeabed(
+          SceneObject::Kind::kCylinder, x, y,
+          Eigen::Vector3d(0.5 * size, 0.5 * size, tall * size), yaw,
+          objects.reflectivity);
+    } else {
+      scene.AddObjectOnSeabed(
+          SceneObject::Kind::kRock, x, y,
+          Eigen::Vector3d(0.5 * size, 0.5 * aspect * size, 0.5 * tall * size),
+          yaw, objects.reflectivity);
+    }
+  }
+  return scene;
+}
+
+struct FrameOutput {
+  std::string name;
+  Rigid3d world_from_sonar;
+  bool ground_truth = true;
+};
+
+bool WriteOneFrame(const Recipe& recipe, const SonarModel& sonar,
+                   const std::string& root, const FrameOutput& frame_out,
+                   const RenderedFrame& frame, uint64_t noise_seed,
+                   GenerateSummary* summary, std::string* error) {
+  std::vector<uint8_t> mask(frame.intensity.size(), 0);
+  size_t signal = 0, non_bijective = 0;
+  for (size_t k = 0; k < mask.size(); ++k) {
+    mask[k] = frame.intensity.data()[k] > recipe.mask_threshold ? 1 : 0;
+    signal += mask[k];
+    if (mask[k] && frame.elevation_spread_rad.data()[k] > DegToRad(0.5)) {
+      ++non_bijective;
+    }
+  }
+  summary->signal_fraction += static_cast<double>(signal) / mask.size();
+  summary->non_bijective_fraction +=
+      signal > 0 ? static_cast<double>(non_bijective) / signal : 0.0;
+  Image image = frame.intensity;
+  ApplySensorNoise(recipe.noise, noise_seed, &image);
+  const std::string& name = frame_out.name;
+  if (!WriteFrame(root, name, image, &mask,
+                  frame_out.ground_truth ? &frame.elevation_rad : nullptr,
+                  error)) {
+    return false;
+  }
+  if (frame_out.ground_truth &&
+      (!WriteNpyFloat32(JoinPath(root, "elevation_spread/" + name + ".npy"),
+                        frame.elevation_spread_rad, error) ||
+       !WriteNpyFloat32(JoinPath(root, "hits/" + name + ".npy"), frame.hits,
+                        error))) {
+    return false;
+  }
+  if (recipe.preview_width_px > 0) {
+    const Picture picture =
+        GreyPicture(FanView(sonar, image, recipe.preview_width_px));
+    if (!WritePicture(JoinPath(root, "preview/" + name + ".png"), picture,
+                      error)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool GenerateOptions::Check(std::string* error) const {
+  if (split != "train" && split != "val" && split != "test") {
+    *error = "split = \"" + split + "\" must be train, val or test";
+    return false;
+  }
+  if (triplets < 0) {
+    *error = "triplets = " + std::to_string(triplets) + " must be >= 0";
+    return false;
+  }
+  if (num_threads < 0) {
+    *error = "num_threads = " + std::to_string(num_threads) + " must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
+                      const std::string& output_dir, GenerateSummary* summary,
+                      std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!options.Check(error) || !recipe.Check(error)) return false;
+  const SplitSpec* split = recipe.FindSplit(options.split);
+  if (split == nullptr) {
+    *error = recipe.source + ": splits." + options.split +
+             " is not defined in this recipe";
+    return false;
+  }
+  for (const char* file : {"sonar.json", "frames.csv", "images"}) {
+    if (Exists(JoinPath(output_dir, file))) {
+      *error = JoinPath(output_dir, file) +
+               ": already exists; refusing to overwrite a sequence (choose an "
+               "empty --output folder)";
+      return false;
+    }
+  }
+  for (const char* folder : {"", "images", "masks", "elevation",
+                             "elevation_spread", "hits", "preview"}) {
+    if (std::string(folder) == "preview" && recipe.preview_width_px == 0)
+      continue;
+    if (!MakeDirectories(JoinPath(output_dir, folder), error)) return false;
+  }
+  const int num_triplets = options.triplets > 0  ? options.triplets
+                           : options.table1_size ? split->table1_triplets
+                                                 : split->triplets;
+  const SonarModel sonar(recipe.sonar);
+  RendererOptions renderer = recipe.renderer;
+  renderer.num_threads = options.num_threads;
+  // The seabed is put at mount height below the sonar under the middle of
+  // the imaged range (horizontal distance of that range on a flat seabed).
+  const double r_mid =
+      0.5 * (recipe.sonar.range_min_m + recipe.sonar.range_max_m);
+  const double d_mid = std::sqrt(std::max(
+      0.0, r_mid * r_mid - recipe.mount.height_m * recipe.mount.height_m));
+
+  std::vector<FramePose> frames(3 * num_triplets);
+  std::vector<Triplet> triplets(num_triplets);
+  *summary = GenerateSummary();
+  const uint64_t split_seed = DeriveSeed(recipe.seed, SplitIndex(split->name));
+  const int num_terrains = static_cast<int>(split->terrain_seeds.size());
+  for (int t = 0; t < num_terrains && t < num_triplets; ++t) {
+    const Scene scene =
+        BuildScene(recipe, split->terrain_seeds[t], options.num_threads);
+    const double lo = recipe.pose_margin_m;
+    const double hi = recipe.terrain.extent_m - recipe.pose_margin_m;
+    for (int i = t; i < num_triplets; i += num_terrains) {
+      const uint64_t sample_seed = DeriveSeed(split_seed, i);
+      Random random(sample_seed);
+      const double x = random.Uniform(lo, hi), y = random.Uniform(lo, hi);
+      const double yaw = random.Uniform(0.0, 2.0 * kPi);
+      const double ground = scene.terrain().Height(x + d_mid * std::cos(yaw),
+                                                   y + d_mid * std::sin(yaw));
+      const Rigid3d world_from_target =
+          MountedPose(recipe.mount, x, y, yaw, ground);
+      const MotionSpec& motion = recipe.motions[i % recipe.motions.size()];
+      const Rigid3d prev_delta = SampleMotion(motion, &random);
+      const Rigid3d next_delta = SampleMotion(motion, &random);
+      const std::string base = IndexName(i);
+      const FrameOutput outputs[3] = {
+          {base + "_prev", world_from_target * prev_delta,
+           recipe.ground_truth_for_sources},
+          {base, world_from_target, true},
+          {base + "_next", world_from_target * next_delta,
+           recipe.ground_truth_for_sources}};
+      for (int f = 0; f < 3; ++f) {
+        RenderedFrame frame;
+        RenderSonarFrame(scene, sonar, outputs[f].world_from_sonar, renderer,
+                         &frame);
+        if (!WriteOneFrame(recipe, sonar, output_dir, outputs[f], frame,
+                           DeriveSeed(sample_seed, 100 + f), summary, error)) {
+          return false;
+        }
+        frames[3 * i + f] =
+            FramePose{outputs[f].name, outputs[f].world_from_sonar};
+      }
+      triplets[i] = Triplet{base, base + "_prev", base + "_next"};
+    }
+  }
+  if (!WriteSequenceMetadata(output_dir, recipe.sonar, frames, triplets,
+                             error)) {
+    return false;
+  }
+  summary->triplets = num_triplets;
+  summary->frames = 3 * num_triplets;
+  if (summary->frames > 0) {
+    summary->signal_fraction /= summary->frames;
+    summary->non_bijective_fraction /= summary->frames;
+  }
+  summary->seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  return true;
+}
+
+}  // namespace fls3d
