@@ -6,6 +6,7 @@ namespace fls3d {
 
 int RunMotionField(int argc, char** argv);
 int RunImportAris(int argc, char** argv);
+int RunSimulate(int argc, char** argv);
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
@@ -24,6 +25,14 @@ const std::vector<Command>& AllCommands() {
        {"import_aris_command.cc"},
        {"output"},
        &RunImportAris},
+      {"simulate",
+       "render a dataset recipe (Table I motions) into a sequence folder",
+       "fls3d simulate --recipe datasets/recipes/wx.json [--split test|train|"
+       "val|all] [--scale default|table1] [--seed N] [--triplets N] "
+       "[--threads N] --output DIR",
+       {"simulate_command.cc"},
+       {"output", "threads"},
+       &RunSimulate},
   };
   return commands;
 }

@@ -7,5 +7,6 @@
 DECLARE_string(dataset);
 DECLARE_string(frame);
 DECLARE_string(output);
+DECLARE_int32(threads);
 
 #endif  // FLS3D_APPS_COMMON_FLAGS_H_
