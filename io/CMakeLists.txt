@@ -6,7 +6,9 @@ add_library(fls3d_io
   pictures.cc
   png_image.cc
   sequence.cc
+  solve_outputs.cc
   sonar_json.cc
+  triplet_problem.cc
   triplets_csv.cc
 )
 target_include_directories(fls3d_io PUBLIC ${PROJECT_SOURCE_DIR})
@@ -24,6 +26,7 @@ if(BUILD_TESTING)
       pictures_test.cc
       png_image_test.cc
       sequence_test.cc
+      solve_outputs_test.cc
       sonar_json_test.cc
       triplets_csv_test.cc
     LIBS fls3d_io)

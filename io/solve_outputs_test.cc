@@ -1,0 +1,82 @@
+#include "io/solve_outputs.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/npy_file.h"
+#include "io/test_temp_dir.h"
+
+namespace fls3d {
+namespace {
+
+class SolveOutputsTest : public TempDirTest {};
+
+TEST_F(SolveOutputsTest, CompareElevationCountsOnlyPixelsWithBoth) {
+  Image estimate(2, 2, 0.1f), truth(2, 2, 0.0f);
+  estimate(0, 0) = std::nanf("");
+  truth(1, 1) = std::nanf("");
+  estimate(0, 1) = 0.3f;
+  const ElevationErrorStats stats = CompareElevation(estimate, truth);
+  EXPECT_EQ(stats.num_pixels, 2);  // (0,1) and (1,0)
+  EXPECT_NEAR(stats.mae_rad, 0.2, 1e-6);
+}
+
+TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
+  SonarGeometry geometry;
+  geometry.num_range_bins = 8;
+  geometry.num_beams = 4;
+  const SonarModel sonar(geometry);
+  Image target(8, 4, 0.5f);
+  ElevationSolution solution;
+  solution.elevation_rad = Image(8, 4, std::nanf(""));
+  solution.elevation_rad(2, 1) = 0.05f;
+  solution.elevation_rad(5, 3) = -0.1f;
+  solution.num_mask_pixels = 3;
+  solution.num_solved_pixels = 2;
+  solution.num_unseen_pixels = 1;
+  SolveSummary summary;
+  summary.termination = "CONVERGENCE";
+  summary.initial_cost = 2.0;
+  summary.final_cost = 1.0;
+  summary.iterations = 7;
+  Image truth(8, 4, 0.0f);
+  const std::string dir = Path("out");
+  std::filesystem::create_directories(dir);
+  std::string error;
+  ASSERT_TRUE(WriteSolveOutputs(dir, "f1", sonar, target, solution, summary,
+                                &truth, &error))
+      << error;
+  Image back;
+  ASSERT_TRUE(ReadNpyFloat32(dir + "/f1.elevation.npy", 8, 4, &back, &error));
+  EXPECT_FLOAT_EQ(back(2, 1), 0.05f);
+  EXPECT_TRUE(std::isnan(back(0, 0)));
+  std::string text;
+  ASSERT_TRUE(ReadFileToString(dir + "/f1.report.json", &text, &error));
+  const nlohmann::json report = nlohmann::json::parse(text);
+  EXPECT_EQ(report["termination"], "CONVERGENCE");
+  EXPECT_EQ(report["iterations"], 7);
+  EXPECT_DOUBLE_EQ(report["final_cost"].get<double>(), 1.0);
+  EXPECT_EQ(report["pixels"]["unseen"], 1);
+  EXPECT_EQ(report["ground_truth"]["num_pixels"], 2);
+  EXPECT_NEAR(report["ground_truth"]["mae_rad"].get<double>(), 0.075, 1e-6);
+  std::string ply;
+  ASSERT_TRUE(ReadFileToString(dir + "/f1.ply", &ply, &error));
+  EXPECT_NE(ply.find("element vertex 2\n"), std::string::npos);
+  const size_t body = ply.find("end_header\n") + 11;
+  ASSERT_EQ(ply.size() - body, 2u * 15u);
+  float xyz[3];
+  std::memcpy(xyz, ply.data() + body, 12);
+  const Eigen::Vector3d p =
+      PointFromPolar(sonar.RangeOfRow(2.0), sonar.AzimuthOfCol(1.0), 0.05);
+  EXPECT_NEAR(xyz[0], p.x(), 1e-5);
+  EXPECT_NEAR(xyz[2], p.z(), 1e-5);
+  EXPECT_GT(std::filesystem::file_size(dir + "/f1.solve.png"), 100u);
+}
+
+}  // namespace
+}  // namespace fls3d
