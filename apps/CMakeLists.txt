@@ -7,5 +7,6 @@ add_executable(fls3d
   main.cc
   motion_field_command.cc
   simulate_command.cc
+  solve_command.cc
 )
 target_link_libraries(fls3d PRIVATE fls3d_datasets fls3d_aris fls3d_io fls3d_solver gflags)

@@ -7,6 +7,7 @@ namespace fls3d {
 int RunMotionField(int argc, char** argv);
 int RunImportAris(int argc, char** argv);
 int RunSimulate(int argc, char** argv);
+int RunSolve(int argc, char** argv);
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
@@ -25,6 +26,13 @@ const std::vector<Command>& AllCommands() {
        {"import_aris_command.cc"},
        {"output"},
        &RunImportAris},
+      {"solve",
+       "solve the elevation map of one triplet or all of them (Ceres)",
+       "fls3d solve --dataset SEQ [--frame NAME] --output OUT [--ssim=false] "
+       "[--sweep=false] [--refine=false] [--linear_solver cgnr]",
+       {"solve_command.cc"},
+       {"dataset", "frame", "output", "threads"},
+       &RunSolve},
       {"simulate",
        "render a dataset recipe (Table I motions) into a sequence folder",
        "fls3d simulate --recipe datasets/recipes/wx.json [--split test|train|"
