@@ -14,8 +14,8 @@ namespace fls3d {
 // Reads an 8- or 16-bit single-channel PNG. When expected_rows/cols are > 0,
 // a different size is an error naming the file and both sizes. Unreadable
 // files, colour images and other depths are errors naming the file.
-bool ReadPngImage(const std::string& path, int expected_rows,
-                  int expected_cols, Image* image, std::string* error);
+bool ReadPngImage(const std::string& path, int expected_rows, int expected_cols,
+                  Image* image, std::string* error);
 // Writes intensities clamped to [0, 1] as a 16-bit PNG (or 8-bit when
 // bits == 8), atomically. Non-finite values are written as 0.
 bool WritePngImage(const std::string& path, const Image& image, int bits,
