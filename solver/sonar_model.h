@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "solver/scalar.h"
@@ -69,10 +70,14 @@ class SonarModel {
   // Continuous row <-> range [m].
   template <typename T>
   T RangeOfRow(const T& row) const {
+    static_assert(!std::is_integral<T>::value,
+                  "pass a floating-point coordinate (an int would truncate)");
     return T(geometry_.range_min_m) + (row + T(0.5)) * T(range_step_m_);
   }
   template <typename T>
   T RowOfRange(const T& range_m) const {
+    static_assert(!std::is_integral<T>::value,
+                  "pass a floating-point coordinate (an int would truncate)");
     return (range_m - T(geometry_.range_min_m)) / T(range_step_m_) - T(0.5);
   }
 
@@ -81,6 +86,8 @@ class SonarModel {
   // spacing, so the fan edge lies half a beam outside.
   template <typename T>
   T AzimuthOfCol(const T& col) const {
+    static_assert(!std::is_integral<T>::value,
+                  "pass a floating-point coordinate (an int would truncate)");
     const int last = cols() - 1;
     const double c = ScalarValue(col);
     int j = static_cast<int>(std::floor(c));
@@ -91,6 +98,8 @@ class SonarModel {
   }
   template <typename T>
   T ColOfAzimuth(const T& azimuth_rad) const {
+    static_assert(!std::is_integral<T>::value,
+                  "pass a floating-point coordinate (an int would truncate)");
     const double a = ScalarValue(azimuth_rad);
     // Index of the first beam centre above a, clamped to an inner segment.
     const auto it = std::upper_bound(beam_rad_.begin(), beam_rad_.end(), a);
