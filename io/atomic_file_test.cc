@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -66,19 +67,30 @@ TEST_F(AtomicFileTest, FailedRenameRemovesTemporaryAndKeepsDestination) {
 }
 
 TEST_F(AtomicFileTest, UnwritableFolderKeepsExistingDestination) {
-  if (::geteuid() == 0) {
-    GTEST_SKIP() << "root ignores folder permissions";
-  }
   const std::string folder = Path("ro");
   ASSERT_TRUE(std::filesystem::create_directory(folder));
   const std::string path = Path("ro/out.txt");
   WriteText("ro/out.txt", "original");
   ASSERT_EQ(::chmod(folder.c_str(), 0555), 0);
-  std::string error;
-  const bool ok = WriteFileAtomically(path, "replacement", &error);
+  // Root ignores folder permissions, so the write runs in a child process
+  // that drops to user "nobody" (65534) when started as root.
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) {
+      ::_exit(3);
+    }
+    std::string error;
+    const bool ok = WriteFileAtomically(path, "replacement", &error);
+    ::_exit(ok ? 1 : (error.find(path) != std::string::npos ? 0 : 2));
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
   ASSERT_EQ(::chmod(folder.c_str(), 0755), 0);
-  EXPECT_FALSE(ok);
-  EXPECT_TRUE(Contains(error, path));
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "1: the write succeeded; 2: the error does not name the path; "
+         "3: could not drop privileges";
   EXPECT_EQ(ReadText(path), "original");
   EXPECT_EQ(Entries(folder), std::vector<std::string>{"out.txt"});
 }
