@@ -10,3 +10,7 @@ fls3d_add_test(NAME import_aris_cli_test
   LIBS fls3d_io)
 target_include_directories(import_aris_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(import_aris_cli_test fls3d)
+
+fls3d_add_test(NAME library_example_test
+  SOURCES library_example_test.cc
+  LIBS fls3d_io fls3d_solver)
