@@ -24,6 +24,13 @@ DEFINE_int64(seed, -1,
              "Terrains follow their terrain_seeds.");
 DEFINE_int32(triplets, 0,
              "Overrides the number of triplets per split; 0 = keep.");
+DEFINE_double(speckle_sigma, -1.0,
+              "Overrides the recipe's speckle: relative standard deviation of "
+              "the unit-mean gamma speckle (looks = 1/sigma^2; 0 = none); "
+              "-1 = keep.");
+DEFINE_double(gaussian_sigma, -1.0,
+              "Overrides the recipe's additive Gaussian noise [intensity]; "
+              "0 = none; -1 = keep.");
 // --threads is a common flag (apps/common_flags.cc).
 
 namespace fls3d {
@@ -46,6 +53,12 @@ bool CheckFlags(std::string* error) {
     s << "--seed = " << FLAGS_seed << " must be >= 0 (or -1 = the recipe's)";
   } else if (FLAGS_triplets < 0) {
     s << "--triplets = " << FLAGS_triplets << " must be >= 0";
+  } else if (FLAGS_speckle_sigma < 0.0 && FLAGS_speckle_sigma != -1.0) {
+    s << "--speckle_sigma = " << FLAGS_speckle_sigma
+      << " must be >= 0 (or -1 = the recipe's)";
+  } else if (FLAGS_gaussian_sigma < 0.0 && FLAGS_gaussian_sigma != -1.0) {
+    s << "--gaussian_sigma = " << FLAGS_gaussian_sigma
+      << " must be >= 0 (or -1 = the recipe's)";
   } else if (FLAGS_threads < 0) {
     s << "--threads = " << FLAGS_threads << " must be >= 0";
   } else {
@@ -64,6 +77,17 @@ int RunSimulate(int /*argc*/, char** /*argv*/) {
   if (!ReadRecipe(FLAGS_recipe, &recipe, &error))
     return ReportError(kName, error);
   if (FLAGS_seed >= 0) recipe.seed = static_cast<uint64_t>(FLAGS_seed);
+  if (FLAGS_speckle_sigma >= 0.0) {
+    recipe.noise.speckle_looks =
+        FLAGS_speckle_sigma > 0.0
+            ? 1.0 / (FLAGS_speckle_sigma * FLAGS_speckle_sigma)
+            : 0.0;
+  }
+  if (FLAGS_gaussian_sigma >= 0.0)
+    recipe.noise.gaussian_sigma = FLAGS_gaussian_sigma;
+  if (!recipe.noise.Check(&error)) {
+    return ReportError(kName, "noise flags: " + error);
+  }
   std::vector<std::string> splits;
   if (FLAGS_split == "all") {
     for (const SplitSpec& split : recipe.splits) splits.push_back(split.name);

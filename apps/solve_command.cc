@@ -21,7 +21,10 @@ DEFINE_bool(ssim, true, "Use the SSIM term (off: L1 + smoothness only).");
 DEFINE_bool(sweep, true, "Initialize with the discrete elevation sweep.");
 DEFINE_bool(refine, true, "Refine with Ceres after initialization.");
 DEFINE_int32(sweep_hypotheses, 57, "Elevation hypotheses of the sweep.");
-DEFINE_int32(max_iterations, 50, "Ceres iterations at most.");
+DEFINE_bool(compensation, false,
+            "Photometric compensation: affine gain/bias per source and band "
+            "of range rows, fitted at the initial elevations.");
+DEFINE_int32(max_iterations, 10, "Ceres iterations at most.");
 DEFINE_string(linear_solver, "sparse_normal_cholesky",
               "Ceres linear solver: sparse_normal_cholesky (SuiteSparse) or "
               "cgnr.");
@@ -41,6 +44,7 @@ ElevationSolverOptions OptionsFromFlags() {
   options.use_refinement = FLAGS_refine;
   options.sweep.num_hypotheses = FLAGS_sweep_hypotheses;
   options.max_iterations = FLAGS_max_iterations;
+  options.photometric_compensation = FLAGS_compensation;
   options.linear_solver = FLAGS_linear_solver;
   options.num_threads =
       FLAGS_threads > 0

@@ -7,6 +7,7 @@ add_library(fls3d_solver
   motion_field.cc
   rigid_motion.cc
   sonar_model.cc
+  warp_cache.cc
 )
 target_include_directories(fls3d_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_solver PUBLIC Ceres::ceres Eigen3::Eigen)
@@ -18,7 +19,11 @@ if(BUILD_TESTING)
       elevation_solver_test.cc
       inverse_warp_test.cc
       motion_field_test.cc
+      photometric_cost_test.cc
       rigid_motion_test.cc
+      smoothness_cost_test.cc
       sonar_model_test.cc
+      ssim_cost_test.cc
+      warp_cache_test.cc
     LIBS fls3d_solver)
 endif()

@@ -13,6 +13,7 @@
 #include "solver/photometric_cost.h"
 #include "solver/smoothness_cost.h"
 #include "solver/ssim_cost.h"
+#include "solver/warp_cache.h"
 
 namespace fls3d {
 namespace {
@@ -33,6 +34,35 @@ double EvaluateCost(ceres::Problem* problem,
   double cost = 0.0;
   problem->Evaluate(options, &cost, nullptr, nullptr, nullptr);
   return cost;
+}
+
+// Gain per source and band of target rows, a = Σ I_t / Σ Ĩ_s over the band's
+// solved pixels at the current elevations, bias 0. The sonar's brightness
+// change between views is multiplicative (ensonified area, incidence), and a
+// ratio of sums is not biased by misalignment, unlike a least-squares slope
+// (regression dilution: it shrinks the gain when Ĩ is misregistered).
+void FitCompensation(int bands, int rows, const ElevationProblemData& data,
+                     size_t num_pixels, const WarpCache& fitted,
+                     WarpCache* cache) {
+  const int num_sources = static_cast<int>(data.sources.size());
+  std::vector<double> sx(bands * num_sources, 0.0), sy(sx), n(sx);
+  for (size_t v = 0; v < num_pixels; ++v) {
+    const WarpCache::Pixel& pixel = fitted.pixel(static_cast<int>(v));
+    const int band = std::min(bands - 1, pixel.row * bands / rows);
+    const double y = data.target(pixel.row, pixel.col);
+    for (int s = 0; s < num_sources; ++s) {
+      const int k = band * num_sources + s;
+      sx[k] += fitted.raw_intensity(fitted.Slot(static_cast<int>(v), s));
+      sy[k] += y;
+      n[k] += 1.0;
+    }
+  }
+  std::vector<double> gain(bands * num_sources, 1.0), bias(gain.size(), 0.0);
+  for (size_t k = 0; k < gain.size(); ++k) {
+    // Bands with few pixels or no signal keep the identity.
+    if (n[k] >= 20 && sx[k] > 1e-6 * n[k]) gain[k] = sy[k] / sx[k];
+  }
+  cache->SetCompensation(bands, rows, gain, bias);
 }
 
 }  // namespace
@@ -62,6 +92,10 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     s << "max_iterations = " << max_iterations << " must be >= 0";
   } else if (!(function_tolerance > 0.0)) {
     s << "function_tolerance = " << function_tolerance << " must be > 0";
+  } else if (photometric_compensation && !use_warp_cache) {
+    s << "photometric_compensation needs use_warp_cache";
+  } else if (compensation_bands < 1) {
+    s << "compensation_bands = " << compensation_bands << " must be >= 1";
   } else if (num_threads < 1) {
     s << "num_threads = " << num_threads << " must be >= 1";
   } else {
@@ -107,6 +141,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
   const int rows = sonar.rows(), cols = sonar.cols();
   const size_t n = static_cast<size_t>(rows) * cols;
   const double bound = sonar.max_elevation_rad();
+  const double aperture = 2.0 * bound;
 
   // Stage 1: initial elevations, and which pixels any source sees.
   ElevationSweepResult sweep;
@@ -148,8 +183,26 @@ bool SolveElevation(const ElevationSolverOptions& options,
     warps.emplace_back(sonar, s.source_from_target);
   }
   const int num_sources = static_cast<int>(data.sources.size());
+  std::vector<const Image*> source_images;
+  for (const ElevationSource& s : data.sources)
+    source_images.push_back(&s.image);
+  std::vector<WarpCache::Pixel> cache_pixels(phi.size());
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const int v = index[static_cast<size_t>(i) * cols + j];
+      if (v >= 0) cache_pixels[v] = {i, j, &phi[v]};
+    }
+  }
+  WarpCache cache(&warps, &source_images, std::move(cache_pixels),
+                  options.num_threads);
+  if (options.photometric_compensation) {
+    cache.Update();
+    FitCompensation(options.compensation_bands, rows, data, phi.size(), cache,
+                    &cache);
+  }
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  if (options.use_warp_cache) problem_options.evaluation_callback = &cache;
   ceres::Problem problem(problem_options);
   for (double& v : phi) {
     problem.AddParameterBlock(&v, 1);
@@ -194,10 +247,14 @@ bool SolveElevation(const ElevationSolverOptions& options,
       const int k = static_cast<int>(seen_by[v].size());
       if (options.beta < 1.0) {
         for (int s : seen_by[v]) {
-          photometric_blocks.push_back(problem.AddResidualBlock(
-              PhotometricCost::Create(&warps[s], &data.sources[s].image, i, j,
-                                      data.target(i, j)),
-              photometric_loss[k], &phi[v]));
+          ceres::CostFunction* cost =
+              options.use_warp_cache
+                  ? static_cast<ceres::CostFunction*>(new CachedPhotometricCost(
+                        &cache, cache.Slot(v, s), data.target(i, j)))
+                  : PhotometricCost::Create(&warps[s], &data.sources[s].image,
+                                            i, j, data.target(i, j));
+          photometric_blocks.push_back(
+              problem.AddResidualBlock(cost, photometric_loss[k], &phi[v]));
         }
       }
       // SSIM on the 3x3 window centred here, when all nine are solved.
@@ -205,6 +262,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
         std::array<int, 9> wr, wc;
         std::array<double, 9> target;
         std::array<double*, 9> params;
+        std::array<int, 9> pixel_of;
         bool complete = true;
         for (int m = 0; m < 9 && complete; ++m) {
           wr[m] = i + m / 3 - 1;
@@ -214,16 +272,23 @@ bool SolveElevation(const ElevationSolverOptions& options,
           if (complete) {
             target[m] = data.target(wr[m], wc[m]);
             params[m] = &phi[u];
+            pixel_of[m] = u;
           }
         }
         if (complete) {
           const double weight = options.lambda_r * options.beta / k;
           for (int s : seen_by[v]) {
+            std::array<int, 9> slots;
+            for (int m = 0; m < 9; ++m) slots[m] = cache.Slot(pixel_of[m], s);
+            ceres::CostFunction* cost =
+                options.use_warp_cache
+                    ? static_cast<ceres::CostFunction*>(
+                          new CachedSsimCost(&cache, slots, target, weight))
+                    : SsimCost::Create(&warps[s], &data.sources[s].image, wr,
+                                       wc, target, weight);
             ssim_blocks.push_back(problem.AddResidualBlock(
-                SsimCost::Create(&warps[s], &data.sources[s].image, wr, wc,
-                                 target, weight),
-                nullptr, params[0], params[1], params[2], params[3], params[4],
-                params[5], params[6], params[7], params[8]));
+                cost, nullptr, params[0], params[1], params[2], params[3],
+                params[4], params[5], params[6], params[7], params[8]));
           }
         }
       }
@@ -235,8 +300,10 @@ bool SolveElevation(const ElevationSolverOptions& options,
           const int u = index[static_cast<size_t>(ii) * cols + jj];
           if (u < 0) continue;
           smoothness_blocks.push_back(problem.AddResidualBlock(
-              SmoothnessCost::Create(SmoothnessCost::EdgeWeight(
-                  data.target(i, j), data.target(ii, jj))),
+              SmoothnessCost::Create(
+                  SmoothnessCost::EdgeWeight(data.target(i, j),
+                                             data.target(ii, jj)) /
+                  aperture),
               smoothness_loss, &phi[v], &phi[u]));
         }
       }
@@ -271,21 +338,32 @@ bool SolveElevation(const ElevationSolverOptions& options,
     solver_options.logging_type =
         options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     const double refine_start = Now();
-    ceres::Solver::Summary ceres_summary;
-    ceres::Solve(solver_options, &problem, &ceres_summary);
+    // With compensation, a second round refits the gains at the first
+    // round's elevations (the sweep's are biased by the very brightness
+    // change being compensated) and refines again.
+    const int rounds = options.photometric_compensation ? 2 : 1;
+    for (int round = 0; round < rounds; ++round) {
+      if (round > 0) {
+        cache.Update();
+        FitCompensation(options.compensation_bands, rows, data, phi.size(),
+                        cache, &cache);
+      }
+      ceres::Solver::Summary ceres_summary;
+      ceres::Solve(solver_options, &problem, &ceres_summary);
+      summary->termination =
+          ceres::TerminationTypeToString(ceres_summary.termination_type);
+      summary->message = ceres_summary.message;
+      if (round == 0) summary->initial_cost = ceres_summary.initial_cost;
+      summary->final_cost = ceres_summary.final_cost;
+      summary->iterations += static_cast<int>(ceres_summary.iterations.size());
+      summary->jacobian_seconds +=
+          ceres_summary.jacobian_evaluation_time_in_seconds +
+          ceres_summary.residual_evaluation_time_in_seconds;
+      summary->linear_solver_seconds +=
+          ceres_summary.linear_solver_time_in_seconds;
+      summary->usable = ceres_summary.IsSolutionUsable();
+    }
     summary->refine_seconds = Now() - refine_start;
-    summary->termination =
-        ceres::TerminationTypeToString(ceres_summary.termination_type);
-    summary->message = ceres_summary.message;
-    summary->initial_cost = ceres_summary.initial_cost;
-    summary->final_cost = ceres_summary.final_cost;
-    summary->iterations = static_cast<int>(ceres_summary.iterations.size());
-    summary->jacobian_seconds =
-        ceres_summary.jacobian_evaluation_time_in_seconds +
-        ceres_summary.residual_evaluation_time_in_seconds;
-    summary->linear_solver_seconds =
-        ceres_summary.linear_solver_time_in_seconds;
-    summary->usable = ceres_summary.IsSolutionUsable();
   }
   summary->photometric_cost =
       EvaluateCost(&problem, photometric_blocks, options.num_threads);

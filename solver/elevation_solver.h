@@ -2,9 +2,14 @@
 // directly over the target frame's elevation map with Ceres (no network).
 //
 //   L = λ_r Σ_s Σ_p [β (1 - SSIM_p,s)/2 + (1 - β) |I_t(p) - I_s(π(p, φ))|] / S
-//     + λ_s Σ_p [|∂_r φ| e^{-|∂_r I_t|} + |∂_θ φ| e^{-|∂_θ I_t|}]
+//     + λ_s Σ_p [|∂_r E| e^{-|∂_r I_t|} + |∂_θ E| e^{-|∂_θ I_t|}]
 //
-// over the mask pixels p and the S sources s seeing p. Unknowns: one φ per
+// over the mask pixels p and the S sources s seeing p. E is the elevation
+// map in the paper's normalized units, E = φ / aperture + 1/2 in [0, 1]: the
+// network's sigmoid output, which the paper maps linearly to ±aperture/2
+// "for further processing" and smooths (Section IV-A, Eq. 16). λ_s = 1 thus
+// weighs a change of the whole aperture per pixel like an intensity step of
+// 1, independent of the sonar's aperture. Unknowns: one φ per
 // mask pixel, bounded to ±aperture/2 with Ceres's parameter bounds (a
 // bounded trust region, so the bounds hold exactly; no reparameterization).
 // Stages: a discrete elevation sweep (elevation_sweep.h), then Ceres
@@ -31,8 +36,26 @@ struct ElevationSolverOptions {
   // Scales of the robust losses that approximate L1: quadratic below,
   // linear above.
   double photometric_l1_scale = 0.01;  // [intensity], > 0
-  double smoothness_l1_scale = 1e-3;   // [rad], > 0
+  double smoothness_l1_scale = 4e-3;   // [aperture fraction], > 0
   bool use_ssim = true;                // the β term; off = pure L1 data term
+  // Warp each pixel once per evaluation (solver/warp_cache.h) instead of in
+  // every residual block; off = the plain autodiff functors (same results,
+  // slower; kept to measure and to check the cache).
+  bool use_warp_cache = true;
+  // Photometric compensation: real sonar brightness changes between views
+  // (ensonified area and incidence depend on the pose; a 10 cm heave changes
+  // it by ~17%). Each source's warped intensity is scaled by a gain per band
+  // of target range rows, Ĩ' = a Ĩ (as direct visual odometry fits affine
+  // brightness; the sonar's change is multiplicative), a = Σ I_t / Σ Ĩ over
+  // the band at the initial elevations, then held fixed during refinement.
+  // Needs use_warp_cache (the cache applies it). With it, the refinement runs
+  // in two rounds, refitting the gains at the first round's elevations.
+  // Measured on 3 simulated 512x128 triplets (median MAE): noise-free t_z
+  // 0.0081 -> 0.0049 rad. Off by default: where brightness is constant it
+  // costs accuracy (analytic plane, L1 only: 0.0040 -> 0.0050), because
+  // pixels warped outside a source's signal bias the band gains.
+  bool photometric_compensation = false;
+  int compensation_bands = 8;  // >= 1 bands of range rows
 
   // Stages.
   bool use_sweep = true;  // off: start from initial_elevation_rad
@@ -42,8 +65,8 @@ struct ElevationSolverOptions {
 
   // Ceres refinement.
   std::string linear_solver = "sparse_normal_cholesky";  // or "cgnr"
-  int max_iterations = 50;                               // >= 0
-  double function_tolerance = 1e-6;  // > 0, relative cost change
+  int max_iterations = 10;           // >= 0 (measured: converged by 8-11)
+  double function_tolerance = 1e-4;  // > 0, relative cost change
   int num_threads = 2;               // >= 1
   bool verbose = false;              // Ceres's per-iteration log
 

@@ -149,3 +149,50 @@ TEST(ElevationSolverTest, CgnrReachesTheSameSolution) {
 
 }  // namespace
 }  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+// Sources 25% brighter than the target (as after a heave): the affine
+// compensation recovers the accuracy that brightness constancy gave.
+TEST(ElevationSolverTest, CompensationUndoesABrightnessChange) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  for (ElevationSource& s : data.sources) {
+    for (size_t p = 0; p < s.image.size(); ++p) {
+      s.image.data()[p] = 1.25f * s.image.data()[p];
+    }
+  }
+  auto solve = [&](bool compensation) {
+    ElevationSolverOptions options;
+    options.use_ssim = false;
+    options.photometric_compensation = compensation;
+    ElevationSolution solution;
+    SolveSummary summary;
+    std::string error;
+    EXPECT_TRUE(SolveElevation(options, data, &solution, &summary, &error))
+        << error;
+    int count;
+    return Mae(solution.elevation_rad, truth, &count);
+  };
+  const double plain = solve(false);
+  const double compensated = solve(true);
+  EXPECT_LT(compensated, 0.7 * plain) << plain << " " << compensated;
+  // Measured 0.0051 (0.0029 without the brightness change): the sweep that
+  // starts the refinement is not yet brightness-invariant.
+  EXPECT_LT(compensated, 0.006) << plain;
+}
+
+TEST(ElevationSolverTest, CompensationNeedsTheWarpCache) {
+  ElevationSolverOptions options;
+  options.photometric_compensation = true;
+  options.use_warp_cache = false;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("use_warp_cache"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fls3d

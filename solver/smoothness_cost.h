@@ -1,7 +1,9 @@
 // The edge-aware smoothness of the paper's Eq. 16 between two neighbouring
-// target pixels a, b (along range or azimuth):
-//   |φ_a - φ_b| exp(-|I_a - I_b|).
-// The residual is the weighted difference r = exp(-|I_a - I_b|) (φ_a - φ_b);
+// target pixels a, b (along range or azimuth), on the normalized elevation
+// E = φ / aperture + 1/2 (see elevation_solver.h):
+//   |E_a - E_b| exp(-|I_a - I_b|).
+// The residual is the weighted difference
+//   r = exp(-|I_a - I_b|) (φ_a - φ_b) / aperture;
 // the solver applies the L1 norm as a robust loss (SoftLOneLoss) scaled by
 // λ_s, so the cost is λ_s |r| above the loss scale.
 #ifndef FLS3D_SOLVER_SMOOTHNESS_COST_H_
@@ -14,6 +16,7 @@
 namespace fls3d {
 
 struct SmoothnessCost {
+  // `edge_weight` = EdgeWeight(I_a, I_b) / aperture [1/rad].
   explicit SmoothnessCost(double edge_weight) : edge_weight(edge_weight) {}
 
   // exp(-|∂I|) for the intensity step between the two pixels.

@@ -1,0 +1,112 @@
+// The warp of every solved pixel into every source, computed once per
+// evaluation point (a ceres::EvaluationCallback) instead of once per residual
+// block that touches the pixel: a pixel sits in one photometric block and up
+// to nine SSIM blocks per source. The cache holds the warped intensity
+// Ĩ_s(p) and its derivative dĨ_s/dφ_p, from the same Jet-differentiated warp
+// and sampler as PhotometricCost (solver/inverse_warp.h).
+//
+// The cached costs below are the twins of PhotometricCost and SsimCost; their
+// residuals and Jacobians equal the autodiff ones (warp_cache_test.cc).
+#ifndef FLS3D_SOLVER_WARP_CACHE_H_
+#define FLS3D_SOLVER_WARP_CACHE_H_
+
+#include <ceres/evaluation_callback.h>
+#include <ceres/sized_cost_function.h>
+
+#include <array>
+#include <vector>
+
+#include "solver/inverse_warp.h"
+
+namespace fls3d {
+
+class WarpCache : public ceres::EvaluationCallback {
+ public:
+  struct Pixel {
+    int row;
+    int col;
+    const double* elevation_rad;  // the parameter block
+  };
+
+  // `warps` and `sources` (same length) and the parameter blocks must
+  // outlive the cache.
+  WarpCache(const std::vector<InverseWarp>* warps,
+            const std::vector<const Image*>* sources, std::vector<Pixel> pixels,
+            int num_threads);
+
+  void PrepareForEvaluation(bool evaluate_jacobians,
+                            bool new_evaluation_point) override;
+  // Fills the cache now (e.g. before Problem::Evaluate outside a solve).
+  void Update() { PrepareForEvaluation(true, true); }
+
+  // Cache slot of pixel `pixel` (index into the constructor's list) seen
+  // from source `source`.
+  int Slot(int pixel, int source) const {
+    return pixel * num_sources_ + source;
+  }
+  // The (compensated) warped intensity and its derivative in φ.
+  double intensity(int slot) const { return intensity_[slot]; }
+  double derivative(int slot) const { return derivative_[slot]; }
+  // The warped intensity before compensation.
+  double raw_intensity(int slot) const { return raw_intensity_[slot]; }
+  const Pixel& pixel(int index) const { return pixels_[index]; }
+
+  // Photometric compensation (elevation_solver.h): from now on the cache
+  // holds a Ĩ + b, with (a, b) = (gain, bias)[band * sources + source] for
+  // the pixel's band of target rows, band = row * bands / rows. Refreshes
+  // the cached values.
+  void SetCompensation(int bands, int rows, std::vector<double> gain,
+                       std::vector<double> bias);
+
+ private:
+  const std::vector<InverseWarp>* warps_;
+  const std::vector<const Image*>* sources_;
+  std::vector<Pixel> pixels_;
+  int num_sources_;
+  int num_threads_;
+  std::vector<double> intensity_;
+  std::vector<double> derivative_;
+  std::vector<double> raw_intensity_;
+  int bands_ = 1;
+  int rows_ = 1;
+  std::vector<double> gain_;  // empty = no compensation
+  std::vector<double> bias_;
+};
+
+// PhotometricCost's twin: e = I_t(p) - Ĩ_s(p), de/dφ_p = -dĨ_s/dφ_p.
+class CachedPhotometricCost : public ceres::SizedCostFunction<1, 1> {
+ public:
+  CachedPhotometricCost(const WarpCache* cache, int slot,
+                        double target_intensity)
+      : cache_(cache), slot_(slot), target_intensity_(target_intensity) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  const WarpCache* cache_;
+  int slot_;
+  double target_intensity_;
+};
+
+// SsimCost's twin: the same residual sqrt(w (1 - SSIM) + ε²) of the nine
+// cached warped intensities; the SSIM formula is differentiated with Jets in
+// the intensities and chained with the cached dĨ/dφ.
+class CachedSsimCost
+    : public ceres::SizedCostFunction<1, 1, 1, 1, 1, 1, 1, 1, 1, 1> {
+ public:
+  CachedSsimCost(const WarpCache* cache, const std::array<int, 9>& slots,
+                 const std::array<double, 9>& target, double weight)
+      : cache_(cache), slots_(slots), target_(target), weight_(weight) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  const WarpCache* cache_;
+  std::array<int, 9> slots_;
+  std::array<double, 9> target_;
+  double weight_;
+};
+
+}  // namespace fls3d
+
+#endif  // FLS3D_SOLVER_WARP_CACHE_H_

@@ -1,0 +1,100 @@
+#include "solver/warp_cache.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "solver/photometric_cost.h"
+#include "solver/ssim_cost.h"
+#include "solver/test_scene.h"
+
+namespace fls3d {
+namespace {
+
+// The cached costs are twins of the autodiff functors: same residuals, same
+// Jacobians, at arbitrary elevations.
+TEST(WarpCacheTest, CachedCostsEqualTheAutodiffFunctors) {
+  SonarGeometry g;
+  g.num_range_bins = 64;
+  g.num_beams = 32;
+  const SonarModel sonar(g);
+  ElevationProblemData data;
+  Image truth;
+  Twist roll;
+  roll.rotation_rad.x() = DegToRad(7.0);
+  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  std::vector<InverseWarp> warps;
+  std::vector<const Image*> images;
+  for (const ElevationSource& s : data.sources) {
+    warps.emplace_back(sonar, s.source_from_target);
+    images.push_back(&s.image);
+  }
+  // A 3x3 window of pixels with elevations off the truth.
+  std::vector<double> phi(9);
+  std::vector<WarpCache::Pixel> pixels;
+  std::array<int, 9> rows, cols;
+  std::array<double, 9> target;
+  for (int m = 0; m < 9; ++m) {
+    rows[m] = 30 + m / 3 - 1;
+    cols[m] = 16 + m % 3 - 1;
+    phi[m] = truth(rows[m], cols[m]) + 0.004 * (m - 3);
+    target[m] = data.target(rows[m], cols[m]);
+    pixels.push_back({rows[m], cols[m], &phi[m]});
+  }
+  WarpCache cache(&warps, &images, pixels, 2);
+  cache.Update();
+  const double* params[9];
+  for (int m = 0; m < 9; ++m) params[m] = &phi[m];
+  for (int s = 0; s < 2; ++s) {
+    for (int m = 0; m < 9; ++m) {
+      std::unique_ptr<ceres::CostFunction> reference(PhotometricCost::Create(
+          &warps[s], images[s], rows[m], cols[m], target[m]));
+      const CachedPhotometricCost cached(&cache, cache.Slot(m, s), target[m]);
+      double r_ref, r_cached, j_ref, j_cached;
+      double* jr[] = {&j_ref};
+      double* jc[] = {&j_cached};
+      ASSERT_TRUE(reference->Evaluate(&params[m], &r_ref, jr));
+      ASSERT_TRUE(cached.Evaluate(&params[m], &r_cached, jc));
+      EXPECT_NEAR(r_cached, r_ref, 1e-12);
+      EXPECT_NEAR(j_cached, j_ref, 1e-9);
+    }
+    std::array<int, 9> slots;
+    for (int m = 0; m < 9; ++m) slots[m] = cache.Slot(m, s);
+    std::unique_ptr<ceres::CostFunction> reference(
+        SsimCost::Create(&warps[s], images[s], rows, cols, target, 0.6));
+    const CachedSsimCost cached(&cache, slots, target, 0.6);
+    double r_ref, r_cached, j_ref[9], j_cached[9];
+    double* jr[9];
+    double* jc[9];
+    for (int m = 0; m < 9; ++m) jr[m] = &j_ref[m], jc[m] = &j_cached[m];
+    ASSERT_TRUE(reference->Evaluate(params, &r_ref, jr));
+    ASSERT_TRUE(cached.Evaluate(params, &r_cached, jc));
+    EXPECT_NEAR(r_cached, r_ref, 1e-12);
+    for (int m = 0; m < 9; ++m) EXPECT_NEAR(j_cached[m], j_ref[m], 1e-8) << m;
+  }
+}
+
+TEST(WarpCacheTest, CompensationMapsIntensityAndDerivativeAffinely) {
+  SonarGeometry g;
+  g.num_range_bins = 64;
+  g.num_beams = 32;
+  const SonarModel sonar(g);
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Twist(), &data, &truth);
+  std::vector<InverseWarp> warps = {
+      InverseWarp(sonar, data.sources[0].source_from_target)};
+  std::vector<const Image*> images = {&data.sources[0].image};
+  double phi = truth(40, 10);
+  WarpCache cache(&warps, &images, {{40, 10, &phi}}, 1);
+  cache.Update();
+  const double raw = cache.intensity(0), raw_d = cache.derivative(0);
+  // Two bands over 64 rows: row 40 is in band 1.
+  cache.SetCompensation(2, 64, {1.0, 1.5}, {0.0, -0.1});
+  EXPECT_NEAR(cache.raw_intensity(0), raw, 1e-15);
+  EXPECT_NEAR(cache.intensity(0), 1.5 * raw - 0.1, 1e-12);
+  EXPECT_NEAR(cache.derivative(0), 1.5 * raw_d, 1e-12);
+}
+
+}  // namespace
+}  // namespace fls3d
