@@ -19,6 +19,11 @@ if(FLS3D_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops assuming glibc's malloc is 16-byte aligned under ASan and
+  # frees with its own aligned allocator; objects that Debian's (unsanitized)
+  # libceres allocates and our code frees (GradientChecker's results) would
+  # then be freed the wrong way. Keep Eigen's ABI equal to libceres's.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # Ceres before glog: Ceres exports its own glog target (COLMAP's lesson).
