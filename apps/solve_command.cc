@@ -18,6 +18,12 @@ DEFINE_double(beta, 0.3, "SSIM share of the reconstruction loss (Eq. 15).");
 DEFINE_double(lambda_r, 2.0, "Reconstruction weight λ_r (Eq. 17).");
 DEFINE_double(lambda_s, 1.0, "Smoothness weight λ_s (Eq. 17).");
 DEFINE_bool(ssim, true, "Use the SSIM term (off: L1 + smoothness only).");
+DEFINE_bool(ssim_constant_window, true,
+            "SSIM windows warped with the centre's elevation (one parameter "
+            "per residual); false = per-pixel elevations (9 parameters).");
+DEFINE_int32(pyramid_levels, 1,
+             "Coarse-to-fine levels (1 = none); the sweep runs at the "
+             "coarsest.");
 DEFINE_bool(sweep, true, "Initialize with the discrete elevation sweep.");
 DEFINE_bool(refine, true, "Refine with Ceres after initialization.");
 DEFINE_int32(sweep_hypotheses, 57, "Elevation hypotheses of the sweep.");
@@ -40,7 +46,9 @@ ElevationSolverOptions OptionsFromFlags() {
   options.lambda_r = FLAGS_lambda_r;
   options.lambda_s = FLAGS_lambda_s;
   options.use_ssim = FLAGS_ssim;
+  options.ssim_constant_elevation_window = FLAGS_ssim_constant_window;
   options.use_sweep = FLAGS_sweep;
+  options.pyramid_levels = FLAGS_pyramid_levels;
   options.use_refinement = FLAGS_refine;
   options.sweep.num_hypotheses = FLAGS_sweep_hypotheses;
   options.max_iterations = FLAGS_max_iterations;

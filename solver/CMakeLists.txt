@@ -1,6 +1,7 @@
 # solver/: the maths of fls3d. Eigen and Ceres only: no OpenCV, no files.
 add_library(fls3d_solver
   elevation_problem.cc
+  elevation_pyramid.cc
   elevation_solver.cc
   elevation_sweep.cc
   inverse_warp.cc
@@ -16,6 +17,7 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME solver_test
     SOURCES
       bilinear_sampler_test.cc
+      elevation_pyramid_test.cc
       elevation_solver_test.cc
       inverse_warp_test.cc
       motion_field_test.cc

@@ -9,6 +9,7 @@
 #include <memory>
 #include <sstream>
 
+#include "solver/elevation_pyramid.h"
 #include "solver/inverse_warp.h"
 #include "solver/photometric_cost.h"
 #include "solver/smoothness_cost.h"
@@ -96,6 +97,8 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     s << "photometric_compensation needs use_warp_cache";
   } else if (compensation_bands < 1) {
     s << "compensation_bands = " << compensation_bands << " must be >= 1";
+  } else if (pyramid_levels < 1) {
+    s << "pyramid_levels = " << pyramid_levels << " must be >= 1";
   } else if (num_threads < 1) {
     s << "num_threads = " << num_threads << " must be >= 1";
   } else {
@@ -143,12 +146,35 @@ bool SolveElevation(const ElevationSolverOptions& options,
   const double bound = sonar.max_elevation_rad();
   const double aperture = 2.0 * bound;
 
+  // Stage 0: the coarser levels of the pyramid, whose solution starts this
+  // one.
+  Image coarse_start;
+  CoarseProblem coarse;
+  if (options.pyramid_levels > 1 && HalveProblem(data, &coarse)) {
+    ElevationSolverOptions coarse_options = options;
+    coarse_options.pyramid_levels = options.pyramid_levels - 1;
+    ElevationSolution coarse_solution;
+    SolveSummary coarse_summary;
+    std::string coarse_error;
+    if (SolveElevation(coarse_options, coarse.data, &coarse_solution,
+                       &coarse_summary, &coarse_error)) {
+      coarse_start =
+          UpsampleElevation(coarse_solution.elevation_rad, rows, cols);
+    }
+    summary->pyramid_seconds = Now() - start;
+  }
+
   // Stage 1: initial elevations, and which pixels any source sees.
+  const double sweep_start = Now();
   ElevationSweepResult sweep;
   ElevationSweepOptions sweep_options = options.sweep;
   sweep_options.num_threads = options.num_threads;
-  SweepElevation(sweep_options, data, &sweep);
-  summary->sweep_seconds = Now() - start;
+  if (coarse_start.empty()) {
+    SweepElevation(sweep_options, data, &sweep);
+  } else {
+    FindSeenPixels(sweep_options, data, &sweep.seen);
+  }
+  summary->sweep_seconds = Now() - sweep_start;
 
   // Stage 2: the Ceres problem over the seen mask pixels.
   const double setup_start = Now();
@@ -163,10 +189,16 @@ bool SolveElevation(const ElevationSolverOptions& options,
       continue;
     }
     index[p] = static_cast<int>(phi.size());
-    phi.push_back(
-        options.use_sweep
-            ? sweep.elevation_rad.data()[p]
-            : std::min(std::max(options.initial_elevation_rad, -bound), bound));
+    // The coarse solution where it exists, else the sweep (when on), else
+    // the constant start.
+    double start_phi = options.initial_elevation_rad;
+    if (!coarse_start.empty()) {
+      if (std::isfinite(coarse_start.data()[p]))
+        start_phi = coarse_start.data()[p];
+    } else if (options.use_sweep) {
+      start_phi = sweep.elevation_rad.data()[p];
+    }
+    phi.push_back(std::min(std::max(start_phi, -bound), bound));
   }
   solution->num_mask_pixels = num_mask;
   solution->num_unseen_pixels = num_unseen;
@@ -195,11 +227,6 @@ bool SolveElevation(const ElevationSolverOptions& options,
   }
   WarpCache cache(&warps, &source_images, std::move(cache_pixels),
                   options.num_threads);
-  if (options.photometric_compensation) {
-    cache.Update();
-    FitCompensation(options.compensation_bands, rows, data, phi.size(), cache,
-                    &cache);
-  }
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   if (options.use_warp_cache) problem_options.evaluation_callback = &cache;
@@ -240,6 +267,9 @@ bool SolveElevation(const ElevationSolverOptions& options,
     }
   }
   const bool ssim = options.use_ssim && options.beta > 0.0;
+  const bool constant_window =
+      options.use_warp_cache && options.ssim_constant_elevation_window;
+  std::vector<int> windows;  // pixels with a constant-elevation SSIM window
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
       const int v = index[static_cast<size_t>(i) * cols + j];
@@ -277,7 +307,16 @@ bool SolveElevation(const ElevationSolverOptions& options,
         }
         if (complete) {
           const double weight = options.lambda_r * options.beta / k;
+          const int window = static_cast<int>(windows.size());
+          if (constant_window) windows.push_back(v);
           for (int s : seen_by[v]) {
+            if (constant_window) {
+              ssim_blocks.push_back(problem.AddResidualBlock(
+                  new CachedWindowSsimCost(
+                      &cache, cache.WindowSlot(window, s, 0), target, weight),
+                  nullptr, &phi[v]));
+              continue;
+            }
             std::array<int, 9> slots;
             for (int m = 0; m < 9; ++m) slots[m] = cache.Slot(pixel_of[m], s);
             ceres::CostFunction* cost =
@@ -308,6 +347,12 @@ bool SolveElevation(const ElevationSolverOptions& options,
         }
       }
     }
+  }
+  if (!windows.empty()) cache.EnableWindows(windows);
+  if (options.photometric_compensation) {
+    cache.Update();
+    FitCompensation(options.compensation_bands, rows, data, phi.size(), cache,
+                    &cache);
   }
   summary->num_parameters = static_cast<int>(phi.size());
   summary->num_residual_blocks = problem.NumResidualBlocks();

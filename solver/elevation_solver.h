@@ -42,6 +42,12 @@ struct ElevationSolverOptions {
   // every residual block; off = the plain autodiff functors (same results,
   // slower; kept to measure and to check the cache).
   bool use_warp_cache = true;
+  // The SSIM window: true = the nine pixels are warped with the centre's
+  // elevation (locally constant elevation, as patch-based stereo assumes
+  // fronto-parallel windows), one parameter per residual; false = each pixel
+  // with its own elevation, nine parameters per residual, which multiplies
+  // the Cholesky fill about 4x. Needs use_warp_cache.
+  bool ssim_constant_elevation_window = true;
   // Photometric compensation: real sonar brightness changes between views
   // (ensonified area and incidence depend on the pose; a 10 cm heave changes
   // it by ~17%). Each source's warped intensity is scaled by a gain per band
@@ -58,7 +64,11 @@ struct ElevationSolverOptions {
   int compensation_bands = 8;  // >= 1 bands of range rows
 
   // Stages.
-  bool use_sweep = true;  // off: start from initial_elevation_rad
+  // Coarse-to-fine: with levels > 1 the problem is first solved at half the
+  // resolution (recursively), and that solution, upsampled, starts this
+  // level instead of the sweep (which then runs at the coarsest level only).
+  int pyramid_levels = 1;  // >= 1; 1 = no pyramid
+  bool use_sweep = true;   // off: start from initial_elevation_rad
   ElevationSweepOptions sweep;
   double initial_elevation_rad = 0.0;  // start without the sweep [rad]
   bool use_refinement = true;          // off: the sweep's map is the answer
@@ -95,6 +105,7 @@ struct SolveSummary {
   int iterations = 0;
   int num_residual_blocks = 0;
   int num_parameters = 0;
+  double pyramid_seconds = 0.0;  // the coarser levels, all stages
   double sweep_seconds = 0.0;
   double setup_seconds = 0.0;
   double refine_seconds = 0.0;

@@ -185,6 +185,24 @@ TEST(ElevationSolverTest, CompensationUndoesABrightnessChange) {
   EXPECT_LT(compensated, 0.006) << plain;
 }
 
+TEST(ElevationSolverTest, PyramidStartsFromTheCoarseSolution) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  ElevationSolverOptions options;
+  options.pyramid_levels = 2;
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error))
+      << error;
+  EXPECT_GT(summary.pyramid_seconds, 0.0);
+  int count;
+  EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004);
+  EXPECT_GT(count, 0.9 * solution.num_mask_pixels);
+}
+
 TEST(ElevationSolverTest, CompensationNeedsTheWarpCache) {
   ElevationSolverOptions options;
   options.photometric_compensation = true;

@@ -47,6 +47,35 @@ void ParallelRows(int rows, int threads, const Body& body) {
 
 }  // namespace
 
+void FindSeenPixels(const ElevationSweepOptions& options,
+                    const ElevationProblemData& data,
+                    std::vector<uint8_t>* seen) {
+  const SonarModel& sonar = *data.sonar;
+  const int rows = sonar.rows(), cols = sonar.cols();
+  const double bound = sonar.max_elevation_rad();
+  const int k_count = options.num_hypotheses;
+  std::vector<InverseWarp> warps;
+  for (const ElevationSource& s : data.sources) {
+    warps.emplace_back(sonar, s.source_from_target);
+  }
+  seen->assign(static_cast<size_t>(rows) * cols, 0);
+  ParallelRows(rows, options.num_threads, [&](int i) {
+    for (int j = 0; j < cols; ++j) {
+      const size_t p = static_cast<size_t>(i) * cols + j;
+      if (!data.mask[p]) continue;
+      for (int k = 0; k < k_count && !(*seen)[p]; ++k) {
+        const double phi = -bound + k * 2.0 * bound / (k_count - 1);
+        for (const InverseWarp& warp : warps) {
+          if (warp.Warp(i, j, phi).inside) {
+            (*seen)[p] = 1;
+            break;
+          }
+        }
+      }
+    }
+  });
+}
+
 void SweepElevation(const ElevationSweepOptions& options,
                     const ElevationProblemData& data,
                     ElevationSweepResult* result) {

@@ -31,6 +31,12 @@ struct ElevationSweepResult {
   std::vector<int> num_valid_hypotheses;
 };
 
+// Only which mask pixels some source sees at some of the K hypotheses (the
+// sweep's `seen`, without its costs): for initializations from elsewhere.
+void FindSeenPixels(const ElevationSweepOptions& options,
+                    const ElevationProblemData& data,
+                    std::vector<uint8_t>* seen);
+
 // Requires options.Check() and data.Check().
 void SweepElevation(const ElevationSweepOptions& options,
                     const ElevationProblemData& data,

@@ -3,6 +3,7 @@
 #include <ceres/jet.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <thread>
 
@@ -23,6 +24,12 @@ WarpCache::WarpCache(const std::vector<InverseWarp>* warps,
       derivative_(pixels_.size() * num_sources_, 0.0),
       raw_intensity_(pixels_.size() * num_sources_, 0.0) {}
 
+void WarpCache::EnableWindows(const std::vector<int>& pixels) {
+  window_pixels_ = pixels;
+  window_intensity_.assign(window_pixels_.size() * num_sources_ * 9, 0.0);
+  window_derivative_.assign(window_intensity_.size(), 0.0);
+}
+
 void WarpCache::SetCompensation(int bands, int rows, std::vector<double> gain,
                                 std::vector<double> bias) {
   bands_ = bands;
@@ -38,35 +45,86 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
   // computed; an old point needs nothing.
   if (!new_evaluation_point) return;
   using Jet = ceres::Jet<double, 1>;
+  auto gain = [&](int row, int s, double* a, double* b) {
+    *a = 1.0;
+    *b = 0.0;
+    if (gain_.empty()) return;
+    const int band = std::min(bands_ - 1, row * bands_ / rows_);
+    *a = gain_[band * num_sources_ + s];
+    *b = bias_[band * num_sources_ + s];
+  };
   const int n = static_cast<int>(pixels_.size());
+  const int num_windows = static_cast<int>(window_pixels_.size());
+  // Work item k < n: pixel k; k >= n: window k - n.
   auto work = [&](int begin, int end) {
-    for (int p = begin; p < end; ++p) {
-      const Jet phi(*pixels_[p].elevation_rad, 0);
-      for (int s = 0; s < num_sources_; ++s) {
-        Jet value;
-        (*warps_)[s].WarpAndSample(*(*sources_)[s], pixels_[p].row,
-                                   pixels_[p].col, phi, &value);
-        double a = 1.0, b = 0.0;
-        if (!gain_.empty()) {
-          const int band =
-              std::min(bands_ - 1, pixels_[p].row * bands_ / rows_);
-          a = gain_[band * num_sources_ + s];
-          b = bias_[band * num_sources_ + s];
+    for (int k = begin; k < end; ++k) {
+      if (k < n) {
+        const Jet phi(*pixels_[k].elevation_rad, 0);
+        for (int s = 0; s < num_sources_; ++s) {
+          Jet value;
+          (*warps_)[s].WarpAndSample(*(*sources_)[s], pixels_[k].row,
+                                     pixels_[k].col, phi, &value);
+          double a, b;
+          gain(pixels_[k].row, s, &a, &b);
+          raw_intensity_[Slot(k, s)] = value.a;
+          intensity_[Slot(k, s)] = a * value.a + b;
+          derivative_[Slot(k, s)] = a * value.v[0];
         }
-        raw_intensity_[Slot(p, s)] = value.a;
-        intensity_[Slot(p, s)] = a * value.a + b;
-        derivative_[Slot(p, s)] = a * value.v[0];
+        continue;
+      }
+      const int w = k - n;
+      const Pixel& centre = pixels_[window_pixels_[w]];
+      const Jet phi(*centre.elevation_rad, 0);
+      for (int s = 0; s < num_sources_; ++s) {
+        double a, b;
+        gain(centre.row, s, &a, &b);
+        for (int m = 0; m < 9; ++m) {
+          Jet value;
+          (*warps_)[s].WarpAndSample(*(*sources_)[s], centre.row + m / 3 - 1,
+                                     centre.col + m % 3 - 1, phi, &value);
+          window_intensity_[WindowSlot(w, s, m)] = a * value.a + b;
+          window_derivative_[WindowSlot(w, s, m)] = a * value.v[0];
+        }
       }
     }
   };
+  const int total = n + num_windows;
   std::vector<std::thread> threads;
-  const int chunk = (n + num_threads_ - 1) / num_threads_;
-  for (int t = 1; t < num_threads_; ++t) {
-    threads.emplace_back(work, std::min(n, t * chunk),
-                         std::min(n, (t + 1) * chunk));
-  }
-  work(0, std::min(n, chunk));
+  // Interleaved chunks balance pixels and windows across threads.
+  constexpr int kChunk = 256;
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int begin = next.fetch_add(kChunk); begin < total;
+         begin = next.fetch_add(kChunk)) {
+      work(begin, std::min(total, begin + kChunk));
+    }
+  };
+  for (int t = 1; t < num_threads_; ++t) threads.emplace_back(worker);
+  worker();
   for (std::thread& thread : threads) thread.join();
+}
+
+bool CachedWindowSsimCost::Evaluate(double const* const* /*parameters*/,
+                                    double* residuals,
+                                    double** jacobians) const {
+  using Jet = ceres::Jet<double, 9>;
+  Jet warped[9];
+  for (int m = 0; m < 9; ++m) {
+    warped[m] = Jet(cache_->window_intensity(first_slot_ + m), m);
+  }
+  const Jet dissimilarity =
+      std::max(Jet(1.0) - Ssim(target_.data(), warped, 9), Jet(0.0));
+  const double eps = SsimCost::kEpsilon;
+  const Jet r = sqrt(Jet(weight_) * dissimilarity + Jet(eps * eps));
+  residuals[0] = r.a;
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    double d = 0.0;
+    for (int m = 0; m < 9; ++m) {
+      d += r.v[m] * cache_->window_derivative(first_slot_ + m);
+    }
+    jacobians[0][0] = d;
+  }
+  return true;
 }
 
 bool CachedPhotometricCost::Evaluate(double const* const* /*parameters*/,

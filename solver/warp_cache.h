@@ -34,6 +34,19 @@ class WarpCache : public ceres::EvaluationCallback {
             const std::vector<const Image*>* sources, std::vector<Pixel> pixels,
             int num_threads);
 
+  // Also cache, for the given pixels (indices into the constructor's list),
+  // the 3x3 window around each warped with the centre's elevation (the
+  // locally constant-elevation window of the SSIM term, elevation_solver.h).
+  // Window pixels must lie inside the image.
+  void EnableWindows(const std::vector<int>& pixels);
+  // Window sample m (row-major 3x3) of window `window` (index into the
+  // EnableWindows list) from `source`: intensity and d/dφ of the centre.
+  int WindowSlot(int window, int source, int m) const {
+    return (window * num_sources_ + source) * 9 + m;
+  }
+  double window_intensity(int slot) const { return window_intensity_[slot]; }
+  double window_derivative(int slot) const { return window_derivative_[slot]; }
+
   void PrepareForEvaluation(bool evaluate_jacobians,
                             bool new_evaluation_point) override;
   // Fills the cache now (e.g. before Problem::Evaluate outside a solve).
@@ -67,6 +80,9 @@ class WarpCache : public ceres::EvaluationCallback {
   std::vector<double> intensity_;
   std::vector<double> derivative_;
   std::vector<double> raw_intensity_;
+  std::vector<int> window_pixels_;
+  std::vector<double> window_intensity_;
+  std::vector<double> window_derivative_;
   int bands_ = 1;
   int rows_ = 1;
   std::vector<double> gain_;  // empty = no compensation
@@ -86,6 +102,29 @@ class CachedPhotometricCost : public ceres::SizedCostFunction<1, 1> {
   const WarpCache* cache_;
   int slot_;
   double target_intensity_;
+};
+
+// The SSIM residual of one window with locally constant elevation: the
+// nine window pixels are warped with the centre's φ (the fronto-parallel
+// window of patch-based stereo), so the residual depends on one parameter
+// and adds no fill to the normal equations. Equals SsimCost when the nine
+// elevations are equal (warp_cache_test.cc).
+class CachedWindowSsimCost : public ceres::SizedCostFunction<1, 1> {
+ public:
+  CachedWindowSsimCost(const WarpCache* cache, int first_slot,
+                       const std::array<double, 9>& target, double weight)
+      : cache_(cache),
+        first_slot_(first_slot),
+        target_(target),
+        weight_(weight) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  const WarpCache* cache_;
+  int first_slot_;  // WindowSlot(window, source, 0)
+  std::array<double, 9> target_;
+  double weight_;
 };
 
 // SsimCost's twin: the same residual sqrt(w (1 - SSIM) + ε²) of the nine

@@ -1,0 +1,110 @@
+// The solver issue's speed goal: one triplet end to end (load, initialize,
+// refine, write) at 128x32, 256x64 and 512x128, with where the time goes
+// (sweep, Jacobian evaluation, linear solve) and the peak RSS.
+//
+//   build/benchmarks/bench_solver [--benchmark_filter=512]
+//
+// Each size renders one noise-free w_x triplet of the w_x recipe once (not
+// timed) into a temporary folder.
+#include <benchmark/benchmark.h>
+#include <glog/logging.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+
+#include "datasets/dataset_generator.h"
+#include "datasets/recipe.h"
+#include "io/sequence.h"
+#include "io/solve_outputs.h"
+#include "io/triplet_problem.h"
+#include "solver/elevation_solver.h"
+
+namespace fls3d {
+namespace {
+
+// A noise-free one-triplet w_x sequence with rows x cols pixels.
+const std::string& SequenceFolder(int rows, int cols) {
+  static std::map<std::pair<int, int>, std::string> folders;
+  auto it = folders.find({rows, cols});
+  if (it != folders.end()) return it->second;
+  Recipe recipe;
+  std::string error;
+  CHECK(ReadRecipe(std::string(FLS3D_SOURCE_DIR) + "/datasets/recipes/wx.json",
+                   &recipe, &error))
+      << error;
+  recipe.sonar.num_range_bins = rows;
+  recipe.sonar.num_beams = cols;
+  recipe.noise.speckle_looks = 0.0;
+  recipe.noise.gaussian_sigma = 0.0;
+  GenerateOptions options;
+  options.triplets = 1;
+  const std::string folder =
+      (std::filesystem::temp_directory_path() /
+       ("fls3d_bench_solver_" + std::to_string(rows) + "x" +
+        std::to_string(cols) + "_" + std::to_string(::getpid())))
+          .string();
+  std::filesystem::remove_all(folder);
+  GenerateSummary summary;
+  CHECK(GenerateSequence(recipe, options, folder, &summary, &error)) << error;
+  return folders[{rows, cols}] = folder;
+}
+
+double PeakRssMiB() {
+  rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // Linux: KiB
+}
+
+void BM_SolveTriplet(benchmark::State& state) {
+  const int rows = static_cast<int>(state.range(0));
+  const int cols = static_cast<int>(state.range(1));
+  const std::string& folder = SequenceFolder(rows, cols);
+  const std::string output = folder + "_out";
+  std::filesystem::create_directories(output);
+  SolveSummary summary;
+  ElevationErrorStats stats;
+  double sweep = 0, jacobian = 0, linear = 0, iterations = 0;
+  for (auto _ : state) {
+    std::string error;
+    Sequence sequence;
+    CHECK(LoadSequence(folder, &sequence, &error)) << error;
+    const SonarModel sonar(sequence.sonar);
+    TripletData data;
+    CHECK(LoadTripletData(sequence, sequence.triplets[0], sonar, &data, &error))
+        << error;
+    ElevationSolution solution;
+    CHECK(SolveElevation(ElevationSolverOptions(), data.problem, &solution,
+                         &summary, &error))
+        << error;
+    CHECK(WriteSolveOutputs(output, sequence.triplets[0].target, sonar,
+                            data.problem.target, solution, summary,
+                            &data.truth_elevation_rad, &error))
+        << error;
+    stats = CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
+    sweep += summary.sweep_seconds;
+    jacobian += summary.jacobian_seconds;
+    linear += summary.linear_solver_seconds;
+    iterations += summary.iterations;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["mae_rad"] = stats.mae_rad;
+  state.counters["sweep_s"] = sweep / n;
+  state.counters["jacobian_s"] = jacobian / n;
+  state.counters["linear_solver_s"] = linear / n;
+  state.counters["iterations"] = iterations / n;
+  state.counters["peak_rss_MiB"] = PeakRssMiB();
+}
+BENCHMARK(BM_SolveTriplet)
+    ->Args({128, 32})
+    ->Args({256, 64})
+    ->Args({512, 128})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
+
+}  // namespace
+}  // namespace fls3d
+
+BENCHMARK_MAIN();
