@@ -21,7 +21,7 @@ DEFINE_bool(ssim, true, "Use the SSIM term (off: L1 + smoothness only).");
 DEFINE_bool(ssim_constant_window, true,
             "SSIM windows warped with the centre's elevation (one parameter "
             "per residual); false = per-pixel elevations (9 parameters).");
-DEFINE_int32(pyramid_levels, 1,
+DEFINE_int32(pyramid_levels, 2,
              "Coarse-to-fine levels (1 = none); the sweep runs at the "
              "coarsest.");
 DEFINE_bool(sweep, true, "Initialize with the discrete elevation sweep.");

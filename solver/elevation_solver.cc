@@ -269,7 +269,8 @@ bool SolveElevation(const ElevationSolverOptions& options,
   const bool ssim = options.use_ssim && options.beta > 0.0;
   const bool constant_window =
       options.use_warp_cache && options.ssim_constant_elevation_window;
-  std::vector<int> windows;  // pixels with a constant-elevation SSIM window
+  // Constant-elevation SSIM windows: their nine pixels.
+  std::vector<std::array<int, 9>> windows;
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
       const int v = index[static_cast<size_t>(i) * cols + j];
@@ -308,7 +309,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
         if (complete) {
           const double weight = options.lambda_r * options.beta / k;
           const int window = static_cast<int>(windows.size());
-          if (constant_window) windows.push_back(v);
+          if (constant_window) windows.push_back(pixel_of);
           for (int s : seen_by[v]) {
             if (constant_window) {
               ssim_blocks.push_back(problem.AddResidualBlock(

@@ -67,7 +67,7 @@ struct ElevationSolverOptions {
   // Coarse-to-fine: with levels > 1 the problem is first solved at half the
   // resolution (recursively), and that solution, upsampled, starts this
   // level instead of the sweep (which then runs at the coarsest level only).
-  int pyramid_levels = 1;  // >= 1; 1 = no pyramid
+  int pyramid_levels = 2;  // >= 1; 1 = no pyramid
   bool use_sweep = true;   // off: start from initial_elevation_rad
   ElevationSweepOptions sweep;
   double initial_elevation_rad = 0.0;  // start without the sweep [rad]

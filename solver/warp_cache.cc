@@ -24,9 +24,9 @@ WarpCache::WarpCache(const std::vector<InverseWarp>* warps,
       derivative_(pixels_.size() * num_sources_, 0.0),
       raw_intensity_(pixels_.size() * num_sources_, 0.0) {}
 
-void WarpCache::EnableWindows(const std::vector<int>& pixels) {
-  window_pixels_ = pixels;
-  window_intensity_.assign(window_pixels_.size() * num_sources_ * 9, 0.0);
+void WarpCache::EnableWindows(const std::vector<std::array<int, 9>>& windows) {
+  windows_ = windows;
+  window_intensity_.assign(windows_.size() * num_sources_ * 9, 0.0);
   window_derivative_.assign(window_intensity_.size(), 0.0);
 }
 
@@ -54,54 +54,54 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
     *b = bias_[band * num_sources_ + s];
   };
   const int n = static_cast<int>(pixels_.size());
-  const int num_windows = static_cast<int>(window_pixels_.size());
-  // Work item k < n: pixel k; k >= n: window k - n.
-  auto work = [&](int begin, int end) {
+  const int num_windows = static_cast<int>(windows_.size());
+  auto warp_pixels = [&](int begin, int end) {
     for (int k = begin; k < end; ++k) {
-      if (k < n) {
-        const Jet phi(*pixels_[k].elevation_rad, 0);
-        for (int s = 0; s < num_sources_; ++s) {
-          Jet value;
-          (*warps_)[s].WarpAndSample(*(*sources_)[s], pixels_[k].row,
-                                     pixels_[k].col, phi, &value);
-          double a, b;
-          gain(pixels_[k].row, s, &a, &b);
-          raw_intensity_[Slot(k, s)] = value.a;
-          intensity_[Slot(k, s)] = a * value.a + b;
-          derivative_[Slot(k, s)] = a * value.v[0];
-        }
-        continue;
-      }
-      const int w = k - n;
-      const Pixel& centre = pixels_[window_pixels_[w]];
-      const Jet phi(*centre.elevation_rad, 0);
+      const Jet phi(*pixels_[k].elevation_rad, 0);
       for (int s = 0; s < num_sources_; ++s) {
+        Jet value;
+        (*warps_)[s].WarpAndSample(*(*sources_)[s], pixels_[k].row,
+                                   pixels_[k].col, phi, &value);
         double a, b;
-        gain(centre.row, s, &a, &b);
+        gain(pixels_[k].row, s, &a, &b);
+        raw_intensity_[Slot(k, s)] = value.a;
+        intensity_[Slot(k, s)] = a * value.a + b;
+        derivative_[Slot(k, s)] = a * value.v[0];
+      }
+    }
+  };
+  // Windows from the pixels' cached warps (EnableWindows): after all pixels.
+  auto expand_windows = [&](int begin, int end) {
+    for (int w = begin; w < end; ++w) {
+      const std::array<int, 9>& window = windows_[w];
+      const double centre_phi = *pixels_[window[4]].elevation_rad;
+      for (int s = 0; s < num_sources_; ++s) {
         for (int m = 0; m < 9; ++m) {
-          Jet value;
-          (*warps_)[s].WarpAndSample(*(*sources_)[s], centre.row + m / 3 - 1,
-                                     centre.col + m % 3 - 1, phi, &value);
-          window_intensity_[WindowSlot(w, s, m)] = a * value.a + b;
-          window_derivative_[WindowSlot(w, s, m)] = a * value.v[0];
+          const int q = window[m];
+          const double step = centre_phi - *pixels_[q].elevation_rad;
+          window_intensity_[WindowSlot(w, s, m)] =
+              intensity_[Slot(q, s)] + derivative_[Slot(q, s)] * step;
+          window_derivative_[WindowSlot(w, s, m)] = derivative_[Slot(q, s)];
         }
       }
     }
   };
-  const int total = n + num_windows;
-  std::vector<std::thread> threads;
-  // Interleaved chunks balance pixels and windows across threads.
-  constexpr int kChunk = 256;
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int begin = next.fetch_add(kChunk); begin < total;
-         begin = next.fetch_add(kChunk)) {
-      work(begin, std::min(total, begin + kChunk));
-    }
+  auto parallel = [&](int total, const auto& body) {
+    constexpr int kChunk = 512;
+    std::atomic<int> next{0};
+    auto worker = [&] {
+      for (int begin = next.fetch_add(kChunk); begin < total;
+           begin = next.fetch_add(kChunk)) {
+        body(begin, std::min(total, begin + kChunk));
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 1; t < num_threads_; ++t) threads.emplace_back(worker);
+    worker();
+    for (std::thread& thread : threads) thread.join();
   };
-  for (int t = 1; t < num_threads_; ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& thread : threads) thread.join();
+  parallel(n, warp_pixels);
+  parallel(num_windows, expand_windows);
 }
 
 bool CachedWindowSsimCost::Evaluate(double const* const* /*parameters*/,

@@ -34,11 +34,15 @@ class WarpCache : public ceres::EvaluationCallback {
             const std::vector<const Image*>* sources, std::vector<Pixel> pixels,
             int num_threads);
 
-  // Also cache, for the given pixels (indices into the constructor's list),
-  // the 3x3 window around each warped with the centre's elevation (the
-  // locally constant-elevation window of the SSIM term, elevation_solver.h).
-  // Window pixels must lie inside the image.
-  void EnableWindows(const std::vector<int>& pixels);
+  // Also cache, for windows of nine pixels (indices into the constructor's
+  // list, row-major 3x3, centre m = 4), the window warped with the centre's
+  // elevation φ_c (the locally constant-elevation window of the SSIM term,
+  // elevation_solver.h). Each sample is the first-order expansion of the
+  // pixel's own cached warp, Ĩ(q, φ_c) ≈ Ĩ(q, φ_q) + dĨ/dφ(q) (φ_c - φ_q):
+  // no extra warps, and exact when the nine elevations are equal; the
+  // neglected term is second order in the elevation step between
+  // neighbours (~1e-3 rad on smooth seabeds).
+  void EnableWindows(const std::vector<std::array<int, 9>>& windows);
   // Window sample m (row-major 3x3) of window `window` (index into the
   // EnableWindows list) from `source`: intensity and d/dφ of the centre.
   int WindowSlot(int window, int source, int m) const {
@@ -80,7 +84,7 @@ class WarpCache : public ceres::EvaluationCallback {
   std::vector<double> intensity_;
   std::vector<double> derivative_;
   std::vector<double> raw_intensity_;
-  std::vector<int> window_pixels_;
+  std::vector<std::array<int, 9>> windows_;
   std::vector<double> window_intensity_;
   std::vector<double> window_derivative_;
   int bands_ = 1;

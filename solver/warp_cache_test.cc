@@ -100,8 +100,14 @@ TEST(WarpCacheTest, ConstantElevationWindowEqualsSsimCostAtEqualElevations) {
     cols[m] = 16 + m % 3 - 1;
     target[m] = data.target(rows[m], cols[m]);
   }
-  WarpCache cache(&warps, &images, {{30, 16, &phi}}, 2);
-  cache.EnableWindows({0});
+  std::vector<WarpCache::Pixel> pixels;
+  std::array<int, 9> window;
+  for (int m = 0; m < 9; ++m) {
+    pixels.push_back({rows[m], cols[m], &phi});
+    window[m] = m;
+  }
+  WarpCache cache(&warps, &images, pixels, 2);
+  cache.EnableWindows({window});
   cache.Update();
   for (int s = 0; s < 2; ++s) {
     const CachedWindowSsimCost window(&cache, cache.WindowSlot(0, s, 0), target,
@@ -122,6 +128,48 @@ TEST(WarpCacheTest, ConstantElevationWindowEqualsSsimCostAtEqualElevations) {
     for (int m = 0; m < 9; ++m) sum += j_ref[m];
     EXPECT_NEAR(j_window, sum, 1e-8);
     EXPECT_NE(j_window, 0.0);
+  }
+}
+
+// With unequal elevations, each window sample is the first-order expansion
+// of its pixel's warp at the centre's elevation: within second order of the
+// true warp at φ_c.
+TEST(WarpCacheTest, WindowSamplesApproximateTheWarpAtTheCentreElevation) {
+  SonarGeometry g;
+  g.num_range_bins = 64;
+  g.num_beams = 32;
+  const SonarModel sonar(g);
+  ElevationProblemData data;
+  Image truth;
+  Twist roll;
+  roll.rotation_rad.x() = DegToRad(7.0);
+  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  std::vector<InverseWarp> warps = {
+      InverseWarp(sonar, data.sources[0].source_from_target)};
+  std::vector<const Image*> images = {&data.sources[0].image};
+  std::vector<double> phi(9);
+  std::vector<WarpCache::Pixel> pixels;
+  std::array<int, 9> window;
+  for (int m = 0; m < 9; ++m) {
+    const int row = 30 + m / 3 - 1, col = 16 + m % 3 - 1;
+    phi[m] = truth(30, 16) + 4e-4 * (m % 3 - 1);  // a small step per beam
+    pixels.push_back({row, col, &phi[m]});
+    window[m] = m;
+  }
+  WarpCache cache(&warps, &images, pixels, 1);
+  cache.EnableWindows({window});
+  cache.Update();
+  for (int m = 0; m < 9; ++m) {
+    double exact;
+    warps[0].WarpAndSample(*images[0], pixels[m].row, pixels[m].col, phi[4],
+                           &exact);
+    const double approx = cache.window_intensity(cache.WindowSlot(0, 0, m));
+    EXPECT_NEAR(approx, exact, 2e-4) << m;
+    if (m % 3 == 1) {
+      EXPECT_NEAR(approx, exact, 1e-12) << m;  // the centre's own φ
+    } else {
+      EXPECT_NE(approx, exact) << m;  // an expansion, not the warp itself
+    }
   }
 }
 
