@@ -11,6 +11,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 
@@ -65,7 +66,8 @@ void BM_SolveTriplet(benchmark::State& state) {
   std::filesystem::create_directories(output);
   SolveSummary summary;
   ElevationErrorStats stats;
-  double sweep = 0, jacobian = 0, linear = 0, iterations = 0;
+  double sweep = 0, jacobian = 0, linear = 0, iterations = 0, pyramid = 0,
+         solve = 0, write = 0;
   for (auto _ : state) {
     std::string error;
     Sequence sequence;
@@ -75,13 +77,19 @@ void BM_SolveTriplet(benchmark::State& state) {
     CHECK(LoadTripletData(sequence, sequence.triplets[0], sonar, &data, &error))
         << error;
     ElevationSolution solution;
+    const auto t0 = std::chrono::steady_clock::now();
     CHECK(SolveElevation(ElevationSolverOptions(), data.problem, &solution,
                          &summary, &error))
         << error;
+    const auto t1 = std::chrono::steady_clock::now();
     CHECK(WriteSolveOutputs(output, sequence.triplets[0].target, sonar,
                             data.problem.target, solution, summary,
                             &data.truth_elevation_rad, &error))
         << error;
+    const auto t2 = std::chrono::steady_clock::now();
+    solve += std::chrono::duration<double>(t1 - t0).count();
+    write += std::chrono::duration<double>(t2 - t1).count();
+    pyramid += summary.pyramid_seconds;
     stats = CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
     sweep += summary.sweep_seconds;
     jacobian += summary.jacobian_seconds;
@@ -94,6 +102,9 @@ void BM_SolveTriplet(benchmark::State& state) {
   state.counters["jacobian_s"] = jacobian / n;
   state.counters["linear_solver_s"] = linear / n;
   state.counters["iterations"] = iterations / n;
+  state.counters["pyramid_s"] = pyramid / n;
+  state.counters["solve_s"] = solve / n;
+  state.counters["write_s"] = write / n;
   state.counters["peak_rss_MiB"] = PeakRssMiB();
 }
 BENCHMARK(BM_SolveTriplet)

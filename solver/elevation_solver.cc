@@ -24,17 +24,19 @@ double Now() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
 
-// Cost of a set of residual blocks at the current parameters.
-double EvaluateCost(ceres::Problem* problem,
-                    const std::vector<ceres::ResidualBlockId>& blocks,
-                    int num_threads) {
-  if (blocks.empty()) return 0.0;
-  ceres::Problem::EvaluateOptions options;
-  options.residual_blocks = blocks;
-  options.num_threads = num_threads;
-  double cost = 0.0;
-  problem->Evaluate(options, &cost, nullptr, nullptr, nullptr);
-  return cost;
+// Cost of a set of residual blocks at the current parameters, block by
+// block (Problem::Evaluate over a subset builds a whole evaluator first,
+// which costs more than the evaluation). The warp cache must be up to date.
+double EvaluateCost(const ceres::Problem& problem,
+                    const std::vector<ceres::ResidualBlockId>& blocks) {
+  double total = 0.0;
+  for (ceres::ResidualBlockId block : blocks) {
+    double cost = 0.0, residual;
+    problem.EvaluateResidualBlockAssumingParametersUnchanged(
+        block, /*apply_loss_function=*/true, &cost, &residual, nullptr);
+    total += cost;
+  }
+  return total;
 }
 
 // Gain per source and band of target rows, a = Σ I_t / Σ Ĩ_s over the band's
@@ -229,6 +231,9 @@ bool SolveElevation(const ElevationSolverOptions& options,
                   options.num_threads);
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // Every block is built here from checked data; Ceres's per-block checks
+  // (duplicate and overlapping blocks) cost setup time for nothing.
+  problem_options.disable_all_safety_checks = true;
   if (options.use_warp_cache) problem_options.evaluation_callback = &cache;
   ceres::Problem problem(problem_options);
   for (double& v : phi) {
@@ -359,14 +364,28 @@ bool SolveElevation(const ElevationSolverOptions& options,
   summary->num_residual_blocks = problem.NumResidualBlocks();
   summary->setup_seconds = Now() - setup_start;
 
-  std::vector<ceres::ResidualBlockId> all_blocks;
-  problem.GetResidualBlocks(&all_blocks);
-  summary->initial_cost =
-      EvaluateCost(&problem, all_blocks, options.num_threads);
-  summary->final_cost = summary->initial_cost;
+  // Per-term costs at the current elevations.
+  auto term_costs = [&](double* photometric, double* ssim_cost,
+                        double* smoothness) {
+    cache.Update();
+    *photometric = EvaluateCost(problem, photometric_blocks);
+    // Remove the constant ε²/2 each SSIM block adds (ssim_cost.h).
+    *ssim_cost = EvaluateCost(problem, ssim_blocks) - 0.5 * SsimCost::kEpsilon *
+                                                          SsimCost::kEpsilon *
+                                                          ssim_blocks.size();
+    *smoothness = EvaluateCost(problem, smoothness_blocks);
+  };
   summary->termination = "NO_REFINEMENT";
   summary->usable = true;
-  if (options.use_refinement && !all_blocks.empty()) {
+  const bool refine = options.use_refinement && problem.NumResidualBlocks() > 0;
+  if (!refine) {
+    double a, b, c;
+    term_costs(&a, &b, &c);
+    summary->initial_cost = summary->final_cost =
+        a + b + c +
+        0.5 * SsimCost::kEpsilon * SsimCost::kEpsilon * ssim_blocks.size();
+  }
+  if (refine) {
     ceres::Solver::Options solver_options;
     solver_options.minimizer_type = ceres::TRUST_REGION;
     solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -411,14 +430,8 @@ bool SolveElevation(const ElevationSolverOptions& options,
     }
     summary->refine_seconds = Now() - refine_start;
   }
-  summary->photometric_cost =
-      EvaluateCost(&problem, photometric_blocks, options.num_threads);
-  // Remove the constant ε²/2 each SSIM block adds (ssim_cost.h).
-  summary->ssim_cost =
-      EvaluateCost(&problem, ssim_blocks, options.num_threads) -
-      0.5 * SsimCost::kEpsilon * SsimCost::kEpsilon * ssim_blocks.size();
-  summary->smoothness_cost =
-      EvaluateCost(&problem, smoothness_blocks, options.num_threads);
+  term_costs(&summary->photometric_cost, &summary->ssim_cost,
+             &summary->smoothness_cost);
 
   solution->elevation_rad =
       Image(rows, cols, std::numeric_limits<float>::quiet_NaN());
