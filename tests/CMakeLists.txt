@@ -14,3 +14,9 @@ add_dependencies(import_aris_cli_test fls3d)
 fls3d_add_test(NAME library_example_test
   SOURCES library_example_test.cc
   LIBS fls3d_io fls3d_solver)
+
+fls3d_add_test(NAME solve_cli_test
+  SOURCES solve_cli_test.cc
+  LIBS fls3d_io nlohmann_json::nlohmann_json)
+target_include_directories(solve_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(solve_cli_test fls3d)

@@ -1,0 +1,68 @@
+// End-to-end: `fls3d solve` on the shipped sample writes FORMAT.md's outputs
+// and rejects bad input with a one-line error and no output.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli_runner.h"
+
+namespace fls3d {
+namespace {
+
+const std::string kSample = std::string(FLS3D_SOURCE_DIR) + "/datasets/sample";
+
+TEST(SolveCliTest, SolvesOneFrameOfTheSample) {
+  const std::string out = MakeTempDir("solve") + "/out";
+  const CliResult r = RunFls3d("solve --dataset " + kSample +
+                               " --frame 000000 --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("000000: termination"), std::string::npos) << r.out;
+  for (const char* file : {"000000.elevation.npy", "000000.report.json",
+                           "000000.ply", "000000.solve.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/000001.report.json"));
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadWholeFile(out + "/000000.report.json"));
+  EXPECT_TRUE(report["usable"].get<bool>());
+  EXPECT_LE(report["final_cost"].get<double>(),
+            report["initial_cost"].get<double>());
+  EXPECT_GT(report["pixels"]["solved"].get<int>(), 0);
+  // The sample's first triplet is a w_x one: solved well below 1 degree.
+  EXPECT_LT(report["ground_truth"]["mae_rad"].get<double>(), 0.03);
+  // .npy: the header's shape is the sample's 128 x 32.
+  EXPECT_NE(ReadWholeFile(out + "/000000.elevation.npy").find("(128, 32)"),
+            std::string::npos);
+}
+
+TEST(SolveCliTest, BadInputIsAOneLineErrorWithoutOutput) {
+  const std::string dir = MakeTempDir("solve_bad");
+  std::filesystem::copy(kSample, dir + "/seq",
+                        std::filesystem::copy_options::recursive);
+  // A NaN quaternion component on frame 000001's line.
+  std::string frames = ReadWholeFile(dir + "/seq/frames.csv");
+  const size_t line = frames.find('\n', frames.find('\n') + 1) + 1;
+  const size_t end = frames.find('\n', line);
+  const size_t comma = frames.rfind(',', end);
+  frames.replace(comma + 1, end - comma - 1, "nan");
+  {
+    std::ofstream f(dir + "/seq/frames.csv", std::ios::binary);
+    f << frames;
+  }
+  for (const std::string& args :
+       {"--dataset " + dir + "/missing", "--dataset " + dir + "/seq",
+        "--dataset " + kSample + " --frame nope",
+        "--dataset " + kSample + " --beta 2", std::string("--dataset ")}) {
+    const std::string out = dir + "/out";
+    const CliResult r = RunFls3d("solve " + args + " --output " + out);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fls3d
