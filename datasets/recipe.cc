@@ -7,17 +7,14 @@
 
 #include "io/atomic_file.h"
 #include "io/sonar_json.h"
+#include "solver/check_error.h"
 
 namespace fls3d {
 namespace {
 
-using Json = nlohmann::json;
+using check::Num;
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using Json = nlohmann::json;
 
 // Reads the keys of one JSON object, remembering which it used so that the
 // rest can be reported as unknown. Errors are "source: path.key ...".

@@ -9,20 +9,13 @@
 #include <vector>
 
 #include "datasets/parallel.h"
+#include "solver/check_error.h"
 
 namespace fls3d {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using check::Fail;
+using check::Num;
 
 struct RaySample {
   bool hit = false;

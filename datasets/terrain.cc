@@ -7,20 +7,13 @@
 #include <sstream>
 
 #include "datasets/parallel.h"
+#include "solver/check_error.h"
 
 namespace fls3d {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using check::Fail;
+using check::Num;
 
 }  // namespace
 

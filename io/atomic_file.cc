@@ -10,13 +10,12 @@
 #include <filesystem>
 #include <system_error>
 
+#include "solver/check_error.h"
+
 namespace fls3d {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
+using check::Fail;
 
 std::string ErrnoText(int errnum) { return std::strerror(errnum); }
 
