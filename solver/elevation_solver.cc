@@ -44,18 +44,19 @@ double EvaluateCost(const ceres::Problem& problem,
 // change between views is multiplicative (ensonified area, incidence), and a
 // ratio of sums is not biased by misalignment, unlike a least-squares slope
 // (regression dilution: it shrinks the gain when Ĩ is misregistered).
+// Refreshes the cache at the current elevations first.
 void FitCompensation(int bands, int rows, const ElevationProblemData& data,
-                     size_t num_pixels, const WarpCache& fitted,
                      WarpCache* cache) {
+  cache->Update();
   const int num_sources = static_cast<int>(data.sources.size());
   std::vector<double> sx(bands * num_sources, 0.0), sy(sx), n(sx);
-  for (size_t v = 0; v < num_pixels; ++v) {
-    const WarpCache::Pixel& pixel = fitted.pixel(static_cast<int>(v));
+  for (int v = 0; v < cache->num_pixels(); ++v) {
+    const WarpCache::Pixel& pixel = cache->pixel(v);
     const int band = std::min(bands - 1, pixel.row * bands / rows);
     const double y = data.target(pixel.row, pixel.col);
     for (int s = 0; s < num_sources; ++s) {
       const int k = band * num_sources + s;
-      sx[k] += fitted.raw_intensity(fitted.Slot(static_cast<int>(v), s));
+      sx[k] += cache->raw_intensity(cache->Slot(v, s));
       sy[k] += y;
       n[k] += 1.0;
     }
@@ -356,9 +357,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
   }
   if (!windows.empty()) cache.EnableWindows(windows);
   if (options.photometric_compensation) {
-    cache.Update();
-    FitCompensation(options.compensation_bands, rows, data, phi.size(), cache,
-                    &cache);
+    FitCompensation(options.compensation_bands, rows, data, &cache);
   }
   summary->num_parameters = static_cast<int>(phi.size());
   summary->num_residual_blocks = problem.NumResidualBlocks();
@@ -409,9 +408,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
     const int rounds = options.photometric_compensation ? 2 : 1;
     for (int round = 0; round < rounds; ++round) {
       if (round > 0) {
-        cache.Update();
-        FitCompensation(options.compensation_bands, rows, data, phi.size(),
-                        cache, &cache);
+        FitCompensation(options.compensation_bands, rows, data, &cache);
       }
       ceres::Solver::Summary ceres_summary;
       ceres::Solve(solver_options, &problem, &ceres_summary);

@@ -34,6 +34,16 @@ struct SsimCost {
         target(target),
         weight(weight) {}
 
+  // The residual of nine warped intensities against the target window: the
+  // one home of this formula, shared with the cached twins (warp_cache.h).
+  template <typename T>
+  static T Residual(const double* target, const T* warped, double weight) {
+    using std::max;
+    using std::sqrt;
+    const T dissimilarity = max(T(1.0) - Ssim(target, warped, 9), T(0.0));
+    return sqrt(T(weight) * dissimilarity + T(kEpsilon * kEpsilon));
+  }
+
   template <typename T>
   bool operator()(const T* const e0, const T* const e1, const T* const e2,
                   const T* const e3, const T* const e4, const T* const e5,
@@ -45,11 +55,7 @@ struct SsimCost {
       warp->WarpAndSample(*source, rows[k], cols[k], elevations[k][0],
                           &warped[k]);
     }
-    using std::max;
-    using std::sqrt;
-    const T dissimilarity =
-        max(T(1.0) - Ssim(target.data(), warped, 9), T(0.0));
-    residual[0] = sqrt(T(weight) * dissimilarity + T(kEpsilon * kEpsilon));
+    residual[0] = Residual(target.data(), warped, weight);
     return true;
   }
 

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <thread>
 
-#include "solver/ssim.h"
 #include "solver/ssim_cost.h"
 
 namespace fls3d {
@@ -112,10 +111,7 @@ bool CachedWindowSsimCost::Evaluate(double const* const* /*parameters*/,
   for (int m = 0; m < 9; ++m) {
     warped[m] = Jet(cache_->window_intensity(first_slot_ + m), m);
   }
-  const Jet dissimilarity =
-      std::max(Jet(1.0) - Ssim(target_.data(), warped, 9), Jet(0.0));
-  const double eps = SsimCost::kEpsilon;
-  const Jet r = sqrt(Jet(weight_) * dissimilarity + Jet(eps * eps));
+  const Jet r = SsimCost::Residual(target_.data(), warped, weight_);
   residuals[0] = r.a;
   if (jacobians != nullptr && jacobians[0] != nullptr) {
     double d = 0.0;
@@ -142,10 +138,7 @@ bool CachedSsimCost::Evaluate(double const* const* /*parameters*/,
   using Jet = ceres::Jet<double, 9>;
   Jet warped[9];
   for (int m = 0; m < 9; ++m) warped[m] = Jet(cache_->intensity(slots_[m]), m);
-  const Jet dissimilarity =
-      std::max(Jet(1.0) - Ssim(target_.data(), warped, 9), Jet(0.0));
-  const double eps = SsimCost::kEpsilon;
-  const Jet r = sqrt(Jet(weight_) * dissimilarity + Jet(eps * eps));
+  const Jet r = SsimCost::Residual(target_.data(), warped, weight_);
   residuals[0] = r.a;
   if (jacobians != nullptr) {
     for (int m = 0; m < 9; ++m) {

@@ -67,6 +67,7 @@ class WarpCache : public ceres::EvaluationCallback {
   // The warped intensity before compensation.
   double raw_intensity(int slot) const { return raw_intensity_[slot]; }
   const Pixel& pixel(int index) const { return pixels_[index]; }
+  int num_pixels() const { return static_cast<int>(pixels_.size()); }
 
   // Photometric compensation (elevation_solver.h): from now on the cache
   // holds a Ĩ + b, with (a, b) = (gain, bias)[band * sources + source] for
