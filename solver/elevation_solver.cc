@@ -236,6 +236,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
   // (duplicate and overlapping blocks) cost setup time for nothing.
   problem_options.disable_all_safety_checks = true;
   if (options.use_warp_cache) problem_options.evaluation_callback = &cache;
+  if (options.context != nullptr) problem_options.context = options.context;
   ceres::Problem problem(problem_options);
   for (double& v : phi) {
     problem.AddParameterBlock(&v, 1);

@@ -17,6 +17,7 @@
 #ifndef FLS3D_SOLVER_ELEVATION_SOLVER_H_
 #define FLS3D_SOLVER_ELEVATION_SOLVER_H_
 
+#include <ceres/context.h>
 #include <ceres/solver.h>
 
 #include <cstdint>
@@ -78,6 +79,9 @@ struct ElevationSolverOptions {
   int max_iterations = 10;           // >= 0 (measured: converged by 8-11)
   double function_tolerance = 1e-4;  // > 0, relative cost change
   int num_threads = 2;               // >= 1
+  // Optional Ceres context (its thread pool) shared across solves, e.g. one
+  // per worker of a labelling pool; not owned. nullptr = Ceres makes one.
+  ceres::Context* context = nullptr;
   bool verbose = false;              // Ceres's per-iteration log
 
   bool Check(std::string* error) const;
