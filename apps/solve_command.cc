@@ -32,8 +32,8 @@ DEFINE_bool(compensation, false,
             "of range rows, fitted at the initial elevations.");
 DEFINE_int32(max_iterations, 10, "Ceres iterations at most.");
 DEFINE_string(linear_solver, "sparse_normal_cholesky",
-              "Ceres linear solver: sparse_normal_cholesky (SuiteSparse) or "
-              "cgnr.");
+              "Ceres linear solver: sparse_normal_cholesky (SuiteSparse), "
+              "eigen_sparse_normal_cholesky or cgnr.");
 
 namespace fls3d {
 namespace {

@@ -6,6 +6,7 @@ add_library(fls3d_solver
   elevation_sweep.cc
   inverse_warp.cc
   motion_field.cc
+  pixel_data_cost.cc
   rigid_motion.cc
   sonar_model.cc
   warp_cache.cc
@@ -22,6 +23,8 @@ if(BUILD_TESTING)
       inverse_warp_test.cc
       motion_field_test.cc
       photometric_cost_test.cc
+      pixel_data_cost_test.cc
+      robust_l1_test.cc
       rigid_motion_test.cc
       smoothness_cost_test.cc
       sonar_model_test.cc

@@ -12,6 +12,7 @@
 #include "solver/elevation_pyramid.h"
 #include "solver/inverse_warp.h"
 #include "solver/photometric_cost.h"
+#include "solver/pixel_data_cost.h"
 #include "solver/smoothness_cost.h"
 #include "solver/ssim_cost.h"
 #include "solver/warp_cache.h"
@@ -89,9 +90,11 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     s << "initial_elevation_rad = " << initial_elevation_rad
       << " must be finite";
   } else if (linear_solver != "sparse_normal_cholesky" &&
+             linear_solver != "eigen_sparse_normal_cholesky" &&
              linear_solver != "cgnr") {
     s << "linear_solver = '" << linear_solver
-      << "' must be 'sparse_normal_cholesky' or 'cgnr'";
+      << "' must be 'sparse_normal_cholesky', "
+         "'eigen_sparse_normal_cholesky' or 'cgnr'";
   } else if (max_iterations < 0) {
     s << "max_iterations = " << max_iterations << " must be >= 0";
   } else if (!(function_tolerance > 0.0)) {
@@ -136,7 +139,8 @@ bool SolveElevation(const ElevationSolverOptions& options,
     *error = "problem data: " + why;
     return false;
   }
-  if (options.use_refinement && options.linear_solver != "cgnr" &&
+  if (options.use_refinement &&
+      options.linear_solver == "sparse_normal_cholesky" &&
       !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
     *error =
         "linear_solver 'sparse_normal_cholesky' needs Ceres built with "
@@ -278,7 +282,81 @@ bool SolveElevation(const ElevationSolverOptions& options,
       options.use_warp_cache && options.ssim_constant_elevation_window;
   // Constant-elevation SSIM windows: their nine pixels.
   std::vector<std::array<int, 9>> windows;
-  for (int i = 0; i < rows; ++i) {
+  // The SSIM window centred at (i, j) when all nine pixels are solved: its
+  // pixels' parameter indices and target intensities.
+  auto complete_window = [&](int i, int j, std::array<int, 9>* pixel_of,
+                             std::array<double, 9>* target) {
+    if (i <= 0 || j <= 0 || i >= rows - 1 || j >= cols - 1) return false;
+    for (int m = 0; m < 9; ++m) {
+      const int r = i + m / 3 - 1, c = j + m % 3 - 1;
+      (*pixel_of)[m] = index[static_cast<size_t>(r) * cols + c];
+      if ((*pixel_of)[m] < 0) return false;
+      (*target)[m] = data.target(r, c);
+    }
+    return true;
+  };
+  // One data block and one smoothness block per pixel (pixel_data_cost.h,
+  // SmoothnessStencilCost), the L1 folded into the residuals: the fast
+  // path. The per-term blocks below (one per term, source and neighbour,
+  // with Ceres loss functions) remain for the plain autodiff functors and
+  // the 9-parameter SSIM windows; both minimize the same cost.
+  const bool per_pixel_blocks =
+      options.use_warp_cache && (!ssim || constant_window);
+  std::vector<const PixelDataCost*> data_costs;
+  if (per_pixel_blocks) {
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        const int v = index[static_cast<size_t>(i) * cols + j];
+        if (v < 0) continue;
+        const int k = static_cast<int>(seen_by[v].size());
+        if (k > 0) {
+          PixelDataCost::Weights weights;
+          weights.photometric = options.lambda_r * (1.0 - options.beta) / k;
+          weights.photometric_scale = options.photometric_l1_scale;
+          std::array<int, 9> pixel_of;
+          std::array<double, 9> target{};
+          int window = -1;
+          if (ssim && complete_window(i, j, &pixel_of, &target)) {
+            window = static_cast<int>(windows.size());
+            windows.push_back(pixel_of);
+            weights.ssim = options.lambda_r * options.beta / k;
+          }
+          auto* cost =
+              new PixelDataCost(&cache, v, seen_by[v], data.target(i, j),
+                                window, target, weights);
+          data_costs.push_back(cost);
+          problem.AddResidualBlock(cost, nullptr, &phi[v]);
+        }
+        if (options.lambda_s <= 0.0) continue;
+        // Eq. 16 towards the next pixel in range (row) and azimuth (column).
+        std::array<double, 2> edge;
+        std::array<double*, 2> next;
+        int num_next = 0;
+        for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}}) {
+          const int ii = i + di, jj = j + dj;
+          if (ii >= rows || jj >= cols) continue;
+          const int u = index[static_cast<size_t>(ii) * cols + jj];
+          if (u < 0) continue;
+          edge[num_next] = SmoothnessCost::EdgeWeight(data.target(i, j),
+                                                      data.target(ii, jj)) /
+                           aperture;
+          next[num_next++] = &phi[u];
+        }
+        if (num_next == 1) {
+          smoothness_blocks.push_back(problem.AddResidualBlock(
+              SmoothnessStencilCost<1>::Create({edge[0]}, options.lambda_s,
+                                               options.smoothness_l1_scale),
+              nullptr, &phi[v], next[0]));
+        } else if (num_next == 2) {
+          smoothness_blocks.push_back(problem.AddResidualBlock(
+              SmoothnessStencilCost<2>::Create(edge, options.lambda_s,
+                                               options.smoothness_l1_scale),
+              nullptr, &phi[v], next[0], next[1]));
+        }
+      }
+    }
+  }
+  for (int i = 0; i < rows && !per_pixel_blocks; ++i) {
     for (int j = 0; j < cols; ++j) {
       const int v = index[static_cast<size_t>(i) * cols + j];
       if (v < 0) continue;
@@ -296,47 +374,29 @@ bool SolveElevation(const ElevationSolverOptions& options,
         }
       }
       // SSIM on the 3x3 window centred here, when all nine are solved.
-      if (ssim && k > 0 && i > 0 && j > 0 && i < rows - 1 && j < cols - 1) {
+      std::array<int, 9> pixel_of;
+      std::array<double, 9> target;
+      if (ssim && k > 0 && complete_window(i, j, &pixel_of, &target)) {
+        const double weight = options.lambda_r * options.beta / k;
         std::array<int, 9> wr, wc;
-        std::array<double, 9> target;
         std::array<double*, 9> params;
-        std::array<int, 9> pixel_of;
-        bool complete = true;
-        for (int m = 0; m < 9 && complete; ++m) {
+        for (int m = 0; m < 9; ++m) {
           wr[m] = i + m / 3 - 1;
           wc[m] = j + m % 3 - 1;
-          const int u = index[static_cast<size_t>(wr[m]) * cols + wc[m]];
-          complete = u >= 0;
-          if (complete) {
-            target[m] = data.target(wr[m], wc[m]);
-            params[m] = &phi[u];
-            pixel_of[m] = u;
-          }
+          params[m] = &phi[pixel_of[m]];
         }
-        if (complete) {
-          const double weight = options.lambda_r * options.beta / k;
-          const int window = static_cast<int>(windows.size());
-          if (constant_window) windows.push_back(pixel_of);
-          for (int s : seen_by[v]) {
-            if (constant_window) {
-              ssim_blocks.push_back(problem.AddResidualBlock(
-                  new CachedWindowSsimCost(
-                      &cache, cache.WindowSlot(window, s, 0), target, weight),
-                  nullptr, &phi[v]));
-              continue;
-            }
-            std::array<int, 9> slots;
-            for (int m = 0; m < 9; ++m) slots[m] = cache.Slot(pixel_of[m], s);
-            ceres::CostFunction* cost =
-                options.use_warp_cache
-                    ? static_cast<ceres::CostFunction*>(
-                          new CachedSsimCost(&cache, slots, target, weight))
-                    : SsimCost::Create(&warps[s], &data.sources[s].image, wr,
-                                       wc, target, weight);
-            ssim_blocks.push_back(problem.AddResidualBlock(
-                cost, nullptr, params[0], params[1], params[2], params[3],
-                params[4], params[5], params[6], params[7], params[8]));
-          }
+        for (int s : seen_by[v]) {
+          std::array<int, 9> slots;
+          for (int m = 0; m < 9; ++m) slots[m] = cache.Slot(pixel_of[m], s);
+          ceres::CostFunction* cost =
+              options.use_warp_cache
+                  ? static_cast<ceres::CostFunction*>(
+                        new CachedSsimCost(&cache, slots, target, weight))
+                  : SsimCost::Create(&warps[s], &data.sources[s].image, wr, wc,
+                                     target, weight);
+          ssim_blocks.push_back(problem.AddResidualBlock(
+              cost, nullptr, params[0], params[1], params[2], params[3],
+              params[4], params[5], params[6], params[7], params[8]));
         }
       }
       // Eq. 16 towards the next pixel in range (row) and azimuth (column).
@@ -373,23 +433,33 @@ bool SolveElevation(const ElevationSolverOptions& options,
     *ssim_cost = EvaluateCost(problem, ssim_blocks) - 0.5 * SsimCost::kEpsilon *
                                                           SsimCost::kEpsilon *
                                                           ssim_blocks.size();
+    for (const PixelDataCost* cost : data_costs) {
+      double p, s;
+      cost->TermCosts(&p, &s);
+      *photometric += p;
+      *ssim_cost += s;
+    }
     *smoothness = EvaluateCost(problem, smoothness_blocks);
   };
   summary->termination = "NO_REFINEMENT";
   summary->usable = true;
   const bool refine = options.use_refinement && problem.NumResidualBlocks() > 0;
   if (!refine) {
-    double a, b, c;
-    term_costs(&a, &b, &c);
-    summary->initial_cost = summary->final_cost =
-        a + b + c +
-        0.5 * SsimCost::kEpsilon * SsimCost::kEpsilon * ssim_blocks.size();
+    // The total as Ceres counts it, with SSIM's constants.
+    cache.Update();
+    double total = 0.0;
+    problem.Evaluate(ceres::Problem::EvaluateOptions(), &total, nullptr,
+                     nullptr, nullptr);
+    summary->initial_cost = summary->final_cost = total;
   }
   if (refine) {
     ceres::Solver::Options solver_options;
     solver_options.minimizer_type = ceres::TRUST_REGION;
     solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    if (options.linear_solver == "cgnr") {
+    if (options.linear_solver == "eigen_sparse_normal_cholesky") {
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      solver_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    } else if (options.linear_solver == "cgnr") {
       solver_options.linear_solver_type = ceres::CGNR;
       solver_options.preconditioner_type = ceres::JACOBI;
     } else {

@@ -75,14 +75,17 @@ struct ElevationSolverOptions {
   bool use_refinement = true;          // off: the sweep's map is the answer
 
   // Ceres refinement.
-  std::string linear_solver = "sparse_normal_cholesky";  // or "cgnr"
+  // "sparse_normal_cholesky" (SuiteSparse's CHOLMOD), or
+  // "eigen_sparse_normal_cholesky" (Eigen's simplicial LLT, AMD ordering), or
+  // "cgnr" (conjugate gradients, Jacobi preconditioner).
+  std::string linear_solver = "sparse_normal_cholesky";
   int max_iterations = 10;           // >= 0 (measured: converged by 8-11)
   double function_tolerance = 1e-4;  // > 0, relative cost change
   int num_threads = 2;               // >= 1
   // Optional Ceres context (its thread pool) shared across solves, e.g. one
   // per worker of a labelling pool; not owned. nullptr = Ceres makes one.
   ceres::Context* context = nullptr;
-  bool verbose = false;              // Ceres's per-iteration log
+  bool verbose = false;  // Ceres's per-iteration log
 
   bool Check(std::string* error) const;
 };

@@ -131,20 +131,54 @@ TEST(ElevationSolverTest, BadOptionsAndDataNameTheField) {
   EXPECT_NE(error.find("source 1"), std::string::npos) << error;
 }
 
-TEST(ElevationSolverTest, CgnrReachesTheSameSolution) {
+// The per-pixel blocks (robust L1 folded into the residuals) and the
+// per-term blocks (Ceres loss functions) are two forms of one cost: equal at
+// the same start, and both refine to the truth.
+TEST(ElevationSolverTest, PerPixelAndPerTermBlocksHaveTheSameCost) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
   testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
-  ElevationSolverOptions options;
-  options.linear_solver = "cgnr";
-  options.use_ssim = false;
-  ElevationSolution solution;
-  SolveSummary summary;
-  std::string error;
-  ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error));
-  int count;
-  EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004);
+  SolveSummary summaries[2];
+  for (int per_term = 0; per_term < 2; ++per_term) {
+    ElevationSolverOptions options;
+    options.use_ssim = false;  // the 9-parameter windows differ by design
+    options.pyramid_levels = 1;
+    options.use_warp_cache = per_term == 0;
+    ElevationSolution solution;
+    std::string error;
+    ASSERT_TRUE(
+        SolveElevation(options, data, &solution, &summaries[per_term], &error));
+    int count;
+    EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004) << per_term;
+  }
+  EXPECT_NEAR(summaries[0].initial_cost, summaries[1].initial_cost,
+              1e-9 * summaries[1].initial_cost);
+  // Two blocks per pixel instead of four (no SSIM here).
+  EXPECT_LT(summaries[0].num_residual_blocks,
+            0.55 * summaries[1].num_residual_blocks);
+  EXPECT_NEAR(summaries[0].smoothness_cost + summaries[0].photometric_cost,
+              summaries[0].final_cost, 1e-9 * summaries[0].final_cost);
+}
+
+TEST(ElevationSolverTest, EveryLinearSolverReachesTheSameSolution) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  for (const char* linear_solver :
+       {"cgnr", "eigen_sparse_normal_cholesky", "sparse_normal_cholesky"}) {
+    ElevationSolverOptions options;
+    options.linear_solver = linear_solver;
+    options.use_ssim = false;
+    ElevationSolution solution;
+    SolveSummary summary;
+    std::string error;
+    ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error));
+    int count;
+    EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004)
+        << linear_solver;
+  }
 }
 
 }  // namespace

@@ -22,5 +22,25 @@ TEST(SmoothnessCostTest, WeightedDifferenceAndGradients) {
   EXPECT_TRUE(testing::GradientsMatch(*cost, {a, b}, 1e-8));
 }
 
+// The stencil block's residuals are the robust L1 of the pairwise costs, so
+// its cost equals the pair blocks' with the ScaledLoss(SoftLOne) they use.
+TEST(SmoothnessCostTest, StencilIsTheRobustL1OfThePairs) {
+  const double p = 0.05, a = -0.02, b = 0.051;
+  const std::array<double, 2> w = {0.7, 0.3};
+  std::unique_ptr<ceres::CostFunction> two(
+      SmoothnessStencilCost<2>::Create(w, 1.0, 4e-3));
+  const double* params[] = {&p, &a, &b};
+  double r[2];
+  ASSERT_TRUE(two->Evaluate(params, r, nullptr));
+  EXPECT_NEAR(0.5 * r[0] * r[0], RobustL1Cost(0.7 * (p - a), 1.0, 4e-3), 1e-15);
+  EXPECT_NEAR(0.5 * r[1] * r[1], RobustL1Cost(0.3 * (p - b), 1.0, 4e-3), 1e-15);
+  EXPECT_TRUE(testing::GradientsMatch(*two, {p, a, b}, 1e-7));
+  std::unique_ptr<ceres::CostFunction> one(
+      SmoothnessStencilCost<1>::Create({0.9}, 2.0, 4e-3));
+  ASSERT_TRUE(one->Evaluate(params, r, nullptr));
+  EXPECT_NEAR(0.5 * r[0] * r[0], RobustL1Cost(0.9 * (p - a), 2.0, 4e-3), 1e-15);
+  EXPECT_TRUE(testing::GradientsMatch(*one, {p, a}, 1e-7));
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -103,26 +103,6 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
   parallel(num_windows, expand_windows);
 }
 
-bool CachedWindowSsimCost::Evaluate(double const* const* /*parameters*/,
-                                    double* residuals,
-                                    double** jacobians) const {
-  using Jet = ceres::Jet<double, 9>;
-  Jet warped[9];
-  for (int m = 0; m < 9; ++m) {
-    warped[m] = Jet(cache_->window_intensity(first_slot_ + m), m);
-  }
-  const Jet r = SsimCost::Residual(target_.data(), warped, weight_);
-  residuals[0] = r.a;
-  if (jacobians != nullptr && jacobians[0] != nullptr) {
-    double d = 0.0;
-    for (int m = 0; m < 9; ++m) {
-      d += r.v[m] * cache_->window_derivative(first_slot_ + m);
-    }
-    jacobians[0][0] = d;
-  }
-  return true;
-}
-
 bool CachedPhotometricCost::Evaluate(double const* const* /*parameters*/,
                                      double* residuals,
                                      double** jacobians) const {

@@ -68,6 +68,7 @@ class WarpCache : public ceres::EvaluationCallback {
   double raw_intensity(int slot) const { return raw_intensity_[slot]; }
   const Pixel& pixel(int index) const { return pixels_[index]; }
   int num_pixels() const { return static_cast<int>(pixels_.size()); }
+  int num_sources() const { return num_sources_; }
 
   // Photometric compensation (elevation_solver.h): from now on the cache
   // holds a Ĩ + b, with (a, b) = (gain, bias)[band * sources + source] for
@@ -107,29 +108,6 @@ class CachedPhotometricCost : public ceres::SizedCostFunction<1, 1> {
   const WarpCache* cache_;
   int slot_;
   double target_intensity_;
-};
-
-// The SSIM residual of one window with locally constant elevation: the
-// nine window pixels are warped with the centre's φ (the fronto-parallel
-// window of patch-based stereo), so the residual depends on one parameter
-// and adds no fill to the normal equations. Equals SsimCost when the nine
-// elevations are equal (warp_cache_test.cc).
-class CachedWindowSsimCost : public ceres::SizedCostFunction<1, 1> {
- public:
-  CachedWindowSsimCost(const WarpCache* cache, int first_slot,
-                       const std::array<double, 9>& target, double weight)
-      : cache_(cache),
-        first_slot_(first_slot),
-        target_(target),
-        weight_(weight) {}
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
-
- private:
-  const WarpCache* cache_;
-  int first_slot_;  // WindowSlot(window, source, 0)
-  std::array<double, 9> target_;
-  double weight_;
 };
 
 // SsimCost's twin: the same residual sqrt(w (1 - SSIM) + ε²) of the nine

@@ -74,63 +74,6 @@ TEST(WarpCacheTest, CachedCostsEqualTheAutodiffFunctors) {
   }
 }
 
-// With the nine elevations equal, the constant-elevation window cost is the
-// 9-parameter SSIM cost, and its derivative the sum of the nine partials.
-TEST(WarpCacheTest, ConstantElevationWindowEqualsSsimCostAtEqualElevations) {
-  SonarGeometry g;
-  g.num_range_bins = 64;
-  g.num_beams = 32;
-  const SonarModel sonar(g);
-  ElevationProblemData data;
-  Image truth;
-  Twist roll;
-  roll.rotation_rad.x() = DegToRad(7.0);
-  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
-  std::vector<InverseWarp> warps;
-  std::vector<const Image*> images;
-  for (const ElevationSource& s : data.sources) {
-    warps.emplace_back(sonar, s.source_from_target);
-    images.push_back(&s.image);
-  }
-  double phi = truth(30, 16) + 0.003;
-  std::array<int, 9> rows, cols;
-  std::array<double, 9> target;
-  for (int m = 0; m < 9; ++m) {
-    rows[m] = 30 + m / 3 - 1;
-    cols[m] = 16 + m % 3 - 1;
-    target[m] = data.target(rows[m], cols[m]);
-  }
-  std::vector<WarpCache::Pixel> pixels;
-  std::array<int, 9> window;
-  for (int m = 0; m < 9; ++m) {
-    pixels.push_back({rows[m], cols[m], &phi});
-    window[m] = m;
-  }
-  WarpCache cache(&warps, &images, pixels, 2);
-  cache.EnableWindows({window});
-  cache.Update();
-  for (int s = 0; s < 2; ++s) {
-    const CachedWindowSsimCost window(&cache, cache.WindowSlot(0, s, 0), target,
-                                      0.6);
-    std::unique_ptr<ceres::CostFunction> reference(
-        SsimCost::Create(&warps[s], images[s], rows, cols, target, 0.6));
-    const double* one[] = {&phi};
-    const double* nine[9];
-    for (int m = 0; m < 9; ++m) nine[m] = &phi;
-    double r_window, j_window, r_ref, j_ref[9];
-    double* jw[] = {&j_window};
-    double* jr[9];
-    for (int m = 0; m < 9; ++m) jr[m] = &j_ref[m];
-    ASSERT_TRUE(window.Evaluate(one, &r_window, jw));
-    ASSERT_TRUE(reference->Evaluate(nine, &r_ref, jr));
-    EXPECT_NEAR(r_window, r_ref, 1e-12);
-    double sum = 0.0;
-    for (int m = 0; m < 9; ++m) sum += j_ref[m];
-    EXPECT_NEAR(j_window, sum, 1e-8);
-    EXPECT_NE(j_window, 0.0);
-  }
-}
-
 // With unequal elevations, each window sample is the first-order expansion
 // of its pixel's warp at the centre's elevation: within second order of the
 // true warp at φ_c.

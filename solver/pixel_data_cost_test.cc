@@ -1,0 +1,142 @@
+#include "solver/pixel_data_cost.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "solver/photometric_cost.h"
+#include "solver/robust_l1.h"
+#include "solver/ssim_cost.h"
+#include "solver/test_scene.h"
+
+namespace fls3d {
+namespace {
+
+class PixelDataCostTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SonarGeometry g;
+    g.num_range_bins = 64;
+    g.num_beams = 32;
+    sonar_ = std::make_unique<SonarModel>(g);
+    Twist roll;
+    roll.rotation_rad.x() = DegToRad(7.0);
+    testing::MakePlaneTriplet(*sonar_, roll, &data_, &truth_);
+    for (const ElevationSource& s : data_.sources) {
+      warps_.emplace_back(*sonar_, s.source_from_target);
+      images_.push_back(&s.image);
+    }
+    for (int m = 0; m < 9; ++m) {
+      rows_[m] = 30 + m / 3 - 1;
+      cols_[m] = 16 + m % 3 - 1;
+      target_[m] = data_.target(rows_[m], cols_[m]);
+      window_[m] = m;
+    }
+  }
+
+  std::unique_ptr<SonarModel> sonar_;
+  ElevationProblemData data_;
+  Image truth_;
+  std::vector<InverseWarp> warps_;
+  std::vector<const Image*> images_;
+  std::array<int, 9> rows_, cols_, window_;
+  std::array<double, 9> target_;
+};
+
+// With the nine elevations equal, the block's residuals are the robust L1 of
+// PhotometricCost's and SsimCost's, and the SSIM derivative is the sum of
+// the 9-parameter cost's partials (the window shares the centre's φ).
+TEST_F(PixelDataCostTest, EqualsTheTermFunctorsAtEqualElevations) {
+  double phi = truth_(30, 16) + 0.003;
+  std::vector<WarpCache::Pixel> pixels;
+  for (int m = 0; m < 9; ++m) pixels.push_back({rows_[m], cols_[m], &phi});
+  WarpCache cache(&warps_, &images_, pixels, 2);
+  cache.EnableWindows({window_});
+  cache.Update();
+  PixelDataCost::Weights weights;
+  weights.photometric = 1.4;
+  weights.photometric_scale = 0.01;
+  weights.ssim = 0.6;
+  const PixelDataCost cost(&cache, 4, {0, 1}, target_[4], 0, target_, weights);
+  ASSERT_EQ(cost.num_residuals(), 4);
+  double r[4], j[4];
+  double* jacobians[] = {j};
+  const double* one[] = {&phi};
+  ASSERT_TRUE(cost.Evaluate(one, r, jacobians));
+  for (int s = 0; s < 2; ++s) {
+    std::unique_ptr<ceres::CostFunction> photometric(PhotometricCost::Create(
+        &warps_[s], images_[s], rows_[4], cols_[4], target_[4]));
+    double e, de;
+    double* jp[] = {&de};
+    ASSERT_TRUE(photometric->Evaluate(one, &e, jp));
+    using Jet = ceres::Jet<double, 1>;
+    const Jet f = RobustL1Residual(Jet(e, 0) * 1.0, 1.4, 0.01);
+    EXPECT_NEAR(r[2 * s], f.a, 1e-12);
+    EXPECT_NEAR(j[2 * s], f.v[0] * de, 1e-7 * std::abs(f.v[0] * de) + 1e-9);
+
+    std::unique_ptr<ceres::CostFunction> ssim(
+        SsimCost::Create(&warps_[s], images_[s], rows_, cols_, target_, 0.6));
+    const double* nine[9];
+    double js[9];
+    double* jn[9];
+    for (int m = 0; m < 9; ++m) nine[m] = &phi, jn[m] = &js[m];
+    double rs;
+    ASSERT_TRUE(ssim->Evaluate(nine, &rs, jn));
+    EXPECT_NEAR(r[2 * s + 1], rs, 1e-12);
+    double sum = 0.0;
+    for (int m = 0; m < 9; ++m) sum += js[m];
+    EXPECT_NEAR(j[2 * s + 1], sum, 1e-8);
+    EXPECT_NE(j[2 * s + 1], 0.0);
+  }
+  // The term costs split the block's cost, without SSIM's constant ε²/2.
+  double photometric, ssim_cost;
+  cost.TermCosts(&photometric, &ssim_cost);
+  const double eps2 = SsimCost::kEpsilon * SsimCost::kEpsilon;
+  EXPECT_NEAR(photometric, 0.5 * (r[0] * r[0] + r[2] * r[2]), 1e-15);
+  EXPECT_NEAR(ssim_cost, 0.5 * (r[1] * r[1] + r[3] * r[3]) - eps2, 1e-15);
+}
+
+// The Jacobian against central differences of the whole pipeline (warp,
+// cache, window expansion, robust L1, SSIM), with unequal window
+// elevations; a source that does not see the pixel contributes zeros.
+TEST_F(PixelDataCostTest, JacobianMatchesCentralDifferences) {
+  std::vector<double> phi(9);
+  std::vector<WarpCache::Pixel> pixels;
+  for (int m = 0; m < 9; ++m) {
+    phi[m] = truth_(rows_[m], cols_[m]) + 0.002 * (m - 4);
+    pixels.push_back({rows_[m], cols_[m], &phi[m]});
+  }
+  WarpCache cache(&warps_, &images_, pixels, 1);
+  cache.EnableWindows({window_});
+  PixelDataCost::Weights weights;
+  weights.photometric = 0.7;
+  weights.ssim = 0.3;
+  const PixelDataCost cost(&cache, 4, {1}, target_[4], 0, target_, weights);
+  auto evaluate = [&](double* r, double* j) {
+    cache.Update();
+    double* jacobians[] = {j};
+    const double* one[] = {&phi[4]};
+    return cost.Evaluate(one, r, j == nullptr ? nullptr : jacobians);
+  };
+  double r[4], j[4];
+  ASSERT_TRUE(evaluate(r, j));
+  EXPECT_EQ(r[0], 0.0);
+  EXPECT_EQ(r[1], 0.0);
+  EXPECT_EQ(j[0], 0.0);
+  EXPECT_EQ(j[1], 0.0);
+  const double h = 1e-6, centre = phi[4];
+  double rp[4], rm[4];
+  phi[4] = centre + h;
+  ASSERT_TRUE(evaluate(rp, nullptr));
+  phi[4] = centre - h;
+  ASSERT_TRUE(evaluate(rm, nullptr));
+  phi[4] = centre;
+  for (int k = 2; k < 4; ++k) {
+    const double numeric = (rp[k] - rm[k]) / (2 * h);
+    EXPECT_NEAR(j[k], numeric, 1e-4 * std::abs(numeric) + 1e-6) << k;
+    EXPECT_NE(j[k], 0.0) << k;
+  }
+}
+
+}  // namespace
+}  // namespace fls3d
