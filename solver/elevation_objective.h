@@ -1,0 +1,72 @@
+// The Ceres problem of one frame (the paper's Eq. 15-17, as documented in
+// elevation_solver.h) over a given set of elevation unknowns: built by the
+// solver to refine a start, and by the diagnosis (elevation_diagnosis.h) to
+// take the problem's curvature at a solution or at the truth.
+#ifndef FLS3D_SOLVER_ELEVATION_OBJECTIVE_H_
+#define FLS3D_SOLVER_ELEVATION_OBJECTIVE_H_
+
+#include <ceres/problem.h>
+
+#include <memory>
+#include <vector>
+
+#include "solver/elevation_problem.h"
+#include "solver/elevation_solver.h"
+#include "solver/inverse_warp.h"
+#include "solver/pixel_data_cost.h"
+#include "solver/warp_cache.h"
+
+namespace fls3d {
+
+class ElevationObjective {
+ public:
+  // `index`: per image pixel (row-major), the unknown's index into `phi`, or
+  // -1 for a pixel that is not solved; `phi`: the unknowns' start values,
+  // within ±aperture/2. Which sources see a pixel is decided at these
+  // values. `options` must pass Check() and `data` must outlive this.
+  ElevationObjective(const ElevationSolverOptions& options,
+                     const ElevationProblemData& data, std::vector<int> index,
+                     std::vector<double> phi);
+  ElevationObjective(const ElevationObjective&) = delete;
+  ElevationObjective& operator=(const ElevationObjective&) = delete;
+
+  ceres::Problem& problem() { return *problem_; }
+  // The unknowns (the parameter blocks, one double each).
+  std::vector<double>& phi() { return phi_; }
+  const std::vector<int>& index() const { return index_; }
+  WarpCache& cache() { return *cache_; }
+
+  // Blocks of the data terms (photometric and SSIM) and of the smoothness.
+  const std::vector<ceres::ResidualBlockId>& data_blocks() const {
+    return data_blocks_;
+  }
+  const std::vector<ceres::ResidualBlockId>& smoothness_blocks() const {
+    return smoothness_blocks_;
+  }
+
+  // Fits the photometric compensation's gains at the current elevations
+  // (elevation_solver.h; needs use_warp_cache).
+  void FitCompensation();
+
+  // The per-term costs at the current elevations (SSIM without its ε²/2
+  // constants); refreshes the cache.
+  void TermCosts(double* photometric, double* ssim, double* smoothness);
+
+ private:
+  const ElevationSolverOptions options_;
+  const ElevationProblemData& data_;
+  std::vector<int> index_;
+  std::vector<double> phi_;
+  std::vector<InverseWarp> warps_;
+  std::vector<const Image*> source_images_;
+  std::unique_ptr<WarpCache> cache_;
+  std::vector<std::unique_ptr<ceres::LossFunction>> losses_;
+  std::unique_ptr<ceres::Problem> problem_;
+  std::vector<ceres::ResidualBlockId> photometric_blocks_, ssim_blocks_,
+      smoothness_blocks_, data_blocks_;
+  std::vector<const PixelDataCost*> data_costs_;
+};
+
+}  // namespace fls3d
+
+#endif  // FLS3D_SOLVER_ELEVATION_OBJECTIVE_H_
