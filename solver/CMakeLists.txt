@@ -11,6 +11,7 @@ add_library(fls3d_solver
   rigid_motion.cc
   sonar_model.cc
   warp_cache.cc
+  selected_inversion.cc
 )
 target_include_directories(fls3d_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_solver PUBLIC Ceres::ceres Eigen3::Eigen)
@@ -31,5 +32,9 @@ if(BUILD_TESTING)
       sonar_model_test.cc
       ssim_cost_test.cc
       warp_cache_test.cc
+    LIBS fls3d_solver)
+  fls3d_add_test(NAME solver_diagnostics_test
+    SOURCES
+      selected_inversion_test.cc
     LIBS fls3d_solver)
 endif()
