@@ -12,6 +12,7 @@ add_library(fls3d_solver
   sonar_model.cc
   warp_cache.cc
   selected_inversion.cc
+  motion_observability.cc
 )
 target_include_directories(fls3d_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_solver PUBLIC Ceres::ceres Eigen3::Eigen)
@@ -36,5 +37,6 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME solver_diagnostics_test
     SOURCES
       selected_inversion_test.cc
+      motion_observability_test.cc
     LIBS fls3d_solver)
 endif()
