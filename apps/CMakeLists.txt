@@ -3,6 +3,9 @@ add_executable(fls3d
   command.cc
   commands.cc
   common_flags.cc
+  diagnose_command.cc
+  filter_command.cc
+  frame_solution.cc
   import_aris_command.cc
   main.cc
   motion_field_command.cc

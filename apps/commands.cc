@@ -8,6 +8,8 @@ int RunMotionField(int argc, char** argv);
 int RunImportAris(int argc, char** argv);
 int RunSimulate(int argc, char** argv);
 int RunSolve(int argc, char** argv);
+int RunDiagnose(int argc, char** argv);
+int RunFilter(int argc, char** argv);
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
@@ -33,6 +35,22 @@ const std::vector<Command>& AllCommands() {
        {"solve_command.cc"},
        {"dataset", "frame", "output", "threads"},
        &RunSolve},
+      {"diagnose",
+       "observability of each triplet's elevation: sigma maps, rank, "
+       "observable fraction, degenerate verdict",
+       "fls3d diagnose --dataset SEQ [--frame NAME] --output OUT "
+       "[--solution SOLVE_OUT] [--posterior=false]",
+       {"diagnose_command.cc"},
+       {"dataset", "frame", "output", "threads"},
+       &RunDiagnose},
+      {"filter",
+       "score every triplet's elevation observability: filter.csv with "
+       "the verdict and the dominant motion",
+       "fls3d filter --dataset SEQ --output OUT [--solution SOLVE_OUT] "
+       "[--observable_sigma_fraction 0.5]",
+       {"filter_command.cc", "diagnose_command.cc"},
+       {"dataset", "frame", "output", "threads"},
+       &RunFilter},
       {"simulate",
        "render a dataset recipe (Table I motions) into a sequence folder",
        "fls3d simulate --recipe datasets/recipes/wx.json [--split test|train|"

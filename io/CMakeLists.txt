@@ -1,6 +1,7 @@
 # io/: every file format of fls3d (OpenCV, nlohmann-json live here).
 add_library(fls3d_io
   atomic_file.cc
+  diagnosis_outputs.cc
   frames_csv.cc
   npy_file.cc
   pictures.cc

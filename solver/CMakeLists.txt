@@ -1,6 +1,7 @@
 # solver/: the maths of fls3d. Eigen and Ceres only: no OpenCV, no files.
 add_library(fls3d_solver
   elevation_problem.cc
+  elevation_diagnosis.cc
   elevation_objective.cc
   elevation_pyramid.cc
   elevation_solver.cc

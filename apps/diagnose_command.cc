@@ -1,0 +1,131 @@
+// fls3d diagnose: the observability of every selected triplet's elevation
+// (solver/elevation_diagnosis.h): σ_data and posterior σ maps, the effective
+// rank, the observable fraction and the degenerate verdict, with FORMAT.md's
+// NAME.diagnosis.json.
+#include <gflags/gflags.h>
+
+#include <iostream>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "apps/frame_solution.h"
+#include "io/atomic_file.h"
+#include "io/diagnosis_outputs.h"
+#include "io/sequence.h"
+#include "io/triplet_problem.h"
+#include "solver/elevation_diagnosis.h"
+#include "solver/motion_observability.h"
+
+DEFINE_string(solution, "",
+              "Folder of an earlier `fls3d solve` (NAME.elevation.npy); "
+              "empty = solve each triplet now with the solver's defaults.");
+DEFINE_double(observable_sigma_fraction, 0.5,
+              "A pixel is observable when sigma_data < this x aperture.");
+DEFINE_double(degenerate_below, 0.02,
+              "Verdict 'degenerate' below this observable fraction.");
+DEFINE_double(effective_from, 0.25,
+              "Verdict 'effective' from this observable fraction ('weak' "
+              "between).");
+DEFINE_bool(posterior, true,
+            "Also the posterior sigma of the full problem (selected "
+            "inversion).");
+
+namespace fls3d {
+
+DiagnosisOptions DiagnosisOptionsFromFlags() {
+  DiagnosisOptions options;
+  options.observable_sigma_fraction = FLAGS_observable_sigma_fraction;
+  options.degenerate_below = FLAGS_degenerate_below;
+  options.effective_from = FLAGS_effective_from;
+  options.posterior = FLAGS_posterior;
+  return options;
+}
+
+// The image-free analysis of each source's motion (one frame's twist).
+std::vector<MotionObservability> SourceMotions(
+    const ElevationProblemData& problem) {
+  std::vector<MotionObservability> motions;
+  for (const ElevationSource& source : problem.sources) {
+    MotionObservability m;
+    std::string ignored;
+    if (AnalyzeMotionObservability(
+            *problem.sonar, TwistFromSourceFromTarget(source.source_from_target),
+            MotionObservabilityOptions(), &m, &ignored)) {
+      motions.push_back(m);
+    }
+  }
+  return motions;
+}
+
+namespace {
+constexpr char kName[] = "diagnose";
+}  // namespace
+
+int RunDiagnose(int /*argc*/, char** /*argv*/) {
+  if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
+  if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
+  const DiagnosisOptions options = DiagnosisOptionsFromFlags();
+  std::string error;
+  if (!options.Check(&error)) return ReportError(kName, "flag --" + error);
+  ElevationSolverOptions solver_options;
+  solver_options.num_threads = ThreadsFromFlag(FLAGS_threads);
+  Sequence sequence;
+  std::vector<Triplet> triplets;
+  if (!LoadSequence(FLAGS_dataset, &sequence, &error) ||
+      !SelectTriplets(sequence, FLAGS_frame, &triplets, &error)) {
+    return ReportError(kName, error);
+  }
+  const SonarModel sonar(sequence.sonar);
+  if (!MakeDirectories(FLAGS_output, &error)) return ReportError(kName, error);
+  int failures = 0;
+  for (const Triplet& triplet : triplets) {
+    TripletData data;
+    Image elevation;
+    ElevationDiagnosis diagnosis, at_truth;
+    DiagnosisContext context;
+    SigmaCalibration calibration;
+    bool ok = LoadTripletData(sequence, triplet, sonar, &data, &error) &&
+              FrameSolution(solver_options, FLAGS_solution, triplet.target,
+                            data, &elevation, &error) &&
+              DiagnoseElevation(options, solver_options, data.problem,
+                                elevation, &diagnosis, &error);
+    if (ok && data.has_truth) {
+      DiagnosisOptions truth_options = options;
+      truth_options.posterior = false;
+      ok = DiagnoseElevation(truth_options, solver_options, data.problem,
+                             data.truth_elevation_rad, &at_truth, &error);
+      context.at_truth = &at_truth;
+      if (options.posterior) {
+        calibration = CalibrateSigma(elevation, data.truth_elevation_rad,
+                                     diagnosis.sigma_rad);
+        context.calibration = &calibration;
+      }
+    }
+    if (ok) {
+      context.motions = SourceMotions(data.problem);
+      ok = WriteDiagnosisOutputs(FLAGS_output, triplet.target, sonar, options,
+                                 diagnosis, context, &error);
+    }
+    if (!ok) {
+      std::cerr << "fls3d diagnose: error: frame " << triplet.target << ": "
+                << error << std::endl;
+      ++failures;
+      continue;
+    }
+    std::cout << triplet.target << ": " << diagnosis.verdict
+              << ", observable fraction " << diagnosis.observable_fraction
+              << " (sigma_data < " << diagnosis.sigma_threshold_rad
+              << " rad), effective rank " << diagnosis.effective_rank << " of "
+              << diagnosis.num_solved_pixels << ", median sigma "
+              << diagnosis.median_sigma_rad << " rad";
+    if (context.calibration != nullptr) {
+      std::cout << "; error within 2 sigma for "
+                << 100.0 * calibration.within_2_sigma << "% of "
+                << calibration.num_pixels << " pixels";
+    }
+    std::cout << "; " << diagnosis.total_seconds << " s" << std::endl;
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace fls3d

@@ -1,0 +1,35 @@
+#include "apps/frame_solution.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "io/atomic_file.h"
+#include "io/npy_file.h"
+
+namespace fls3d {
+
+int ThreadsFromFlag(int threads) {
+  return threads > 0
+             ? threads
+             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+bool FrameSolution(const ElevationSolverOptions& options,
+                   const std::string& solution_folder, const std::string& name,
+                   const TripletData& data, Image* elevation_rad,
+                   std::string* error) {
+  if (!solution_folder.empty()) {
+    return ReadNpyFloat32(JoinPath(solution_folder, name + ".elevation.npy"),
+                          data.problem.sonar->rows(),
+                          data.problem.sonar->cols(), elevation_rad, error);
+  }
+  ElevationSolution solution;
+  SolveSummary summary;
+  if (!SolveElevation(options, data.problem, &solution, &summary, error)) {
+    return false;
+  }
+  *elevation_rad = solution.elevation_rad;
+  return true;
+}
+
+}  // namespace fls3d
