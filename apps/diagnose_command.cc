@@ -49,7 +49,8 @@ std::vector<MotionObservability> SourceMotions(
     MotionObservability m;
     std::string ignored;
     if (AnalyzeMotionObservability(
-            *problem.sonar, TwistFromSourceFromTarget(source.source_from_target),
+            *problem.sonar,
+            TwistFromSourceFromTarget(source.source_from_target),
             MotionObservabilityOptions(), &m, &ignored)) {
       motions.push_back(m);
     }

@@ -94,8 +94,8 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
     DominantMotion(SourceMotions(data.problem), &component, &motion_verdict);
     csv << triplet.target << "," << std::setprecision(6)
         << diagnosis.observable_fraction << "," << diagnosis.verdict << ","
-        << component << "," << motion_verdict << ","
-        << diagnosis.effective_rank << "," << diagnosis.num_pixels << ",\n";
+        << component << "," << motion_verdict << "," << diagnosis.effective_rank
+        << "," << diagnosis.num_pixels << ",\n";
     ++counts[diagnosis.verdict];
     std::cout << triplet.target << ": " << diagnosis.verdict
               << ", observable fraction " << diagnosis.observable_fraction

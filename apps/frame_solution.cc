@@ -11,7 +11,8 @@ namespace fls3d {
 int ThreadsFromFlag(int threads) {
   return threads > 0
              ? threads
-             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+             : std::max(1,
+                        static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 bool FrameSolution(const ElevationSolverOptions& options,

@@ -28,7 +28,8 @@ nlohmann::ordered_json Summary(const ElevationDiagnosis& d) {
   j["median_sigma_rad"] = Number(d.median_sigma_rad);
   j["residual_variance"] = d.residual_variance;
   j["num_residuals"] = d.num_residuals;
-  j["residual_correlation"] = {d.residual_correlation[0], d.residual_correlation[1]};
+  j["residual_correlation"] = {d.residual_correlation[0],
+                               d.residual_correlation[1]};
   return j;
 }
 
@@ -133,9 +134,9 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
                          diagnosis.sigma_data_rad, error) &&
          WritePicture(JoinPath(folder, name + ".diagnosis.png"),
                       Montage(pictures, titles), error) &&
-         WriteFileAtomically(
-             JoinPath(folder, name + ".diagnosis.json"),
-             DiagnosisJson(name, options, diagnosis, context), error);
+         WriteFileAtomically(JoinPath(folder, name + ".diagnosis.json"),
+                             DiagnosisJson(name, options, diagnosis, context),
+                             error);
 }
 
 }  // namespace fls3d

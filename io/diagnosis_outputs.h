@@ -50,8 +50,7 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
                            const SonarModel& sonar,
                            const DiagnosisOptions& options,
                            const ElevationDiagnosis& diagnosis,
-                           const DiagnosisContext& context,
-                           std::string* error);
+                           const DiagnosisContext& context, std::string* error);
 
 }  // namespace fls3d
 

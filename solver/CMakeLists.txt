@@ -22,6 +22,7 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME solver_test
     SOURCES
       bilinear_sampler_test.cc
+      elevation_diagnosis_test.cc
       elevation_pyramid_test.cc
       elevation_solver_test.cc
       inverse_warp_test.cc

@@ -18,6 +18,9 @@ namespace {
 using check::Fail;
 using check::Num;
 
+// The share of the bounds' precision that regularizes the posterior.
+constexpr double kRegularization = 1e-6;
+
 double Now() {
   using Clock = std::chrono::steady_clock;
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
@@ -68,9 +71,9 @@ double ResidualCorrelation(const ElevationProblemData& data,
 
 bool DiagnosisOptions::Check(std::string* error) const {
   if (!(observable_sigma_fraction > 0.0 && observable_sigma_fraction <= 1.0)) {
-    return Fail(error, "observable_sigma_fraction = " +
-                           Num(observable_sigma_fraction) +
-                           " must be in (0, 1]");
+    return Fail(
+        error, "observable_sigma_fraction = " + Num(observable_sigma_fraction) +
+                   " must be in (0, 1]");
   }
   if (!(degenerate_below >= 0.0 && degenerate_below <= 1.0)) {
     return Fail(error, "degenerate_below = " + Num(degenerate_below) +
@@ -141,7 +144,8 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   evaluate.residual_blocks = objective.data_blocks();
   int data_rows = 0;
   for (ceres::ResidualBlockId block : evaluate.residual_blocks) {
-    data_rows += problem.GetCostFunctionForResidualBlock(block)->num_residuals();
+    data_rows +=
+        problem.GetCostFunctionForResidualBlock(block)->num_residuals();
   }
   evaluate.residual_blocks.insert(evaluate.residual_blocks.end(),
                                   objective.smoothness_blocks().begin(),
@@ -198,9 +202,8 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   std::vector<double> sigma_data(n);
   int observable = 0;
   for (int v = 0; v < n; ++v) {
-    sigma_data[v] = data_information[v] > 0.0
-                        ? std::sqrt(s2 / data_information[v])
-                        : inf;
+    sigma_data[v] =
+        data_information[v] > 0.0 ? std::sqrt(s2 / data_information[v]) : inf;
     if (sigma_data[v] < diagnosis->sigma_threshold_rad) ++observable;
     if (sigma_data[v] < diagnosis->rank_threshold_rad) {
       ++diagnosis->effective_rank;
@@ -208,7 +211,8 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   }
   diagnosis->observable_fraction =
       static_cast<double>(observable) / diagnosis->num_pixels;
-  diagnosis->verdict = DiagnosisVerdict(options, diagnosis->observable_fraction);
+  diagnosis->verdict =
+      DiagnosisVerdict(options, diagnosis->observable_fraction);
   diagnosis->degenerate = diagnosis->verdict == "degenerate";
   diagnosis->median_sigma_data_rad = Median(sigma_data);
 
@@ -218,22 +222,27 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
     const double inversion_start = Now();
     const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> j(
         jacobian.num_rows, jacobian.num_cols,
-        static_cast<Eigen::Index>(jacobian.values.size()),
-        jacobian.rows.data(), jacobian.cols.data(), jacobian.values.data());
-    // Precision JᵀJ / s² (the data and smoothness) plus the bounds' prior
-    // 12 / aperture² (the variance of a uniform over ±aperture/2).
-    Eigen::SparseMatrix<double> prior(n, n);
-    prior.setIdentity();
+        static_cast<Eigen::Index>(jacobian.values.size()), jacobian.rows.data(),
+        jacobian.cols.data(), jacobian.values.data());
+    // Precision JᵀJ / s² (the data and smoothness), regularized by a
+    // vanishing share of the bounds' precision 12 / aperture² so that it
+    // can be factorized where nothing constrains the mean elevation.
+    Eigen::SparseMatrix<double> identity(n, n);
+    identity.setIdentity();
     const Eigen::SparseMatrix<double> jt = j.transpose();
     const Eigen::SparseMatrix<double> h =
         Eigen::SparseMatrix<double>(jt * j) / s2 +
-        (12.0 / (aperture * aperture)) * prior;
+        (kRegularization * 12.0 / (aperture * aperture)) * identity;
     SelectedInversionOptions inversion;
     SelectedInversionResult result;
     if (!InverseDiagonal(h, inversion, &result)) {
       return Fail(error, "posterior covariance: " + result.message);
     }
-    for (int v = 0; v < n; ++v) sigma[v] = std::sqrt(result.diagonal[v]);
+    // The bounds cap σ: a uniform over ±aperture/2 has σ = aperture / √12.
+    for (int v = 0; v < n; ++v) {
+      sigma[v] = std::min(std::sqrt(result.diagonal[v]),
+                          diagnosis->rank_threshold_rad);
+    }
     diagnosis->factor_nonzeros = result.factor_nonzeros;
     diagnosis->inversion_seconds = Now() - inversion_start;
     diagnosis->median_sigma_rad = Median(sigma);

@@ -13,12 +13,13 @@
 //     diagonal is used. σ_data = sqrt(s² / H_data,pp) [rad], +inf where the
 //     data give no information.
 //   - Posterior: the precision H = Jᵀ J / s² over all rows (data and the
-//     smoothness of Eq. 16) plus the bounds as a prior, 12 / aperture² on
-//     the diagonal (the variance of a uniform over ±aperture/2; it keeps H
-//     invertible where neither data nor neighbours constrain φ, and caps σ
-//     at aperture / √12). σ = sqrt([H⁻¹]_pp), the diagonal by selected
-//     inversion (selected_inversion.h), not a dense inverse and not
-//     ceres::Covariance (minutes at 65k parameters).
+//     smoothness of Eq. 16), σ = sqrt([H⁻¹]_pp) by selected inversion
+//     (selected_inversion.h) of the diagonal, not a dense inverse and not
+//     ceres::Covariance (minutes at 65k parameters). The bounds cap σ at
+//     aperture / √12, the σ of a uniform over ±aperture/2; they are not a
+//     per-pixel Gaussian prior, which the smoothness would pool into a
+//     false certainty about the mean elevation of a degenerate frame (only
+//     a 1e-6 share of that precision regularizes H for its factorization).
 //   - Scale: s² = F Σ r² / (m - n) over the m non-empty data rows and n
 //     unknowns (the residual variance at the point: the cost is not a
 //     calibrated likelihood, and the Gauss-Newton covariance (JᵀJ)⁻¹ assumes
@@ -79,7 +80,7 @@ struct ElevationDiagnosis {
   Image sigma_rad;       // posterior σ(φ); NaN where not solved
   Image sigma_data_rad;  // data-only σ(φ); +inf: no information; NaN: not
                          // solved
-  int num_pixels = 0;         // mask pixels
+  int num_pixels = 0;    // mask pixels
   int num_solved_pixels = 0;  // mask pixels with a finite elevation
   int effective_rank = 0;
   double observable_fraction = 0.0;

@@ -20,3 +20,9 @@ fls3d_add_test(NAME solve_cli_test
   LIBS fls3d_io nlohmann_json::nlohmann_json)
 target_include_directories(solve_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(solve_cli_test fls3d)
+
+fls3d_add_test(NAME diagnose_cli_test
+  SOURCES diagnose_cli_test.cc
+  LIBS fls3d_io nlohmann_json::nlohmann_json)
+target_include_directories(diagnose_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(diagnose_cli_test fls3d)

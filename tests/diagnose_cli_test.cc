@@ -1,0 +1,115 @@
+// End-to-end: `fls3d diagnose` and `fls3d filter` on the shipped sample
+// (an ω_x triplet and a degenerate t_x one) write FORMAT.md's outputs, tell
+// the two apart, and reject bad input with a one-line error and no output.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli_runner.h"
+
+namespace fls3d {
+namespace {
+
+const std::string kSample = std::string(FLS3D_SOURCE_DIR) + "/datasets/sample";
+
+TEST(DiagnoseCliTest, TellsTheRollTripletFromTheSurgeOne) {
+  const std::string out = MakeTempDir("diagnose") + "/out";
+  const CliResult r =
+      RunFls3d("diagnose --dataset " + kSample + " --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* file :
+       {"000000.diagnosis.json", "000000.sigma.npy", "000000.sigma_data.npy",
+        "000000.diagnosis.png", "000001.diagnosis.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  }
+  const nlohmann::json wx =
+      nlohmann::json::parse(ReadWholeFile(out + "/000000.diagnosis.json"));
+  const nlohmann::json tx =
+      nlohmann::json::parse(ReadWholeFile(out + "/000001.diagnosis.json"));
+  // FORMAT.md's fields.
+  for (const nlohmann::json* j : {&wx, &tx}) {
+    EXPECT_TRUE((*j)["degenerate"].is_boolean());
+    EXPECT_GE((*j)["observable_fraction"].get<double>(), 0.0);
+    EXPECT_LE((*j)["observable_fraction"].get<double>(), 1.0);
+    EXPECT_GT((*j)["num_pixels"].get<int>(), 3000);
+    EXPECT_GT((*j)["thresholds"]["observable_sigma_data_rad"].get<double>(),
+              0.0);
+  }
+  EXPECT_FALSE(wx["degenerate"].get<bool>());
+  EXPECT_TRUE(tx["degenerate"].get<bool>());
+  EXPECT_GT(wx["observable_fraction"].get<double>(),
+            10 * tx["observable_fraction"].get<double>() + 0.05);
+  EXPECT_EQ(wx["source_motions"][0]["dominant_component"], "wx");
+  EXPECT_EQ(tx["source_motions"][0]["verdict"], "degenerate");
+  // With ground truth: the truth's diagnosis and the σ calibration.
+  EXPECT_EQ(wx["at_truth"]["degenerate"], false);
+  EXPECT_GT(wx["calibration"]["within_2_sigma"].get<double>(), 0.5);
+  EXPECT_NE(ReadWholeFile(out + "/000000.sigma.npy").find("(128, 32)"),
+            std::string::npos);
+}
+
+TEST(DiagnoseCliTest, FilterWritesOneRowPerTriplet) {
+  const std::string dir = MakeTempDir("filter");
+  const std::string solved = dir + "/solved";
+  ASSERT_EQ(
+      RunFls3d("solve --dataset " + kSample + " --output " + solved).exit_code,
+      0);
+  const CliResult r = RunFls3d("filter --dataset " + kSample + " --solution " +
+                               solved + " --output " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = ReadWholeFile(dir + "/filter.csv");
+  EXPECT_EQ(csv.find("target,observable_fraction,verdict,dominant_component"),
+            0u)
+      << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  const size_t wx = csv.find("\n000000,");
+  const size_t tx = csv.find("\n000001,");
+  ASSERT_NE(wx, std::string::npos);
+  ASSERT_NE(tx, std::string::npos);
+  EXPECT_NE(csv.substr(tx, 40).find(",degenerate,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.substr(wx, 40).find(",degenerate,"), std::string::npos) << csv;
+  EXPECT_NE(csv.substr(wx, 60).find(",wx,"), std::string::npos) << csv;
+  EXPECT_NE(r.out.find("1 degenerate"), std::string::npos) << r.out;
+}
+
+TEST(DiagnoseCliTest, BadInputIsAOneLineErrorWithoutOutput) {
+  const std::string dir = MakeTempDir("diagnose_bad");
+  // A solution of the wrong shape.
+  std::filesystem::create_directories(dir + "/bad_solution");
+  {
+    std::ofstream f(dir + "/bad_solution/000000.elevation.npy",
+                    std::ios::binary);
+    f << "not a npy file";
+  }
+  struct Case {
+    std::string args;
+    std::string mentions;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--dataset " + dir + "/missing", "missing"},
+           {"--dataset " + kSample + " --frame nope", "nope"},
+           {"--dataset " + kSample + " --observable_sigma_fraction 2",
+            "observable_sigma_fraction"},
+           {"--dataset " + kSample + " --degenerate_below 0.5",
+            "effective_from"},
+           {"--dataset " + kSample + " --frame 000000 --solution " + dir +
+                "/bad_solution",
+            "000000.elevation.npy"}}) {
+    for (const char* command : {"diagnose", "filter"}) {
+      const std::string out = dir + "/out";
+      const CliResult r =
+          RunFls3d(std::string(command) + " " + c.args + " --output " + out);
+      EXPECT_NE(r.exit_code, 0) << command << " " << c.args;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+          << command << " " << c.args << ": " << r.err;
+      EXPECT_NE(r.err.find(c.mentions), std::string::npos)
+          << command << " " << c.args << ": " << r.err;
+      EXPECT_FALSE(std::filesystem::exists(out + "/000000.diagnosis.json"));
+      std::filesystem::remove_all(out);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fls3d
