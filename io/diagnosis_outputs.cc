@@ -120,7 +120,7 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
   const Image log_data = LogSigmaFraction(diagnosis.sigma_data_rad, aperture);
   const Image log_post = LogSigmaFraction(diagnosis.sigma_rad, aperture);
   const int fan_width = 2 * sonar.cols() + 64;
-  const std::string unit = "log10 sigma/aperture";
+  const std::string unit = "log10 s/a";  // σ / aperture
   const std::vector<Picture> pictures = {
       ColourPicture(log_data, -3.0, 0.0, unit),
       ColourPicture(log_post, -3.0, 0.0, unit),

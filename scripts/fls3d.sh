@@ -49,12 +49,15 @@ demo() {
   local fls3d=$BUILD/apps/fls3d
   rm -rf "$out"
   mkdir -p "$out"
-  log "1/3 simulate: the built-in sample recipe (one w_x and one t_x triplet, 128 x 32)"
+  log "1/4 simulate: the built-in sample recipe (one w_x and one t_x triplet, 128 x 32)"
   "$fls3d" simulate --recipe "$ROOT/datasets/recipes/sample.json" --split test \
     --output "$out/sequence"
-  log "2/3 solve: every triplet (elevation .npy, report .json, .ply, picture .png)"
+  log "2/4 solve: every triplet (elevation .npy, report .json, .ply, picture .png)"
   "$fls3d" solve --dataset "$out/sequence" --output "$out/solve"
-  log "3/3 motion field of the paper's Fig. 4 (w_x = 10 deg, t_z = 0.1745 m, w_y = 10 deg)"
+  log "3/4 diagnose: is elevation observable? (verdict .json, sigma .npy, heat maps .png)"
+  "$fls3d" diagnose --dataset "$out/sequence" --solution "$out/solve" \
+    --output "$out/diagnose"
+  log "4/4 motion field of the paper's Fig. 4 (w_x = 10 deg, t_z = 0.1745 m, w_y = 10 deg)"
   "$fls3d" motion-field --range_m 3.5 --elevation_deg 3.5 --wx 10 \
     --output "$out/motion_field_wx" >/dev/null
   "$fls3d" motion-field --range_m 3.5 --elevation_deg 3.5 --tz 0.1745 \
@@ -62,7 +65,8 @@ demo() {
   "$fls3d" motion-field --range_m 3.5 --elevation_deg 3.5 --wy 10 \
     --output "$out/motion_field_wy" >/dev/null
   log "demo outputs in $out: pictures are $out/solve/*.solve.png, " \
-    "$out/sequence/preview/*.png and $out/motion_field_*/motion_field.png"
+    "$out/diagnose/*.diagnosis.png, $out/sequence/preview/*.png and " \
+    "$out/motion_field_*/motion_field.png"
 }
 
 case "${1:-}" in
