@@ -79,7 +79,12 @@ struct ElevationSolverOptions {
   // "eigen_sparse_normal_cholesky" (Eigen's simplicial LLT, AMD ordering), or
   // "cgnr" (conjugate gradients, Jacobi preconditioner).
   std::string linear_solver = "sparse_normal_cholesky";
-  int max_iterations = 10;           // >= 0 (measured: converged by 8-11)
+  // Iterations per pyramid level, >= 0. The error stops improving long
+  // before the cost does: median MAE over 6 simulated 512x128 triplets
+  // (w_x, t_z, w_x with speckle 0.2; two each) moved by < 5% either way
+  // between 4, 5, 6 and 10 iterations (10 converged at 8-10), at half the
+  // refinement time.
+  int max_iterations = 5;
   double function_tolerance = 1e-4;  // > 0, relative cost change
   int num_threads = 2;               // >= 1
   // Optional Ceres context (its thread pool) shared across solves, e.g. one
