@@ -11,6 +11,7 @@ add_library(fls3d_io
   sonar_json.cc
   triplet_problem.cc
   triplets_csv.cc
+  motion_verdict.cc
 )
 target_include_directories(fls3d_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_io
@@ -30,6 +31,7 @@ if(BUILD_TESTING)
       solve_outputs_test.cc
       sonar_json_test.cc
       triplets_csv_test.cc
+      motion_verdict_test.cc
     LIBS fls3d_io)
 endif()
 
