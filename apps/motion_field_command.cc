@@ -1,6 +1,9 @@
 // fls3d motion-field: the sonar motion field of Eq. 9 (exact) and Eq. 10
 // (approximate) over an azimuth sweep, for one range, elevation and motion,
 // with the resolutions ρ and γ that decide whether a displacement shows.
+// With --verdict: the image-free observability of elevation under the motion
+// over the whole fan and aperture (solver/motion_observability.h), a verdict
+// degenerate / weak / effective, verdict.json and a sensitivity heat map.
 #include <gflags/gflags.h>
 
 #include <cmath>
@@ -11,9 +14,11 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "io/atomic_file.h"
+#include "io/motion_verdict.h"
 #include "io/pictures.h"
 #include "io/sonar_json.h"
 #include "solver/motion_field.h"
+#include "solver/motion_observability.h"
 #include "solver/sonar_model.h"
 
 DEFINE_string(sonar, "",
@@ -30,6 +35,12 @@ DEFINE_double(wz, 0.0, "Rotation ω_z [deg].");
 DEFINE_double(azimuth_min_deg, -15.0, "First azimuth θ of the sweep [deg].");
 DEFINE_double(azimuth_max_deg, 15.0, "Last azimuth θ of the sweep [deg].");
 DEFINE_double(azimuth_step_deg, 0.5, "Azimuth step of the sweep [deg].");
+DEFINE_bool(verdict, false,
+            "Instead of the sweep: how far an elevation change across the "
+            "whole aperture moves pixels under this per-frame motion, over "
+            "the whole fan (--range_m, --elevation_deg and --azimuth_* are "
+            "then unused), and the verdict degenerate / weak / effective; "
+            "with --output, writes verdict.json and motion_sensitivity.png.");
 
 namespace fls3d {
 namespace {
@@ -73,6 +84,27 @@ bool CheckFlags(std::string* error) {
   return error->empty();
 }
 
+// --verdict: analyze, print the verdict and the summary, write the files.
+int RunVerdict(const SonarModel& sonar, const Twist& twist) {
+  const MotionObservabilityOptions options;
+  MotionObservability result;
+  std::string error;
+  if (!AnalyzeMotionObservability(sonar, twist, options, &result, &error)) {
+    return ReportError(kName, error);
+  }
+  if (!FLAGS_output.empty()) {
+    if (!WriteMotionVerdict(FLAGS_output, sonar, twist, options, result,
+                            &error)) {
+      return ReportError(kName, error);
+    }
+    std::cerr << "fls3d motion-field: wrote "
+              << JoinPath(FLAGS_output, "verdict.json") << " and "
+              << JoinPath(FLAGS_output, "motion_sensitivity.png") << "\n";
+  }
+  std::cout << MotionVerdictReport(options, result);
+  return 0;
+}
+
 }  // namespace
 
 int RunMotionField(int /*argc*/, char** /*argv*/) {
@@ -91,6 +123,7 @@ int RunMotionField(int /*argc*/, char** /*argv*/) {
   twist.translation_m = Eigen::Vector3d(FLAGS_tx, FLAGS_ty, FLAGS_tz);
   twist.rotation_rad = Eigen::Vector3d(DegToRad(FLAGS_wx), DegToRad(FLAGS_wy),
                                        DegToRad(FLAGS_wz));
+  if (FLAGS_verdict) return RunVerdict(sonar, twist);
   const double r = FLAGS_range_m;
   const double phi = DegToRad(FLAGS_elevation_deg);
   const double rho = sonar.range_resolution_m();

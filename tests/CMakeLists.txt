@@ -26,3 +26,6 @@ fls3d_add_test(NAME diagnose_cli_test
   LIBS fls3d_io nlohmann_json::nlohmann_json)
 target_include_directories(diagnose_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(diagnose_cli_test fls3d)
+
+# motion-field --verdict writes verdict.json, which its test parses.
+target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
 
@@ -85,6 +86,56 @@ TEST(MotionFieldCliTest, BadInputIsAOneLineErrorWithoutOutput) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out + "/motion_field.csv")) << args;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// --verdict: Section III's verdicts for the basic motions at Table I's
+// magnitudes, verdict.json and the heat map.
+TEST(MotionFieldCliTest, VerdictMatchesSectionIII) {
+  const std::string dir = MakeTempDir("mf_verdict");
+  const CliResult wx =
+      RunFls3d("motion-field --verdict --wx 5 --output " + dir);
+  ASSERT_EQ(wx.exit_code, 0) << wx.err;
+  EXPECT_EQ(wx.out.rfind("verdict: effective (dominant component wx)\n", 0), 0u)
+      << wx.out;
+  const nlohmann::json j =
+      nlohmann::json::parse(ReadWholeFile(dir + "/verdict.json"));
+  EXPECT_EQ(j["verdict"], "effective");
+  EXPECT_EQ(j["dominant_component"], "wx");
+  EXPECT_NEAR(j["motion"]["wx_deg"].get<double>(), 5.0, 1e-12);
+  // Eq. 12: ω_x cosθ / (Δθ cos²φ) beams per rad, × the 14° aperture.
+  EXPECT_NEAR(j["aperture_displacement_px"]["max"].get<double>(), 5.24, 0.01);
+  EXPECT_EQ(j["components"]["tx"]["verdict"], "degenerate");
+  EXPECT_GT(std::filesystem::file_size(dir + "/motion_sensitivity.png"), 1000u);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/motion_field.csv"));
+
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--tx 0.12", "degenerate"}, {"--ty -0.08", "degenerate"},
+      {"--wz 10", "degenerate"},   {"--wy 3", "weak"},
+      {"--tz 0.08", "effective"},  {"--wx -10", "effective"}};
+  for (const auto& [motion, verdict] : cases) {
+    const CliResult r = RunFls3d("motion-field --verdict " + motion);
+    ASSERT_EQ(r.exit_code, 0) << motion << ": " << r.err;
+    EXPECT_EQ(r.out.rfind("verdict: " + verdict, 0), 0u) << motion << r.out;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MotionFieldCliTest, VerdictBadInputWritesNothing) {
+  const std::string dir = MakeTempDir("mf_verdict_bad");
+  const std::string out = dir + "/out";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--wy inf", "--wy"},
+      {"--sonar " + dir + "/none.json", "none.json"},
+      {"--tz 0.1 --frame x", "--frame"}};
+  for (const auto& [args, named] : cases) {
+    const CliResult r =
+        RunFls3d("motion-field --verdict " + args + " --output " + out);
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out + "/verdict.json")) << args;
   }
   std::filesystem::remove_all(dir);
 }
