@@ -113,16 +113,20 @@ bool FactorizeAndInvert(const Eigen::SparseMatrix<double>& h,
   }
   result->min_pivot = d.head(computed).minCoeff();
   result->max_pivot = d.head(computed).maxCoeff();
-  const double floor =
-      options.relative_pivot_tolerance * std::max(result->max_pivot, 0.0);
+  // For SPD H, 0 < d_j ≤ H_jj (the pivot is H_jj less a positive Schur
+  // complement term), so d_j / H_jj is the share of the pivot's own scale
+  // that survived elimination; scaling H's rows and columns leaves it alone.
+  const Eigen::VectorXd h_diagonal = h.diagonal();
   for (int j = 0; j < computed; ++j) {
-    if (!std::isfinite(d(j)) || d(j) <= floor) {
-      return Fails(result,
-                   "H is not positive definite: pivot " + std::to_string(j) +
-                       " (row " + std::to_string(row_of(j)) + " of H) is " +
-                       Num(d(j)) + ", not above " +
-                       Num(options.relative_pivot_tolerance) +
-                       " x the largest pivot " + Num(result->max_pivot));
+    const double h_jj = h_diagonal(row_of(j));
+    if (!std::isfinite(d(j)) || !(d(j) > 0.0) ||
+        d(j) <= options.relative_pivot_tolerance * h_jj) {
+      return Fails(result, "H is not positive definite: pivot " +
+                               std::to_string(j) + " (row " +
+                               std::to_string(row_of(j)) + " of H) is " +
+                               Num(d(j)) + ", not above " +
+                               Num(options.relative_pivot_tolerance) +
+                               " x its diagonal entry " + Num(h_jj));
     }
   }
   if (computed < n) {

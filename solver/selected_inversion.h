@@ -36,10 +36,11 @@ struct SelectedInversionOptions {
   // Fill-reducing ordering: true = approximate minimum degree (AMD), false =
   // the natural order (kept for tests and for measuring AMD's value).
   bool use_amd_ordering = true;
-  // A pivot d_j ≤ relative_pivot_tolerance × max_k d_k (or non-finite) is
-  // rejected: H is then not (numerically) positive definite and the
-  // variances would be meaningless. In [0, 1). The default admits condition
-  // numbers up to ~1e12, beyond which 1/d_j has no correct digits left.
+  // A pivot d_j ≤ 0, non-finite, or ≤ relative_pivot_tolerance × H_jj (its
+  // diagonal entry before elimination; 0 < d_j ≤ H_jj when H is SPD) is
+  // rejected: H is then not numerically positive definite, and with fewer
+  // than ~4 significant digits left in d_j the variance would be noise.
+  // In [0, 1). The test is invariant to scaling H's rows and columns.
   double relative_pivot_tolerance = 1e-12;
 
   // False, with a message naming the field, when a field is out of range.
@@ -56,7 +57,7 @@ struct SelectedInversionResult {
   Eigen::VectorXd diagonal;
   // Nonzeros of the factor: strict lower L plus the n entries of D.
   int64_t factor_nonzeros = 0;
-  // The smallest and largest pivot d_j (the smallest decides the check).
+  // The smallest and largest pivot d_j.
   double min_pivot = 0.0;
   double max_pivot = 0.0;
   double factorization_seconds = 0.0;  // ordering + symbolic + numeric

@@ -144,6 +144,26 @@ TEST(SelectedInversionTest, ReadsOnlyTheLowerTriangle) {
   EXPECT_EQ(full.diagonal, low.diagonal);
 }
 
+// Pixels with very different information (a strong data term here, almost
+// none there) scale H's rows and columns by orders of magnitude; the pivot
+// check is relative to each pivot's own diagonal entry, so that is fine.
+TEST(SelectedInversionTest, AcceptsBadlyScaledPositiveDefiniteMatrices) {
+  std::mt19937 rng(13);
+  const SparseMatrix h = GridNormalMatrix(8, 6, true, &rng);
+  Eigen::VectorXd scale(h.rows());
+  for (int i = 0; i < h.rows(); ++i) scale(i) = std::pow(10.0, (i % 17) - 8);
+  const SparseMatrix scaled = scale.asDiagonal() * h * scale.asDiagonal();
+  SelectedInversionResult result;
+  ASSERT_TRUE(InverseDiagonal(scaled, SelectedInversionOptions(), &result))
+      << result.message;
+  // (S H S)⁻¹ = S⁻¹ H⁻¹ S⁻¹.
+  const Eigen::MatrixXd inverse = Eigen::MatrixXd(h).inverse();
+  for (int i = 0; i < h.rows(); ++i) {
+    const double expected = inverse(i, i) / (scale(i) * scale(i));
+    EXPECT_NEAR(result.diagonal(i), expected, 1e-10 * expected) << i;
+  }
+}
+
 TEST(SelectedInversionTest, RejectsMatricesThatAreNotPositiveDefinite) {
   std::mt19937 rng(9);
   SparseMatrix h = GridNormalMatrix(5, 5, false, &rng);
