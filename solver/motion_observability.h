@@ -76,8 +76,10 @@ Twist TwistComponent(const Twist& twist, int component);
 struct MotionObservabilityOptions {
   // The fan samples: evenly spread (stratum centres) over the range bins and
   // the beams, in pixel coordinates; `elevation_samples` slice midpoints
-  // over the aperture at each.
-  int range_samples = 64;      // >= 1
+  // over the aperture at each. In pixels, Eq. 9's φ-sensitivity depends on
+  // the range only through t_x's and t_y's even tangential terms (∝ 1/r),
+  // so a few range samples suffice; the azimuth carries the structure.
+  int range_samples = 16;      // >= 1
   int azimuth_samples = 64;    // >= 1
   int elevation_samples = 14;  // >= 2
   // Verdict thresholds [px], see the header comment; 0 < degenerate <

@@ -130,8 +130,13 @@ TEST(MotionObservabilityTest, BasicMotionsGetThePapersVerdicts) {
           {"wy", RotationDeg(0, sign * w, 0), MotionVerdict::kWeak, 4});
     }
   }
+  // Few samples keep the 24 cases fast (the verdicts hold at any density).
+  MotionObservabilityOptions coarse;
+  coarse.range_samples = 4;
+  coarse.azimuth_samples = 32;
+  coarse.elevation_samples = 8;
   for (const Case& c : cases) {
-    const MotionObservability result = Analyze(sonar, c.twist);
+    const MotionObservability result = Analyze(sonar, c.twist, coarse);
     const std::string what =
         std::string(c.name) + " " +
         std::to_string(c.twist.translation_m.norm()) + " m " +
@@ -182,7 +187,7 @@ TEST(MotionObservabilityTest, MixedMotionReportsComponents) {
 // The verdict flips where the thresholds say. t_z displaces every pixel by
 // the same D = |t_z| mean(cosφ) aperture / Δr, so its edges are exact.
 TEST(MotionObservabilityTest, VerdictThresholdEdges) {
-  const MotionObservabilityOptions options;
+  MotionObservabilityOptions options;
   EXPECT_EQ(VerdictOfDisplacement(0.0, 0.0999, options),
             MotionVerdict::kDegenerate);
   EXPECT_EQ(VerdictOfDisplacement(0.0, 0.1, options), MotionVerdict::kWeak);
@@ -191,6 +196,8 @@ TEST(MotionObservabilityTest, VerdictThresholdEdges) {
             MotionVerdict::kEffective);
 
   const SonarModel sonar{SonarGeometry()};
+  options.range_samples = 4;  // t_z's D is the same everywhere
+  options.azimuth_samples = 8;
   const int n = options.elevation_samples;
   double mean_cos = 0.0;
   for (int k = 0; k < n; ++k) {
@@ -201,14 +208,14 @@ TEST(MotionObservabilityTest, VerdictThresholdEdges) {
   const double tz_per_px =
       sonar.range_resolution_m() / (mean_cos * 2 * sonar.max_elevation_rad());
   const auto verdict_at = [&](double tz) {
-    return Analyze(sonar, Translation(0, 0, tz)).motion.verdict;
+    return Analyze(sonar, Translation(0, 0, tz), options).motion.verdict;
   };
   EXPECT_EQ(verdict_at(1.001 * tz_per_px), MotionVerdict::kEffective);
   EXPECT_EQ(verdict_at(0.999 * tz_per_px), MotionVerdict::kWeak);
   EXPECT_EQ(verdict_at(0.1001 * tz_per_px), MotionVerdict::kWeak);
   EXPECT_EQ(verdict_at(0.0999 * tz_per_px), MotionVerdict::kDegenerate);
   // Thresholds are options.
-  MotionObservabilityOptions strict;
+  MotionObservabilityOptions strict = options;
   strict.effective_p10_from_px = 8.0;
   EXPECT_EQ(Analyze(sonar, Translation(0, 0, 0.08), strict).motion.verdict,
             MotionVerdict::kWeak);
