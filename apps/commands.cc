@@ -16,7 +16,8 @@ const std::vector<Command>& AllCommands() {
       {"motion-field",
        "the motion field of Eq. 9/10 for a motion (CSV + Fig. 4-style plot)",
        "fls3d motion-field [--sonar sonar.json] --range_m 3.5 "
-       "--elevation_deg 3.5 --wx 10 [--tx ... --wz ...] --output DIR",
+       "--elevation_deg 3.5 --wx 10 [--tx ... --wz ...] [--verdict] "
+       "--output DIR",
        {"motion_field_command.cc"},
        {"output"},
        &RunMotionField},
