@@ -30,11 +30,10 @@ DEFINE_int32(sweep_hypotheses, 57, "Elevation hypotheses of the sweep.");
 DEFINE_bool(compensation, false,
             "Photometric compensation: affine gain/bias per source and band "
             "of range rows, fitted at the initial elevations.");
-DEFINE_int32(max_iterations, 5,
-             "Ceres iterations at most, per pyramid level.");
-DEFINE_string(linear_solver, "sparse_normal_cholesky",
-              "Ceres linear solver: sparse_normal_cholesky (SuiteSparse), "
-              "eigen_sparse_normal_cholesky or cgnr.");
+DEFINE_int32(max_iterations, 5, "Ceres iterations at most, per pyramid level.");
+DEFINE_string(linear_solver, "eigen_sparse_normal_cholesky",
+              "Ceres linear solver: eigen_sparse_normal_cholesky, "
+              "sparse_normal_cholesky (SuiteSparse's CHOLMOD) or cgnr.");
 
 namespace fls3d {
 namespace {

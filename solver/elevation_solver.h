@@ -75,10 +75,20 @@ struct ElevationSolverOptions {
   bool use_refinement = true;          // off: the sweep's map is the answer
 
   // Ceres refinement.
-  // "sparse_normal_cholesky" (SuiteSparse's CHOLMOD), or
-  // "eigen_sparse_normal_cholesky" (Eigen's simplicial LLT, AMD ordering), or
-  // "cgnr" (conjugate gradients, Jacobi preconditioner).
-  std::string linear_solver = "sparse_normal_cholesky";
+  // The normal equations' solver, all three Ceres's SPARSE_NORMAL_CHOLESKY
+  // or CGNR:
+  //   "eigen_sparse_normal_cholesky"  Eigen's simplicial LLT, AMD ordering
+  //   "sparse_normal_cholesky"        SuiteSparse's CHOLMOD (supernodal)
+  //   "cgnr"                          conjugate gradients, Jacobi
+  //                                   preconditioner (inexact steps)
+  // Eigen's is the default by measurement: Debian's CHOLMOD (SuiteSparse
+  // 5.12) opens an OpenMP parallel region per supernode, ~330k futex
+  // wake-ups per 512x128 solve even with num_threads = 1 and
+  // OMP_NUM_THREADS=1, and its idle team competes with Ceres's evaluation
+  // threads. 512x128 w_x triplet, `fls3d solve` end to end on 2 cores,
+  // median of 3: Eigen 2.19 s, CHOLMOD 2.88 s, CGNR 2.45 s; linear solve
+  // 0.44 / 0.92 / 0.29 s; same MAE for both Cholesky (CGNR 2% better).
+  std::string linear_solver = "eigen_sparse_normal_cholesky";
   // Iterations per pyramid level, >= 0. The error stops improving long
   // before the cost does: median MAE over 6 simulated 512x128 triplets
   // (w_x, t_z, w_x with speckle 0.2; two each) moved by < 5% either way
