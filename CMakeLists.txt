@@ -33,6 +33,8 @@ find_package(gflags REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
+# Header-only k-d tree for the evaluation's nearest neighbours (eval/).
+find_package(nanoflann REQUIRED)
 
 include(cmake/Fls3dHelpers.cmake)
 if(BUILD_TESTING)
@@ -50,6 +52,7 @@ set(FLS3D_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder holding shared/data (ARIS tables and samples)")
 
 add_subdirectory(solver)
+add_subdirectory(eval)
 add_subdirectory(io)
 add_subdirectory(datasets)
 add_subdirectory(apps)

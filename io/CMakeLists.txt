@@ -15,7 +15,7 @@ add_library(fls3d_io
 )
 target_include_directories(fls3d_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_io
-  PUBLIC fls3d_solver
+  PUBLIC fls3d_solver fls3d_eval
   PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(fls3d_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

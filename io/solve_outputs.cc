@@ -12,28 +12,6 @@
 
 namespace fls3d {
 
-ElevationErrorStats CompareElevation(const Image& estimate,
-                                     const Image& truth) {
-  ElevationErrorStats stats;
-  if (estimate.rows() != truth.rows() || estimate.cols() != truth.cols()) {
-    return stats;
-  }
-  std::vector<double> errors;
-  for (size_t p = 0; p < truth.size(); ++p) {
-    const double e = estimate.data()[p], t = truth.data()[p];
-    if (std::isfinite(e) && std::isfinite(t)) errors.push_back(std::abs(e - t));
-  }
-  stats.num_pixels = static_cast<int>(errors.size());
-  if (errors.empty()) return stats;
-  double sum = 0.0;
-  for (double e : errors) sum += e;
-  stats.mae_rad = sum / errors.size();
-  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2,
-                   errors.end());
-  stats.median_abs_error_rad = errors[errors.size() / 2];
-  return stats;
-}
-
 std::string SolveReportJson(const std::string& name,
                             const SolveSummary& summary,
                             const ElevationSolution& solution,

@@ -10,17 +10,10 @@
 
 #include <string>
 
+#include "eval/elevation_error.h"  // CompareElevation, the report's MAE
 #include "solver/elevation_solver.h"
 
 namespace fls3d {
-
-// Error statistics against ground truth, over pixels with both values.
-struct ElevationErrorStats {
-  int num_pixels = 0;
-  double mae_rad = 0.0;
-  double median_abs_error_rad = 0.0;
-};
-ElevationErrorStats CompareElevation(const Image& estimate, const Image& truth);
 
 // The report as JSON text; `truth` may be null.
 std::string SolveReportJson(const std::string& name,

@@ -16,16 +16,6 @@ namespace {
 
 class SolveOutputsTest : public TempDirTest {};
 
-TEST_F(SolveOutputsTest, CompareElevationCountsOnlyPixelsWithBoth) {
-  Image estimate(2, 2, 0.1f), truth(2, 2, 0.0f);
-  estimate(0, 0) = std::nanf("");
-  truth(1, 1) = std::nanf("");
-  estimate(0, 1) = 0.3f;
-  const ElevationErrorStats stats = CompareElevation(estimate, truth);
-  EXPECT_EQ(stats.num_pixels, 2);  // (0,1) and (1,0)
-  EXPECT_NEAR(stats.mae_rad, 0.2, 1e-6);
-}
-
 TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
   SonarGeometry geometry;
   geometry.num_range_bins = 8;

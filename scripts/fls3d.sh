@@ -16,6 +16,8 @@ BUILD=${FLS3D_BUILD_DIR:-$ROOT/build}
 PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev
   libopencv-dev libsuitesparse-dev libgflags-dev libgoogle-glog-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev)
+# The k-d tree of the evaluation metrics (eval/cloud_metrics.cc).
+PACKAGES+=(libnanoflann-dev)
 
 log() { printf '[fls3d] %s\n' "$*" >&2; }
 

@@ -1,0 +1,65 @@
+// Every metric of the paper's Table II for one predicted elevation map
+// against its ground truth, and their aggregation over frames:
+//   MAE (Eq. 18, radians; elevation_error.h), chamfer distance (Eq. 19) and
+//   f-scores (cloud_metrics.h) between the point clouds of Eq. 3
+//   (point_cloud.h). The predicted cloud holds every pixel with a finite
+//   prediction, the ground-truth cloud every pixel with a finite truth.
+#ifndef FLS3D_EVAL_FRAME_METRICS_H_
+#define FLS3D_EVAL_FRAME_METRICS_H_
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "eval/cloud_metrics.h"
+#include "eval/elevation_error.h"
+#include "solver/image.h"
+#include "solver/sonar_model.h"
+
+namespace fls3d {
+
+struct EvalOptions {
+  CloudMetricsOptions cloud;
+
+  bool Check(std::string* error) const;  // names the field: "cloud.<field>"
+};
+
+struct FrameMetrics {
+  std::string frame;  // the target frame's name
+  ElevationErrorStats elevation;
+  CloudComparison cloud;
+};
+
+// False, naming the map, when predicted or truth is not
+// sonar.rows() x sonar.cols(). Requires options.Check().
+bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,
+                   const Image& predicted_rad, const Image& truth_rad,
+                   const EvalOptions& options, FrameMetrics* metrics,
+                   std::string* error);
+
+// The metrics as named numbers, in a fixed order (the columns of the CSV
+// and Markdown outputs): counts, then MAE, then cloud metrics. f-score
+// names carry the threshold in millimetres, e.g. "fscore_1mm".
+std::vector<std::pair<std::string, double>> MetricValues(
+    const FrameMetrics& metrics);
+
+// A threshold as the metric names print it: 0.001 -> "1mm", 5e-4 -> "0.5mm".
+std::string ThresholdLabel(double threshold_m);
+
+// One metric over frames: mean and median of its finite values, and how
+// many frames had one (a metric is NaN where it is undefined, e.g. the
+// chamfer distance of an empty prediction).
+struct MetricAggregate {
+  std::string name;
+  double mean = 0.0;    // NaN when count = 0
+  double median = 0.0;  // NaN when count = 0
+  int count = 0;
+};
+
+// Per metric of MetricValues, same order; empty when `frames` is.
+std::vector<MetricAggregate> AggregateMetrics(
+    const std::vector<FrameMetrics>& frames);
+
+}  // namespace fls3d
+
+#endif  // FLS3D_EVAL_FRAME_METRICS_H_
