@@ -11,5 +11,7 @@ add_executable(fls3d
   motion_field_command.cc
   simulate_command.cc
   solve_command.cc
+  eval_command.cc
 )
 target_link_libraries(fls3d PRIVATE fls3d_datasets fls3d_aris fls3d_io fls3d_solver gflags)
+target_link_libraries(fls3d PRIVATE fls3d_eval)

@@ -10,6 +10,7 @@ int RunSimulate(int argc, char** argv);
 int RunSolve(int argc, char** argv);
 int RunDiagnose(int argc, char** argv);
 int RunFilter(int argc, char** argv);
+int RunEval(int argc, char** argv);
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
@@ -60,6 +61,13 @@ const std::vector<Command>& AllCommands() {
        {"simulate_command.cc"},
        {"output", "threads"},
        &RunSimulate},
+      {"eval",
+       "Table II metrics (MAE, chamfer, f-score) of predictions vs truth",
+       "fls3d eval --dataset SEQ --predictions OUT [--frame NAME] --output "
+       "DIR",
+       {"eval_command.cc"},
+       {"dataset", "frame", "output"},
+       &RunEval},
   };
   return commands;
 }

@@ -2,6 +2,7 @@
 add_library(fls3d_io
   atomic_file.cc
   diagnosis_outputs.cc
+  eval_outputs.cc
   frames_csv.cc
   npy_file.cc
   pictures.cc
@@ -23,6 +24,7 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME io_test
     SOURCES
       atomic_file_test.cc
+      eval_outputs_test.cc
       frames_csv_test.cc
       npy_file_test.cc
       pictures_test.cc

@@ -29,3 +29,9 @@ add_dependencies(diagnose_cli_test fls3d)
 
 # motion-field --verdict writes verdict.json, which its test parses.
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
+
+fls3d_add_test(NAME eval_cli_test
+  SOURCES eval_cli_test.cc
+  LIBS fls3d_io nlohmann_json::nlohmann_json)
+target_include_directories(eval_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(eval_cli_test fls3d)

@@ -1,0 +1,93 @@
+// fls3d eval: the paper's Table II metrics (MAE, chamfer distance, f-score
+// at 1 and 3 mm) of predicted elevation maps against a sequence's ground
+// truth, per frame and aggregated (eval/frame_metrics.h).
+#include <gflags/gflags.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "eval/frame_metrics.h"
+#include "io/atomic_file.h"
+#include "io/eval_outputs.h"
+#include "io/npy_file.h"
+#include "io/sequence.h"
+
+DEFINE_string(predictions, "",
+              "Folder of predicted NAME.elevation.npy maps (fls3d solve "
+              "--output), one per target frame evaluated.");
+
+namespace fls3d {
+namespace {
+
+constexpr char kName[] = "eval";
+
+// PRED/NAME.elevation.npy: the sonar's size; NaN (unsolved) is allowed,
+// ±inf is not a FORMAT.md elevation.
+bool LoadPrediction(const Sequence& sequence, const std::string& name,
+                    Image* predicted, std::string* error) {
+  const std::string path = JoinPath(FLAGS_predictions, name + ".elevation.npy");
+  if (!ReadNpyFloat32(path, sequence.sonar.num_range_bins,
+                      sequence.sonar.num_beams, predicted, error)) {
+    return false;
+  }
+  for (int i = 0; i < predicted->rows(); ++i) {
+    for (int j = 0; j < predicted->cols(); ++j) {
+      if (std::isinf((*predicted)(i, j))) {
+        *error = path + ": value at (" + std::to_string(i) + ", " +
+                 std::to_string(j) + ") is infinite (NaN marks no estimate)";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int RunEval(int /*argc*/, char** /*argv*/) {
+  if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
+  if (FLAGS_predictions.empty())
+    return ReportError(kName, "--predictions is required");
+  if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
+  const EvalOptions options;
+  std::string error;
+  Sequence sequence;
+  std::vector<Triplet> triplets;
+  if (!LoadSequence(FLAGS_dataset, &sequence, &error) ||
+      !SelectTriplets(sequence, FLAGS_frame, &triplets, &error)) {
+    return ReportError(kName, error);
+  }
+  const SonarModel sonar(sequence.sonar);
+  // Read and evaluate everything before writing anything.
+  std::vector<FrameMetrics> frames;
+  for (const Triplet& triplet : triplets) {
+    Image truth, predicted;
+    bool present = false;
+    if (!LoadGroundTruthElevation(sequence, triplet.target, &truth, &present,
+                                  &error)) {
+      return ReportError(kName, error);
+    }
+    if (!present) {
+      return ReportError(kName, sequence.ElevationPath(triplet.target) +
+                                    ": missing (eval needs ground truth)");
+    }
+    FrameMetrics metrics;
+    if (!LoadPrediction(sequence, triplet.target, &predicted, &error) ||
+        !EvaluateFrame(sonar, triplet.target, predicted, truth, options,
+                       &metrics, &error)) {
+      return ReportError(kName, error);
+    }
+    frames.push_back(metrics);
+  }
+  if (!MakeDirectories(FLAGS_output, &error) ||
+      !WriteEvalOutputs(FLAGS_output, {FLAGS_dataset, FLAGS_predictions},
+                        options, frames, &error)) {
+    return ReportError(kName, error);
+  }
+  std::cout << EvalMarkdown(frames, AggregateMetrics(frames)) << std::flush;
+  return 0;
+}
+
+}  // namespace fls3d
