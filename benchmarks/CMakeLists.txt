@@ -12,3 +12,18 @@ target_compile_definitions(bench_solver PRIVATE
 fls3d_add_benchmark(NAME bench_selected_inversion
   SOURCES selected_inversion_benchmark.cc
   LIBS fls3d_solver)
+
+# Warp, cost and Jacobian evaluation, evaluation metrics (issue 6).
+fls3d_add_benchmark(NAME bench_micro
+  SOURCES micro_benchmark.cc
+  LIBS fls3d_datasets fls3d_io fls3d_eval fls3d_solver)
+target_compile_definitions(bench_micro PRIVATE
+  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The paper's Table II: simulate, solve and evaluate the six basic motions
+# (a plain program: one timed run of the pipeline, a table as its result).
+add_executable(table2 table2.cc)
+target_link_libraries(table2 PRIVATE fls3d_datasets fls3d_io fls3d_eval
+  fls3d_solver gflags)
+target_compile_definitions(table2 PRIVATE
+  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

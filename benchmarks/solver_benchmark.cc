@@ -5,18 +5,15 @@
 //   build/benchmarks/bench_solver [--benchmark_filter=512]
 //
 // Each size renders one noise-free w_x triplet of the w_x recipe once (not
-// timed) into a temporary folder.
+// timed) into a temporary folder (bench_sequence.h).
 #include <benchmark/benchmark.h>
 #include <glog/logging.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
-#include <map>
 
-#include "datasets/dataset_generator.h"
-#include "datasets/recipe.h"
+#include "benchmarks/bench_sequence.h"
 #include "io/sequence.h"
 #include "io/solve_outputs.h"
 #include "io/triplet_problem.h"
@@ -24,33 +21,6 @@
 
 namespace fls3d {
 namespace {
-
-// A noise-free one-triplet w_x sequence with rows x cols pixels.
-const std::string& SequenceFolder(int rows, int cols) {
-  static std::map<std::pair<int, int>, std::string> folders;
-  auto it = folders.find({rows, cols});
-  if (it != folders.end()) return it->second;
-  Recipe recipe;
-  std::string error;
-  CHECK(ReadRecipe(std::string(FLS3D_SOURCE_DIR) + "/datasets/recipes/wx.json",
-                   &recipe, &error))
-      << error;
-  recipe.sonar.num_range_bins = rows;
-  recipe.sonar.num_beams = cols;
-  recipe.noise.speckle_looks = 0.0;
-  recipe.noise.gaussian_sigma = 0.0;
-  GenerateOptions options;
-  options.triplets = 1;
-  const std::string folder =
-      (std::filesystem::temp_directory_path() /
-       ("fls3d_bench_solver_" + std::to_string(rows) + "x" +
-        std::to_string(cols) + "_" + std::to_string(::getpid())))
-          .string();
-  std::filesystem::remove_all(folder);
-  GenerateSummary summary;
-  CHECK(GenerateSequence(recipe, options, folder, &summary, &error)) << error;
-  return folders[{rows, cols}] = folder;
-}
 
 double PeakRssMiB() {
   rusage usage;
@@ -61,7 +31,7 @@ double PeakRssMiB() {
 void BM_SolveTriplet(benchmark::State& state) {
   const int rows = static_cast<int>(state.range(0));
   const int cols = static_cast<int>(state.range(1));
-  const std::string& folder = SequenceFolder(rows, cols);
+  const std::string& folder = SimulatedWxSequence(rows, cols);
   const std::string output = folder + "_out";
   std::filesystem::create_directories(output);
   SolveSummary summary;
