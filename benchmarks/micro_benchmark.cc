@@ -8,11 +8,16 @@
 //   build/benchmarks/bench_micro [--benchmark_filter=Jacobian]
 //
 // The solver keeps its ceres::Problem inside SolveElevation, so the cost
-// benchmarks build a problem of the same residual blocks here: per mask
-// pixel with ground truth, the cached photometric term and the
-// constant-elevation SSIM window per source that sees it, and Eq. 16 towards
-// the next pixel in range and azimuth, with the solver's default weights and
-// losses; the warp cache refreshes at every evaluation, as in a solve.
+// benchmarks build the same residual blocks here: per mask pixel with ground
+// truth, the cached photometric term and the constant-elevation SSIM window
+// per source that sees it, and Eq. 16 towards the next pixel in range and
+// azimuth, with the solver's default weights and losses. One evaluation =
+// refresh the warp cache (its threads, as in a solve), then every block's
+// cost functor and robust loss, on one thread; the Jacobian variant also
+// asks every functor for its Jacobian. This times the functors themselves:
+// ceres::Problem::Evaluate would add Ceres's per-call program setup, which
+// a solve's iterations do not pay. A ceres::Problem of the same blocks checks
+// once that the loop's cost is Ceres's.
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
@@ -83,20 +88,34 @@ class FrameProblem {
     ceres::Problem::Options options;
     options.evaluation_callback = cache_.get();
     options.disable_all_safety_checks = true;
-    problem_ = std::make_unique<ceres::Problem>(options);
+    options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(options);
+    auto add = [&](ceres::CostFunction* cost, ceres::LossFunction* loss,
+                   double* a, double* b) {
+      blocks_.push_back(
+          {std::unique_ptr<ceres::CostFunction>(cost), loss, {a, b}});
+      if (b == nullptr) {
+        problem.AddResidualBlock(cost, loss, a);
+      } else {
+        problem.AddResidualBlock(cost, loss, a, b);
+      }
+    };
     const double w = defaults.lambda_r;
     // The photometric weight averages over the k sources that see a pixel.
     std::vector<ceres::LossFunction*> photometric(warps_.size() + 1);
     for (size_t k = 1; k < photometric.size(); ++k) {
-      photometric[k] = new ceres::ScaledLoss(
+      losses_.emplace_back(new ceres::ScaledLoss(
           new ceres::SoftLOneLoss(defaults.photometric_l1_scale),
           w * (1 - defaults.beta) / k / defaults.photometric_l1_scale,
-          ceres::TAKE_OWNERSHIP);
+          ceres::TAKE_OWNERSHIP));
+      photometric[k] = losses_.back().get();
     }
-    auto* smoothness = new ceres::ScaledLoss(
+    losses_.emplace_back(new ceres::ScaledLoss(
         new ceres::SoftLOneLoss(defaults.smoothness_l1_scale),
         defaults.lambda_s / defaults.smoothness_l1_scale,
-        ceres::TAKE_OWNERSHIP);
+        ceres::TAKE_OWNERSHIP));
+    ceres::LossFunction* smoothness = losses_.back().get();
     std::vector<std::array<int, 9>> windows;
     for (int i = 0; i < kRows; ++i) {
       for (int j = 0; j < kCols; ++j) {
@@ -107,10 +126,9 @@ class FrameProblem {
           if (warps_[s].Warp(i, j, phi_[v]).inside) seen.push_back(s);
         }
         for (int s : seen) {
-          problem_->AddResidualBlock(
-              new CachedPhotometricCost(cache_.get(), cache_->Slot(v, s),
+          add(new CachedPhotometricCost(cache_.get(), cache_->Slot(v, s),
                                         data.target(i, j)),
-              photometric[seen.size()], &phi_[v]);
+              photometric[seen.size()], &phi_[v], nullptr);
         }
         std::array<int, 9> window;
         std::array<double, 9> target;
@@ -123,11 +141,10 @@ class FrameProblem {
         }
         if (complete && !seen.empty()) {
           for (int s : seen) {
-            problem_->AddResidualBlock(
-                new CachedWindowSsimCost(
+            add(new CachedWindowSsimCost(
                     cache_.get(), cache_->WindowSlot(int(windows.size()), s, 0),
                     target, w * defaults.beta / seen.size()),
-                nullptr, &phi_[v]);
+                nullptr, &phi_[v], nullptr);
           }
           windows.push_back(window);
         }
@@ -135,8 +152,7 @@ class FrameProblem {
           if (i + di >= kRows || j + dj >= kCols) continue;
           const int u = index[size_t(i + di) * kCols + j + dj];
           if (u < 0) continue;
-          problem_->AddResidualBlock(
-              SmoothnessCost::Create(
+          add(SmoothnessCost::Create(
                   SmoothnessCost::EdgeWeight(data.target(i, j),
                                              data.target(i + di, j + dj)) /
                   aperture),
@@ -145,29 +161,44 @@ class FrameProblem {
       }
     }
     cache_->EnableWindows(windows);
+    double ceres_cost = 0.0;
+    CHECK(problem.Evaluate(ceres::Problem::EvaluateOptions(), &ceres_cost,
+                           nullptr, nullptr, nullptr));
+    const double cost = Evaluate(false);
+    CHECK_NEAR(cost, ceres_cost, 1e-9 * ceres_cost);
   }
 
-  // One evaluation at the current elevations: the cost, and with
-  // `jacobians` every block's Jacobian folded into the gradient (what an
-  // iteration of the solve evaluates, without Ceres's CRS assembly).
+  // The total cost Σ ½ ρ(r²) at the current elevations; with `jacobians`
+  // every functor also writes dr/dφ of each of its parameters.
   double Evaluate(bool jacobians) {
-    ceres::Problem::EvaluateOptions options;
-    options.num_threads = ElevationSolverOptions().num_threads;
+    cache_->Update();
     double cost = 0.0;
-    CHECK(problem_->Evaluate(options, &cost, nullptr,
-                             jacobians ? &gradient_ : nullptr, nullptr));
+    for (const Block& b : blocks_) {
+      double residual = 0.0, jacobian[2];
+      double* jacobian_ptrs[2] = {&jacobian[0], &jacobian[1]};
+      CHECK(b.cost->Evaluate(b.parameters.data(), &residual,
+                             jacobians ? jacobian_ptrs : nullptr));
+      double rho[3] = {residual * residual, 1.0, 0.0};
+      if (b.loss != nullptr) b.loss->Evaluate(residual * residual, rho);
+      cost += 0.5 * rho[0];
+    }
     return cost;
   }
   int num_parameters() const { return static_cast<int>(phi_.size()); }
-  int num_residual_blocks() const { return problem_->NumResidualBlocks(); }
+  int num_residual_blocks() const { return static_cast<int>(blocks_.size()); }
 
  private:
   std::vector<double> phi_;
   std::vector<InverseWarp> warps_;
   std::vector<const Image*> images_;
   std::unique_ptr<WarpCache> cache_;
-  std::unique_ptr<ceres::Problem> problem_;
-  std::vector<double> gradient_;
+  struct Block {
+    std::unique_ptr<ceres::CostFunction> cost;
+    ceres::LossFunction* loss;  // in losses_, or null
+    std::array<double*, 2> parameters;
+  };
+  std::vector<std::unique_ptr<ceres::LossFunction>> losses_;
+  std::vector<Block> blocks_;
 };
 
 FrameProblem& Problem() {
