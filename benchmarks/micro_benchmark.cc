@@ -9,12 +9,12 @@
 //
 // The solver keeps its ceres::Problem inside SolveElevation, so the cost
 // benchmarks build the same residual blocks here: per mask pixel with ground
-// truth, the cached photometric term and the constant-elevation SSIM window
-// per source that sees it, and Eq. 16 towards the next pixel in range and
-// azimuth, with the solver's default weights and losses. One evaluation =
-// refresh the warp cache (its threads, as in a solve), then every block's
-// cost functor and robust loss, on one thread; the Jacobian variant also
-// asks every functor for its Jacobian. This times the functors themselves:
+// truth, one PixelDataCost (photometric and constant-elevation SSIM terms of
+// every source that sees it) and one SmoothnessStencilCost (Eq. 16 towards
+// the next pixel in range and azimuth), with the solver's default weights.
+// One evaluation = refresh the warp cache (its threads, as in a solve), then
+// every block's cost functor on one thread; the Jacobian variant also asks
+// every functor for its Jacobian. This times the functors themselves:
 // ceres::Problem::Evaluate would add Ceres's per-call program setup, which
 // a solve's iterations do not pay. A ceres::Problem of the same blocks checks
 // once that the loop's cost is Ceres's.
@@ -29,6 +29,7 @@
 #include "eval/frame_metrics.h"
 #include "solver/elevation_solver.h"
 #include "solver/inverse_warp.h"
+#include "solver/pixel_data_cost.h"
 #include "solver/smoothness_cost.h"
 #include "solver/warp_cache.h"
 
@@ -58,7 +59,8 @@ void BM_WarpImage(benchmark::State& state) {
 }
 BENCHMARK(BM_WarpImage)->Unit(benchmark::kMillisecond);
 
-// The residual blocks of one frame at the ground-truth elevations.
+// The residual blocks of one frame at the ground-truth elevations, as the
+// solver's default (per-pixel) path builds them.
 class FrameProblem {
  public:
   explicit FrameProblem(const LoadedTriplet& t) {
@@ -76,8 +78,9 @@ class FrameProblem {
     }
     std::vector<WarpCache::Pixel> pixels(phi_.size());
     for (int p = 0; p < kRows * kCols; ++p) {
-      if (index[p] >= 0)
+      if (index[p] >= 0) {
         pixels[index[p]] = {p / kCols, p % kCols, &phi_[index[p]]};
+      }
     }
     for (const ElevationSource& s : data.sources) {
       warps_.emplace_back(sonar, s.source_from_target);
@@ -89,33 +92,12 @@ class FrameProblem {
     options.evaluation_callback = cache_.get();
     options.disable_all_safety_checks = true;
     options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(options);
-    auto add = [&](ceres::CostFunction* cost, ceres::LossFunction* loss,
-                   double* a, double* b) {
-      blocks_.push_back(
-          {std::unique_ptr<ceres::CostFunction>(cost), loss, {a, b}});
-      if (b == nullptr) {
-        problem.AddResidualBlock(cost, loss, a);
-      } else {
-        problem.AddResidualBlock(cost, loss, a, b);
-      }
+    auto add = [&](ceres::CostFunction* cost, std::vector<double*> params) {
+      problem.AddResidualBlock(cost, nullptr, params);
+      blocks_.push_back({std::unique_ptr<ceres::CostFunction>(cost), params});
+      max_residuals_ = std::max(max_residuals_, cost->num_residuals());
     };
-    const double w = defaults.lambda_r;
-    // The photometric weight averages over the k sources that see a pixel.
-    std::vector<ceres::LossFunction*> photometric(warps_.size() + 1);
-    for (size_t k = 1; k < photometric.size(); ++k) {
-      losses_.emplace_back(new ceres::ScaledLoss(
-          new ceres::SoftLOneLoss(defaults.photometric_l1_scale),
-          w * (1 - defaults.beta) / k / defaults.photometric_l1_scale,
-          ceres::TAKE_OWNERSHIP));
-      photometric[k] = losses_.back().get();
-    }
-    losses_.emplace_back(new ceres::ScaledLoss(
-        new ceres::SoftLOneLoss(defaults.smoothness_l1_scale),
-        defaults.lambda_s / defaults.smoothness_l1_scale,
-        ceres::TAKE_OWNERSHIP));
-    ceres::LossFunction* smoothness = losses_.back().get();
     std::vector<std::array<int, 9>> windows;
     for (int i = 0; i < kRows; ++i) {
       for (int j = 0; j < kCols; ++j) {
@@ -125,38 +107,51 @@ class FrameProblem {
         for (int s = 0; s < int(warps_.size()); ++s) {
           if (warps_[s].Warp(i, j, phi_[v]).inside) seen.push_back(s);
         }
-        for (int s : seen) {
-          add(new CachedPhotometricCost(cache_.get(), cache_->Slot(v, s),
-                                        data.target(i, j)),
-              photometric[seen.size()], &phi_[v], nullptr);
-        }
-        std::array<int, 9> window;
-        std::array<double, 9> target;
-        bool complete = i > 0 && j > 0 && i < kRows - 1 && j < kCols - 1;
-        for (int m = 0; m < 9 && complete; ++m) {
-          const int ii = i + m / 3 - 1, jj = j + m % 3 - 1;
-          window[m] = index[size_t(ii) * kCols + jj];
-          target[m] = data.target(ii, jj);
-          complete = window[m] >= 0;
-        }
-        if (complete && !seen.empty()) {
-          for (int s : seen) {
-            add(new CachedWindowSsimCost(
-                    cache_.get(), cache_->WindowSlot(int(windows.size()), s, 0),
-                    target, w * defaults.beta / seen.size()),
-                nullptr, &phi_[v], nullptr);
+        if (!seen.empty()) {
+          const double k = double(seen.size());
+          PixelDataCost::Weights weights;
+          weights.photometric = defaults.lambda_r * (1 - defaults.beta) / k;
+          weights.photometric_scale = defaults.photometric_l1_scale;
+          std::array<int, 9> window;
+          std::array<double, 9> target{};
+          bool complete = i > 0 && j > 0 && i < kRows - 1 && j < kCols - 1;
+          for (int m = 0; m < 9 && complete; ++m) {
+            const int ii = i + m / 3 - 1, jj = j + m % 3 - 1;
+            window[m] = index[size_t(ii) * kCols + jj];
+            target[m] = data.target(ii, jj);
+            complete = window[m] >= 0;
           }
-          windows.push_back(window);
+          int window_index = -1;
+          if (complete) {
+            window_index = static_cast<int>(windows.size());
+            windows.push_back(window);
+            weights.ssim = defaults.lambda_r * defaults.beta / k;
+          }
+          add(new PixelDataCost(cache_.get(), v, seen, data.target(i, j),
+                                window_index, target, weights),
+              {&phi_[v]});
         }
+        // Eq. 16 towards the next pixel in range and azimuth.
+        std::array<double, 2> edge;
+        std::vector<double*> params = {&phi_[v]};
         for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}}) {
           if (i + di >= kRows || j + dj >= kCols) continue;
           const int u = index[size_t(i + di) * kCols + j + dj];
           if (u < 0) continue;
-          add(SmoothnessCost::Create(
-                  SmoothnessCost::EdgeWeight(data.target(i, j),
-                                             data.target(i + di, j + dj)) /
-                  aperture),
-              smoothness, &phi_[v], &phi_[u]);
+          edge[params.size() - 1] =
+              SmoothnessCost::EdgeWeight(data.target(i, j),
+                                         data.target(i + di, j + dj)) /
+              aperture;
+          params.push_back(&phi_[u]);
+        }
+        if (params.size() == 2) {
+          add(SmoothnessStencilCost<1>::Create({edge[0]}, defaults.lambda_s,
+                                               defaults.smoothness_l1_scale),
+              params);
+        } else if (params.size() == 3) {
+          add(SmoothnessStencilCost<2>::Create(edge, defaults.lambda_s,
+                                               defaults.smoothness_l1_scale),
+              params);
         }
       }
     }
@@ -168,19 +163,22 @@ class FrameProblem {
     CHECK_NEAR(cost, ceres_cost, 1e-9 * ceres_cost);
   }
 
-  // The total cost Σ ½ ρ(r²) at the current elevations; with `jacobians`
-  // every functor also writes dr/dφ of each of its parameters.
+  // The total cost ½ Σ |f|² at the current elevations (the losses are
+  // folded into the residuals, robust_l1.h); with `jacobians` every functor
+  // also writes df/dφ of each of its parameters.
   double Evaluate(bool jacobians) {
     cache_->Update();
+    std::vector<double> residuals(max_residuals_);
+    std::vector<double> jacobian(3 * max_residuals_);
+    double* jacobian_ptrs[3] = {&jacobian[0], &jacobian[max_residuals_],
+                                &jacobian[2 * max_residuals_]};
     double cost = 0.0;
     for (const Block& b : blocks_) {
-      double residual = 0.0, jacobian[2];
-      double* jacobian_ptrs[2] = {&jacobian[0], &jacobian[1]};
-      CHECK(b.cost->Evaluate(b.parameters.data(), &residual,
+      CHECK(b.cost->Evaluate(b.parameters.data(), residuals.data(),
                              jacobians ? jacobian_ptrs : nullptr));
-      double rho[3] = {residual * residual, 1.0, 0.0};
-      if (b.loss != nullptr) b.loss->Evaluate(residual * residual, rho);
-      cost += 0.5 * rho[0];
+      for (int r = 0; r < b.cost->num_residuals(); ++r) {
+        cost += 0.5 * residuals[r] * residuals[r];
+      }
     }
     return cost;
   }
@@ -188,17 +186,16 @@ class FrameProblem {
   int num_residual_blocks() const { return static_cast<int>(blocks_.size()); }
 
  private:
+  struct Block {
+    std::unique_ptr<ceres::CostFunction> cost;
+    std::vector<double*> parameters;  // 1 to 3 blocks of size 1
+  };
   std::vector<double> phi_;
   std::vector<InverseWarp> warps_;
   std::vector<const Image*> images_;
   std::unique_ptr<WarpCache> cache_;
-  struct Block {
-    std::unique_ptr<ceres::CostFunction> cost;
-    ceres::LossFunction* loss;  // in losses_, or null
-    std::array<double*, 2> parameters;
-  };
-  std::vector<std::unique_ptr<ceres::LossFunction>> losses_;
   std::vector<Block> blocks_;
+  int max_residuals_ = 1;
 };
 
 FrameProblem& Problem() {
