@@ -2,22 +2,19 @@
 // one noise-free 512x128 w_x triplet (bench_sequence.h):
 //   BM_WarpImage            Algorithm 1 over a full image (WarpImage)
 //   BM_CostEvaluation       one cost evaluation of an Eq. 15-17 problem
-//   BM_JacobianEvaluation   one residual + Jacobian (+ gradient) evaluation
+//   BM_JacobianEvaluation   one residual + Jacobian evaluation
 //   BM_EvalMetrics          MAE, chamfer distance and f-scores of one frame
 //
 //   build/benchmarks/bench_micro [--benchmark_filter=Jacobian]
 //
-// The solver keeps its ceres::Problem inside SolveElevation, so the cost
-// benchmarks build the same residual blocks here: per mask pixel with ground
-// truth, one PixelDataCost (photometric and constant-elevation SSIM terms of
-// every source that sees it) and one SmoothnessStencilCost (Eq. 16 towards
-// the next pixel in range and azimuth), with the solver's default weights.
-// One evaluation = refresh the warp cache (its threads, as in a solve), then
-// every block's cost functor on one thread; the Jacobian variant also asks
-// every functor for its Jacobian. This times the functors themselves:
-// ceres::Problem::Evaluate would add Ceres's per-call program setup, which
-// a solve's iterations do not pay. A ceres::Problem of the same blocks checks
-// once that the loop's cost is Ceres's.
+// The cost benchmarks take the solver's own problem (ElevationObjective with
+// the default options) at the ground-truth elevations. One evaluation =
+// refresh the warp cache (its threads, as in a solve), then evaluate every
+// residual block (functor and loss) through Ceres on one thread; the
+// Jacobian variant also asks for each block's Jacobian. Blocks are
+// evaluated one by one because ceres::Problem::Evaluate adds a per-call
+// program setup that a solve's iterations do not pay; a Problem::Evaluate
+// checks the total once.
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
@@ -27,11 +24,9 @@
 
 #include "benchmarks/bench_sequence.h"
 #include "eval/frame_metrics.h"
+#include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
 #include "solver/inverse_warp.h"
-#include "solver/pixel_data_cost.h"
-#include "solver/smoothness_cost.h"
-#include "solver/warp_cache.h"
 
 namespace fls3d {
 namespace {
@@ -59,143 +54,70 @@ void BM_WarpImage(benchmark::State& state) {
 }
 BENCHMARK(BM_WarpImage)->Unit(benchmark::kMillisecond);
 
-// The residual blocks of one frame at the ground-truth elevations, as the
-// solver's default (per-pixel) path builds them.
+// The solver's problem of one frame (ElevationObjective, default options)
+// at the ground-truth elevations of the mask pixels.
 class FrameProblem {
  public:
   explicit FrameProblem(const LoadedTriplet& t) {
     const ElevationProblemData& data = t.data.problem;
-    const ElevationSolverOptions defaults;
-    const SonarModel& sonar = *t.sonar;
-    const double aperture = 2.0 * sonar.max_elevation_rad();
-    std::vector<int> index(size_t(kRows) * kCols, -1);
-    for (int p = 0; p < kRows * kCols; ++p) {
-      const float phi = t.data.truth_elevation_rad.data()[p];
-      if (data.mask[p] && std::isfinite(phi)) {
-        index[p] = static_cast<int>(phi_.size());
-        phi_.push_back(phi);
-      }
+    const double bound = t.sonar->max_elevation_rad();
+    std::vector<int> index(data.mask.size(), -1);
+    std::vector<double> phi;
+    for (size_t p = 0; p < data.mask.size(); ++p) {
+      const double truth = t.data.truth_elevation_rad.data()[p];
+      if (!data.mask[p] || !std::isfinite(truth)) continue;
+      index[p] = static_cast<int>(phi.size());
+      phi.push_back(std::min(std::max(truth, -bound), bound));
     }
-    std::vector<WarpCache::Pixel> pixels(phi_.size());
-    for (int p = 0; p < kRows * kCols; ++p) {
-      if (index[p] >= 0) {
-        pixels[index[p]] = {p / kCols, p % kCols, &phi_[index[p]]};
-      }
+    objective_ = std::make_unique<ElevationObjective>(
+        ElevationSolverOptions(), data, std::move(index), std::move(phi));
+    for (const auto* blocks :
+         {&objective_->data_blocks(), &objective_->smoothness_blocks()}) {
+      blocks_.insert(blocks_.end(), blocks->begin(), blocks->end());
     }
-    for (const ElevationSource& s : data.sources) {
-      warps_.emplace_back(sonar, s.source_from_target);
-      images_.push_back(&s.image);
+    for (ceres::ResidualBlockId id : blocks_) {
+      const ceres::CostFunction* cost =
+          objective_->problem().GetCostFunctionForResidualBlock(id);
+      CHECK_LE(cost->num_residuals(), kMaxResiduals);
+      CHECK_LE(cost->parameter_block_sizes().size(), size_t(kMaxParameters));
     }
-    cache_ = std::make_unique<WarpCache>(&warps_, &images_, pixels,
-                                         defaults.num_threads);
-    ceres::Problem::Options options;
-    options.evaluation_callback = cache_.get();
-    options.disable_all_safety_checks = true;
-    options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(options);
-    auto add = [&](ceres::CostFunction* cost, std::vector<double*> params) {
-      problem.AddResidualBlock(cost, nullptr, params);
-      blocks_.push_back({std::unique_ptr<ceres::CostFunction>(cost), params});
-      max_residuals_ = std::max(max_residuals_, cost->num_residuals());
-    };
-    std::vector<std::array<int, 9>> windows;
-    for (int i = 0; i < kRows; ++i) {
-      for (int j = 0; j < kCols; ++j) {
-        const int v = index[size_t(i) * kCols + j];
-        if (v < 0) continue;
-        std::vector<int> seen;
-        for (int s = 0; s < int(warps_.size()); ++s) {
-          if (warps_[s].Warp(i, j, phi_[v]).inside) seen.push_back(s);
-        }
-        if (!seen.empty()) {
-          const double k = double(seen.size());
-          PixelDataCost::Weights weights;
-          weights.photometric = defaults.lambda_r * (1 - defaults.beta) / k;
-          weights.photometric_scale = defaults.photometric_l1_scale;
-          std::array<int, 9> window;
-          std::array<double, 9> target{};
-          bool complete = i > 0 && j > 0 && i < kRows - 1 && j < kCols - 1;
-          for (int m = 0; m < 9 && complete; ++m) {
-            const int ii = i + m / 3 - 1, jj = j + m % 3 - 1;
-            window[m] = index[size_t(ii) * kCols + jj];
-            target[m] = data.target(ii, jj);
-            complete = window[m] >= 0;
-          }
-          int window_index = -1;
-          if (complete) {
-            window_index = static_cast<int>(windows.size());
-            windows.push_back(window);
-            weights.ssim = defaults.lambda_r * defaults.beta / k;
-          }
-          add(new PixelDataCost(cache_.get(), v, seen, data.target(i, j),
-                                window_index, target, weights),
-              {&phi_[v]});
-        }
-        // Eq. 16 towards the next pixel in range and azimuth.
-        std::array<double, 2> edge;
-        std::vector<double*> params = {&phi_[v]};
-        for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}}) {
-          if (i + di >= kRows || j + dj >= kCols) continue;
-          const int u = index[size_t(i + di) * kCols + j + dj];
-          if (u < 0) continue;
-          edge[params.size() - 1] =
-              SmoothnessCost::EdgeWeight(data.target(i, j),
-                                         data.target(i + di, j + dj)) /
-              aperture;
-          params.push_back(&phi_[u]);
-        }
-        if (params.size() == 2) {
-          add(SmoothnessStencilCost<1>::Create({edge[0]}, defaults.lambda_s,
-                                               defaults.smoothness_l1_scale),
-              params);
-        } else if (params.size() == 3) {
-          add(SmoothnessStencilCost<2>::Create(edge, defaults.lambda_s,
-                                               defaults.smoothness_l1_scale),
-              params);
-        }
-      }
-    }
-    cache_->EnableWindows(windows);
     double ceres_cost = 0.0;
-    CHECK(problem.Evaluate(ceres::Problem::EvaluateOptions(), &ceres_cost,
-                           nullptr, nullptr, nullptr));
+    CHECK(objective_->problem().Evaluate(ceres::Problem::EvaluateOptions(),
+                                         &ceres_cost, nullptr, nullptr,
+                                         nullptr));
     const double cost = Evaluate(false);
     CHECK_NEAR(cost, ceres_cost, 1e-9 * ceres_cost);
   }
 
-  // The total cost ½ Σ |f|² at the current elevations (the losses are
-  // folded into the residuals, robust_l1.h); with `jacobians` every functor
-  // also writes df/dφ of each of its parameters.
+  // The total cost at the current elevations; with `jacobians` every block
+  // also writes its Jacobian (each parameter block holds one φ).
   double Evaluate(bool jacobians) {
-    cache_->Update();
-    std::vector<double> residuals(max_residuals_);
-    std::vector<double> jacobian(3 * max_residuals_);
-    double* jacobian_ptrs[3] = {&jacobian[0], &jacobian[max_residuals_],
-                                &jacobian[2 * max_residuals_]};
-    double cost = 0.0;
-    for (const Block& b : blocks_) {
-      CHECK(b.cost->Evaluate(b.parameters.data(), residuals.data(),
-                             jacobians ? jacobian_ptrs : nullptr));
-      for (int r = 0; r < b.cost->num_residuals(); ++r) {
-        cost += 0.5 * residuals[r] * residuals[r];
-      }
+    objective_->cache().Update();
+    double residuals[kMaxResiduals];
+    double jacobian[kMaxParameters][kMaxResiduals];
+    double* jacobian_ptrs[kMaxParameters];
+    for (int k = 0; k < kMaxParameters; ++k) jacobian_ptrs[k] = jacobian[k];
+    double total = 0.0;
+    for (ceres::ResidualBlockId id : blocks_) {
+      double cost = 0.0;
+      CHECK(objective_->problem()
+                .EvaluateResidualBlockAssumingParametersUnchanged(
+                    id, /*apply_loss_function=*/true, &cost, residuals,
+                    jacobians ? jacobian_ptrs : nullptr));
+      total += cost;
     }
-    return cost;
+    return total;
   }
-  int num_parameters() const { return static_cast<int>(phi_.size()); }
+  int num_parameters() const {
+    return static_cast<int>(objective_->phi().size());
+  }
   int num_residual_blocks() const { return static_cast<int>(blocks_.size()); }
 
  private:
-  struct Block {
-    std::unique_ptr<ceres::CostFunction> cost;
-    std::vector<double*> parameters;  // 1 to 3 blocks of size 1
-  };
-  std::vector<double> phi_;
-  std::vector<InverseWarp> warps_;
-  std::vector<const Image*> images_;
-  std::unique_ptr<WarpCache> cache_;
-  std::vector<Block> blocks_;
-  int max_residuals_ = 1;
+  static constexpr int kMaxResiduals = 32;
+  static constexpr int kMaxParameters = 9;
+  std::unique_ptr<ElevationObjective> objective_;
+  std::vector<ceres::ResidualBlockId> blocks_;
 };
 
 FrameProblem& Problem() {
