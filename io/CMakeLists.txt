@@ -2,6 +2,7 @@
 add_library(fls3d_io
   atomic_file.cc
   diagnosis_outputs.cc
+  eval_outputs.cc
   frames_csv.cc
   npy_file.cc
   pictures.cc
@@ -15,7 +16,7 @@ add_library(fls3d_io
 )
 target_include_directories(fls3d_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_io
-  PUBLIC fls3d_solver
+  PUBLIC fls3d_solver fls3d_eval
   PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(fls3d_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -23,6 +24,7 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME io_test
     SOURCES
       atomic_file_test.cc
+      eval_outputs_test.cc
       frames_csv_test.cc
       npy_file_test.cc
       pictures_test.cc
