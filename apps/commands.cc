@@ -49,7 +49,7 @@ const std::vector<Command>& AllCommands() {
        "score every triplet's elevation observability: filter.csv with "
        "the verdict and the dominant motion",
        "fls3d filter --dataset SEQ --output OUT [--solution SOLVE_OUT] "
-       "[--observable_sigma_fraction 0.5]",
+       "[--observable_sigma_fraction 0.2]",
        {"filter_command.cc", "diagnose_command.cc"},
        {"dataset", "frame", "output", "threads"},
        &RunFilter},

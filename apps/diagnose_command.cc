@@ -19,7 +19,7 @@
 DEFINE_string(solution, "",
               "Folder of an earlier `fls3d solve` (NAME.elevation.npy); "
               "empty = solve each triplet now with the solver's defaults.");
-DEFINE_double(observable_sigma_fraction, 0.5,
+DEFINE_double(observable_sigma_fraction, 0.2,
               "A pixel is observable when sigma_data < this x aperture.");
 DEFINE_double(degenerate_below, 0.02,
               "Verdict 'degenerate' below this observable fraction.");

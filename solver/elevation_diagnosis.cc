@@ -187,9 +187,13 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
     diagnosis->residual_correlation[axis] = rho;
     inflation *= (1.0 + rho) / (1.0 - rho);
   }
-  const double s2 = inflation * sum_squares / std::max(1, m - n);
+  // σ_data (the observability) uses the plain residual variance; the
+  // posterior σ, which claims a calibrated error, the inflated one.
+  const double s2 = sum_squares / std::max(1, m - n);
+  const double s2_posterior = inflation * s2;
   diagnosis->num_residuals = m;
   diagnosis->residual_variance = s2;
+  diagnosis->variance_inflation = inflation;
   diagnosis->evaluate_seconds = Now() - start;
 
   // The data-only σ and the summaries.
@@ -231,7 +235,7 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
     identity.setIdentity();
     const Eigen::SparseMatrix<double> jt = j.transpose();
     const Eigen::SparseMatrix<double> h =
-        Eigen::SparseMatrix<double>(jt * j) / s2 +
+        Eigen::SparseMatrix<double>(jt * j) / s2_posterior +
         (kRegularization * 12.0 / (aperture * aperture)) * identity;
     SelectedInversionOptions inversion;
     SelectedInversionResult result;

@@ -24,7 +24,9 @@
 //     unknowns (the residual variance at the point: the cost is not a
 //     calibrated likelihood, and the Gauss-Newton covariance (JᵀJ)⁻¹ assumes
 //     unit-variance residuals; the smoothness rows are a prior, not
-//     observations). F corrects for correlated residuals: neighbouring
+//     observations). σ_data uses s² itself. The posterior σ, which claims
+//     to bound the actual error, uses F s²: F corrects for correlated
+//     residuals: neighbouring
 //     pixels share the sonar's resolution cell, the texture, bilinear
 //     samples and overlapping SSIM windows, so m rows hold fewer independent
 //     observations; with ρ_r, ρ_c the correlation of neighbouring
@@ -34,19 +36,21 @@
 //     (and with the smoothness rows in s²) 62% of pixels had their actual
 //     error within 2σ; with it 98.7% and 97.1%. Where the residuals are
 //     structured rather than noisy (t_z's brightness change between views),
-//     F makes σ conservative (80.7% and 99.9% on two t_z triplets).
+//     F makes σ conservative (80.7% and 99.9% on two t_z triplets), as on
+//     noise-free images, whose residuals are smooth model error (ρ at the
+//     0.95 clamp: F = 1521, 100% within 2σ).
 // Summaries:
 //   - effective_rank: the count of eigenvalues of H_data (pixels) above
 //     12 / aperture², i.e. pixels for which the data alone say more than
 //     the bounds (σ_data < aperture / √12), out of num_solved_pixels.
 //   - observable_fraction: the share of mask pixels (unsolved ones count as
 //     unobservable) with σ_data < observable_sigma_fraction × aperture,
-//     default aperture / 2. One pixel's data terms alone pin φ only
-//     coarsely (the smoothness pools them: the posterior σ is ~10x
-//     smaller), so the question is whether the data carry elevation
-//     information at all. Measured (512x128, noise-free, two triplets each):
-//     t_x, t_y, ω_z and ω_y at the recipes' magnitudes 0.000 (σ_data >=
-//     the aperture at 99.9% of pixels); ω_x 0.67-0.69; t_z 0.085-0.63.
+//     default aperture / 5 (2.8° for a 14° aperture). One pixel's data terms
+//     alone pin φ only coarsely (the smoothness pools them), so the question
+//     is whether the data carry elevation information at all. Measured
+//     (512x128 test triplets, the recipes' noise, two per motion): t_x, t_y,
+//     ω_z and ω_y at the recipes' magnitudes 0.000 (σ_data > aperture / 2
+//     at 99.8% of pixels or more); ω_x 0.59-0.65; t_z 0.53-0.63.
 //   - verdict: "degenerate" below degenerate_below (0.02), "effective" from
 //     effective_from (0.25), "weak" between; degenerate = the first.
 #ifndef FLS3D_SOLVER_ELEVATION_DIAGNOSIS_H_
@@ -63,7 +67,7 @@ namespace fls3d {
 
 struct DiagnosisOptions {
   // A pixel is observable when σ_data < this × aperture; in (0, 1].
-  double observable_sigma_fraction = 0.5;
+  double observable_sigma_fraction = 0.2;
   // Verdicts on observable_fraction: "degenerate" below degenerate_below,
   // "weak" below effective_from, else "effective"; 0 <= degenerate_below
   // <= effective_from <= 1.
@@ -92,8 +96,9 @@ struct ElevationDiagnosis {
   double residual_variance = 0.0;    // s²
   int num_residuals = 0;             // m
   // Correlation of neighbouring photometric residuals along rows and
-  // columns, and the variance inflation they give s².
+  // columns, and the variance inflation F they give the posterior's s².
   double residual_correlation[2] = {0.0, 0.0};
+  double variance_inflation = 1.0;
   double median_sigma_data_rad = 0.0;  // over solved pixels (inf counts)
   double median_sigma_rad = 0.0;
   int64_t factor_nonzeros = 0;  // of the posterior's Cholesky factor

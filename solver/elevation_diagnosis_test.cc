@@ -58,7 +58,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaEqualsCeresCovariance) {
   }
   ElevationObjective objective(solver_options, data, index, phi);
   objective.cache().Update();
-  const double s2 = diagnosis.residual_variance;
+  const double s2 = diagnosis.residual_variance * diagnosis.variance_inflation;
   const double aperture = 2.0 * sonar.max_elevation_rad();
   for (double& v : objective.phi()) {
     objective.problem().AddResidualBlock(
