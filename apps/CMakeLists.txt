@@ -7,6 +7,7 @@ add_executable(fls3d
   filter_command.cc
   frame_solution.cc
   import_aris_command.cc
+  label_command.cc
   main.cc
   motion_field_command.cc
   simulate_command.cc
@@ -15,3 +16,4 @@ add_executable(fls3d
 )
 target_link_libraries(fls3d PRIVATE fls3d_datasets fls3d_aris fls3d_io fls3d_solver gflags)
 target_link_libraries(fls3d PRIVATE fls3d_eval)
+target_link_libraries(fls3d PRIVATE fls3d_label)

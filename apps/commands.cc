@@ -11,6 +11,7 @@ int RunSolve(int argc, char** argv);
 int RunDiagnose(int argc, char** argv);
 int RunFilter(int argc, char** argv);
 int RunEval(int argc, char** argv);
+int RunLabel(int argc, char** argv);
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
@@ -68,6 +69,16 @@ const std::vector<Command>& AllCommands() {
        {"eval_command.cc"},
        {"dataset", "frame", "output"},
        &RunEval},
+      {"label",
+       "pseudo-labels for training: solve every triplet in parallel, "
+       "resumably, with confidence, masks and a manifest.csv",
+       "fls3d label --dataset SEQ --output OUT [--threads N] [--shard i/N] "
+       "[solver flags of fls3d solve]\n       fls3d label --merge "
+       "OUT0,OUT1,... "
+       "--output OUT",
+       {"label_command.cc", "solve_command.cc"},
+       {"dataset", "frame", "output", "threads"},
+       &RunLabel},
   };
   return commands;
 }

@@ -8,6 +8,7 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/solver_flags.h"
 #include "io/atomic_file.h"
 #include "io/sequence.h"
 #include "io/solve_outputs.h"
@@ -36,11 +37,8 @@ DEFINE_string(linear_solver, "eigen_sparse_normal_cholesky",
               "sparse_normal_cholesky (SuiteSparse's CHOLMOD) or cgnr.");
 
 namespace fls3d {
-namespace {
 
-constexpr char kName[] = "solve";
-
-ElevationSolverOptions OptionsFromFlags() {
+ElevationSolverOptions SolverOptionsFromFlags() {
   ElevationSolverOptions options;
   options.beta = FLAGS_beta;
   options.lambda_r = FLAGS_lambda_r;
@@ -61,12 +59,14 @@ ElevationSolverOptions OptionsFromFlags() {
   return options;
 }
 
+namespace {
+constexpr char kName[] = "solve";
 }  // namespace
 
 int RunSolve(int /*argc*/, char** /*argv*/) {
   if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
   if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
-  const ElevationSolverOptions options = OptionsFromFlags();
+  const ElevationSolverOptions options = SolverOptionsFromFlags();
   std::string error;
   if (!options.Check(&error)) return ReportError(kName, "flag --" + error);
   Sequence sequence;

@@ -4,6 +4,8 @@ add_library(fls3d_io
   diagnosis_outputs.cc
   eval_outputs.cc
   frames_csv.cc
+  label_manifest.cc
+  label_outputs.cc
   npy_file.cc
   pictures.cc
   png_image.cc
@@ -26,6 +28,8 @@ if(BUILD_TESTING)
       atomic_file_test.cc
       eval_outputs_test.cc
       frames_csv_test.cc
+      label_manifest_test.cc
+      label_outputs_test.cc
       npy_file_test.cc
       pictures_test.cc
       png_image_test.cc

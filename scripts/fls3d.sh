@@ -18,6 +18,8 @@ PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev)
 # The k-d tree of the evaluation metrics (eval/cloud_metrics.cc).
 PACKAGES+=(libnanoflann-dev)
+# The test of the README's Python snippet (tests/label_readme_test.cc).
+PACKAGES+=(python3-numpy)
 
 log() { printf '[fls3d] %s\n' "$*" >&2; }
 

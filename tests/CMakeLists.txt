@@ -35,3 +35,9 @@ fls3d_add_test(NAME eval_cli_test
   LIBS fls3d_io nlohmann_json::nlohmann_json)
 target_include_directories(eval_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(eval_cli_test fls3d)
+
+fls3d_add_test(NAME label_cli_test
+  SOURCES label_cli_test.cc label_readme_test.cc
+  LIBS fls3d_io)
+target_include_directories(label_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(label_cli_test fls3d)

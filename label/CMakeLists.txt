@@ -1,0 +1,24 @@
+# label/: pseudo-labels at dataset scale (issue 7): label one frame, a pool of
+# workers over a sequence, shards and their merge, progress.
+add_library(fls3d_label
+  label_frame.cc
+  label_merge.cc
+  label_progress.cc
+  label_run.cc
+  shard.cc
+)
+target_include_directories(fls3d_label PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fls3d_label
+  PUBLIC fls3d_io fls3d_solver Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
+
+if(BUILD_TESTING)
+  fls3d_add_test(NAME label_test
+    SOURCES
+      label_frame_test.cc
+      label_merge_test.cc
+      label_progress_test.cc
+      label_run_test.cc
+      shard_test.cc
+    LIBS fls3d_label fls3d_io)
+endif()

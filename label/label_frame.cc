@@ -1,0 +1,95 @@
+#include "label/label_frame.h"
+
+#include <nlohmann/json.hpp>
+
+#include "io/label_outputs.h"
+#include "io/solve_outputs.h"
+#include "io/triplet_problem.h"
+
+namespace fls3d {
+namespace {
+
+// The solve report (io/solve_outputs.h) with the frame's label verdict.
+std::string LabelReportJson(const LabelRecord& record,
+                            const SolveSummary& summary,
+                            const ElevationSolution& solution,
+                            const ElevationErrorStats* truth) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(
+      SolveReportJson(record.frame, summary, solution, truth));
+  nlohmann::ordered_json label;
+  label["status"] = record.status;
+  label["num_training_pixels"] = record.num_training_pixels;
+  label["observable_fraction"] =
+      record.observable_fraction < 0.0
+          ? nlohmann::ordered_json(nullptr)
+          : nlohmann::ordered_json(record.observable_fraction);
+  j["label"] = label;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+bool LabelFrameOptions::Check(std::string* error) const {
+  return solver.Check(error);
+}
+
+void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
+                const SonarModel& sonar, int index, const Triplet& triplet,
+                ceres::Context* context, const std::string& output,
+                LabelRecord* record) {
+  *record = LabelRecord();
+  record->index = index;
+  record->frame = triplet.target;
+  record->image = PathRelativeTo(sequence.ImagePath(triplet.target), output);
+  auto fail = [&](const std::string& error) {
+    LabelRecord failed;
+    failed.index = index;
+    failed.frame = triplet.target;
+    failed.status = kLabelFailed;
+    failed.image = record->image;
+    failed.error = error;
+    *record = failed;
+    std::string ignored;  // a frame whose record cannot be written is redone
+    WriteCompletionRecord(output, *record, &ignored);
+  };
+
+  ElevationSolverOptions solver_options = options.solver;
+  solver_options.num_threads = 1;
+  solver_options.context = context;
+  TripletData data;
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  if (!LoadTripletData(sequence, triplet, sonar, &data, &error) ||
+      !SolveElevation(solver_options, data.problem, &solution, &summary,
+                      &error)) {
+    return fail(error);
+  }
+  record->final_cost = summary.final_cost;
+
+  // Training mask: solved ∧ converged (a usable Ceres result).
+  std::vector<uint8_t> training(solution.solved.size(), 0);
+  record->status = summary.usable ? kLabelOk : kLabelNotConverged;
+  if (record->status == kLabelOk) {
+    for (size_t p = 0; p < training.size(); ++p) {
+      training[p] = solution.solved[p];
+      record->num_training_pixels += training[p];
+    }
+  }
+
+  ElevationErrorStats stats;
+  if (data.has_truth) {
+    stats = CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
+  }
+  FrameLabelFiles files;
+  files.elevation_rad = &solution.elevation_rad;
+  files.training_mask = &training;
+  files.report_json = LabelReportJson(*record, summary, solution,
+                                      data.has_truth ? &stats : nullptr);
+  if (!WriteFrameLabels(output, triplet.target, files, record, &error) ||
+      !WriteCompletionRecord(output, *record, &error)) {
+    return fail(error);
+  }
+}
+
+}  // namespace fls3d

@@ -1,0 +1,43 @@
+// Labels one target frame: load its triplet, solve (solver/
+// elevation_solver.h), judge the result, write the label files and, last,
+// the completion record (io/label_outputs.h). The one place where a frame's
+// labels are decided, shared by `fls3d label` and library users.
+//
+// Training mask (NAME.mask.png / .mask.npy): the pixels a network should be
+// trained on, solved ∧ converged, and empty for a frame that is not usable.
+#ifndef FLS3D_LABEL_LABEL_FRAME_H_
+#define FLS3D_LABEL_LABEL_FRAME_H_
+
+#include <ceres/context.h>
+
+#include <string>
+
+#include "io/label_manifest.h"
+#include "io/sequence.h"
+#include "solver/elevation_solver.h"
+
+namespace fls3d {
+
+struct LabelFrameOptions {
+  // The solve of each frame. num_threads and context are overridden by the
+  // caller's worker (one thread and one Ceres context per worker).
+  ElevationSolverOptions solver;
+
+  bool Check(std::string* error) const;
+};
+
+// Labels `triplet` (at position `index` of the sequence's triplets) into
+// `output` (an existing folder). `sonar` is built from sequence.sonar;
+// `context` (may be null) is the worker's Ceres context. Never fails as a
+// whole: a frame that cannot be labelled gets status failed and the reason
+// in record->error. The record's paths are relative to `output`. The
+// completion record is written after the label files (for a failed frame
+// too, so that the manifest can list it; it is retried on the next run).
+void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
+                const SonarModel& sonar, int index, const Triplet& triplet,
+                ceres::Context* context, const std::string& output,
+                LabelRecord* record);
+
+}  // namespace fls3d
+
+#endif  // FLS3D_LABEL_LABEL_FRAME_H_

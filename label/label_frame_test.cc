@@ -1,0 +1,97 @@
+#include "label/label_frame.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "io/label_outputs.h"
+#include "io/npy_file.h"
+#include "io/png_image.h"
+#include "io/test_temp_dir.h"
+#include "label/label_test_util.h"
+
+namespace fls3d {
+namespace {
+
+class LabelFrameTest : public TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    seq_ = MakeSampleCopies(Path("seq"), 1);
+    out_ = Path("out");
+    std::filesystem::create_directories(out_);
+    std::string error;
+    ASSERT_TRUE(LoadSequence(seq_, &sequence_, &error)) << error;
+    sonar_ = std::make_unique<SonarModel>(sequence_.sonar);
+    context_.reset(ceres::Context::Create());
+  }
+
+  std::string seq_, out_;
+  Sequence sequence_;
+  std::unique_ptr<SonarModel> sonar_;
+  std::unique_ptr<ceres::Context> context_;
+};
+
+TEST_F(LabelFrameTest, LabelsAFrameAndRecordsItLast) {
+  LabelRecord record;
+  LabelFrame(LabelFrameOptions(), sequence_, *sonar_, 0, sequence_.triplets[0],
+             context_.get(), out_, &record);
+  ASSERT_EQ(record.status, kLabelOk) << record.error;
+  EXPECT_EQ(record.frame, "c0_000000");
+  EXPECT_EQ(record.image, "../seq/images/c0_000000.png");
+  EXPECT_GT(record.final_cost, 0.0);
+  LabelRecord done;
+  std::string error;
+  ASSERT_TRUE(ReadCompletionRecord(out_, "c0_000000", &done, &error)) << error;
+  EXPECT_TRUE(IsFinished(out_, done));
+  EXPECT_EQ(done.num_training_pixels, record.num_training_pixels);
+
+  // The training mask: solved (finite elevation) pixels of a usable solve,
+  // the same in the PNG and the .npy.
+  Image elevation, mask_values;
+  std::vector<uint8_t> mask;
+  ASSERT_TRUE(ReadNpyFloat32(Path("out/" + record.elevation), 128, 32,
+                             &elevation, &error));
+  ASSERT_TRUE(ReadNpyFloat32(Path("out/" + record.mask_npy), 128, 32,
+                             &mask_values, &error));
+  ASSERT_TRUE(ReadPngMask(Path("out/" + record.mask), 128, 32, &mask, &error));
+  int on = 0;
+  for (size_t p = 0; p < mask.size(); ++p) {
+    EXPECT_EQ(mask_values.data()[p], mask[p] ? 1.0f : 0.0f);
+    if (mask[p]) {
+      EXPECT_TRUE(std::isfinite(elevation.data()[p])) << p;
+    }
+    on += mask[p];
+  }
+  EXPECT_EQ(on, record.num_training_pixels);
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadText(Path("out/" + record.report)));
+  EXPECT_EQ(report["pixels"]["solved"].get<int>(), on);
+  EXPECT_EQ(report["label"]["status"], "ok");
+  EXPECT_LT(report["ground_truth"]["mae_rad"].get<double>(), 0.03);
+}
+
+TEST_F(LabelFrameTest, AnUnreadableImageIsAFailedRecordNamingTheFile) {
+  WriteText("seq/images/c0_000001_next.png", "not a png");
+  LabelRecord record;
+  LabelFrame(LabelFrameOptions(), sequence_, *sonar_, 1, sequence_.triplets[1],
+             context_.get(), out_, &record);
+  EXPECT_EQ(record.status, kLabelFailed);
+  EXPECT_TRUE(Contains(record.error, "c0_000001_next.png"));
+  EXPECT_TRUE(IsOneLine(record.error));
+  EXPECT_TRUE(record.elevation.empty());
+  LabelRecord done;
+  std::string error;
+  ASSERT_TRUE(ReadCompletionRecord(out_, "c0_000001", &done, &error)) << error;
+  EXPECT_EQ(done.status, kLabelFailed);
+  EXPECT_EQ(done.error, record.error);
+  EXPECT_FALSE(IsFinished(out_, done));  // retried by the next run
+  EXPECT_FALSE(std::filesystem::exists(Path("out/c0_000001.elevation.npy")));
+}
+
+}  // namespace
+}  // namespace fls3d

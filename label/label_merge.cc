@@ -1,0 +1,87 @@
+#include "label/label_merge.h"
+
+#include <algorithm>
+#include <map>
+
+#include "io/atomic_file.h"
+#include "io/label_outputs.h"
+#include "solver/check_error.h"
+
+namespace fls3d {
+
+using check::Fail;
+
+bool MergeLabelShards(const std::vector<std::string>& shard_folders,
+                      const std::string& output,
+                      std::vector<LabelRecord>* merged, std::string* error) {
+  if (shard_folders.empty()) return Fail(error, "no shard folder to merge");
+  std::vector<LabelRecord> rows;
+  std::map<int, std::string> shard_of;       // shard index -> folder
+  std::map<std::string, std::string> owner;  // frame -> folder
+  LabelRunInfo first;
+  for (size_t s = 0; s < shard_folders.size(); ++s) {
+    const std::string& folder = shard_folders[s];
+    LabelRunInfo info;
+    std::vector<LabelRecord> records;
+    if (!ReadLabelRunInfo(folder, &info, error) ||
+        !ReadLabelManifest(JoinPath(folder, kLabelManifestName), &records,
+                           error)) {
+      return false;
+    }
+    const std::string run = JoinPath(folder, kLabelRunName);
+    if (s == 0) first = info;
+    if (info.dataset != first.dataset) {
+      return Fail(error, run + ": field 'dataset' is " + info.dataset +
+                             ", but " + shard_folders[0] + " labelled " +
+                             first.dataset);
+    }
+    if (info.shard_count != first.shard_count) {
+      return Fail(error, run + ": field 'shard.count' is " +
+                             std::to_string(info.shard_count) + ", but " +
+                             shard_folders[0] + " is one of " +
+                             std::to_string(first.shard_count) + " shards");
+    }
+    const auto [it, inserted] = shard_of.emplace(info.shard_index, folder);
+    if (!inserted) {
+      return Fail(error, folder + " and " + it->second + " are both shard " +
+                             std::to_string(info.shard_index) + "/" +
+                             std::to_string(info.shard_count));
+    }
+    if (info.num_finished + info.num_failed != info.num_frames ||
+        static_cast<int>(records.size()) != info.num_frames) {
+      return Fail(error,
+                  folder + ": shard " + std::to_string(info.shard_index) + "/" +
+                      std::to_string(info.shard_count) + " is incomplete (" +
+                      std::to_string(records.size()) + " of " +
+                      std::to_string(info.num_frames) +
+                      " frames recorded); resume it first");
+    }
+    for (const LabelRecord& r : records) {
+      const auto [o, fresh] = owner.emplace(r.frame, folder);
+      if (!fresh) {
+        return Fail(error, "frame '" + r.frame + "' is in both " + o->second +
+                               " and " + folder);
+      }
+      rows.push_back(RebaseLabelRecord(r, folder, output));
+    }
+  }
+  for (int i = 0; i < first.shard_count; ++i) {
+    if (shard_of.count(i) == 0) {
+      return Fail(error, "shard " + std::to_string(i) + "/" +
+                             std::to_string(first.shard_count) +
+                             " is missing from the folders to merge");
+    }
+  }
+  std::sort(rows.begin(), rows.end(),
+            [](const LabelRecord& a, const LabelRecord& b) {
+              return a.index < b.index;
+            });
+  if (!MakeDirectories(output, error) ||
+      !WriteLabelManifest(JoinPath(output, kLabelManifestName), rows, error)) {
+    return false;
+  }
+  if (merged != nullptr) *merged = std::move(rows);
+  return true;
+}
+
+}  // namespace fls3d

@@ -1,0 +1,174 @@
+#include "label/label_run.h"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "io/label_outputs.h"
+#include "io/test_temp_dir.h"
+#include "label/label_merge.h"
+#include "label/label_test_util.h"
+
+namespace fls3d {
+namespace {
+
+namespace fs = std::filesystem;
+
+class LabelRunTest : public TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    seq_ = MakeSampleCopies(Path("seq"), 2);  // 4 triplets
+  }
+
+  LabelRunSummary Run(const std::string& out, int workers,
+                      const std::string& shard = "") {
+    LabelRunOptions options;
+    options.num_workers = workers;
+    std::string error;
+    EXPECT_TRUE(ParseShard(shard, &options.shard, &error)) << error;
+    LabelRunSummary summary;
+    EXPECT_TRUE(RunLabelling(options, seq_, out, &summary, &error)) << error;
+    return summary;
+  }
+
+  std::string seq_;
+};
+
+TEST_F(LabelRunTest, LabelsAreTheSameForAnyWorkerCount) {
+  const LabelRunSummary one = Run(Path("one"), 1);
+  const LabelRunSummary two = Run(Path("two"), 2);
+  EXPECT_EQ(one.num_frames, 4);
+  EXPECT_EQ(one.num_labelled, 4);
+  EXPECT_EQ(one.num_failed, 0);
+  EXPECT_EQ(two.num_labelled, 4);
+  const std::string manifest = ReadText(Path("one/manifest.csv"));
+  EXPECT_EQ(manifest, ReadText(Path("two/manifest.csv")));
+  std::vector<LabelRecord> rows;
+  std::string error;
+  ASSERT_TRUE(ParseLabelManifest(manifest, "m", &rows, &error)) << error;
+  ASSERT_EQ(rows.size(), 4u);
+  const char* names[] = {"c0_000000", "c0_000001", "c1_000000", "c1_000001"};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(rows[i].index, i);
+    EXPECT_EQ(rows[i].frame, names[i]);
+    EXPECT_EQ(rows[i].status, kLabelOk);
+    for (const std::string& file :
+         {rows[i].elevation, rows[i].mask, rows[i].mask_npy}) {
+      EXPECT_EQ(ReadText(Path("one/" + file)), ReadText(Path("two/" + file)))
+          << file;
+    }
+  }
+  LabelRunInfo info;
+  ASSERT_TRUE(ReadLabelRunInfo(Path("one"), &info, &error)) << error;
+  EXPECT_EQ(info.dataset, fs::canonical(seq_).string());
+  EXPECT_EQ(info.num_frames, 4);
+  EXPECT_EQ(info.num_finished, 4);
+}
+
+TEST_F(LabelRunTest, ResumingRedoesOnlyWhatIsNotFinished) {
+  const std::string out = Path("out");
+  Run(out, 2, "0/2");  // frames 0 and 2
+  const fs::file_time_type first =
+      fs::last_write_time(out + "/c0_000000.elevation.npy");
+  // Frame 2 lost a file; a killed writer left a temporary behind.
+  fs::remove(out + "/c1_000000.mask.png");
+  WriteText("out/.c0_000001.elevation.npy.tmp.99999.0", "partial");
+  const LabelRunSummary summary = Run(out, 2);
+  EXPECT_EQ(summary.num_resumed, 1);
+  EXPECT_EQ(summary.num_labelled, 3);
+  EXPECT_EQ(fs::last_write_time(out + "/c0_000000.elevation.npy"), first);
+  EXPECT_TRUE(fs::exists(out + "/c1_000000.mask.png"));
+  EXPECT_FALSE(fs::exists(out + "/.c0_000001.elevation.npy.tmp.99999.0"));
+  std::vector<LabelRecord> rows;
+  std::string error;
+  ASSERT_TRUE(ReadLabelManifest(out + "/manifest.csv", &rows, &error));
+  ASSERT_EQ(rows.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rows[i].index, i);
+  // A third run has nothing left to do.
+  EXPECT_EQ(Run(out, 2).num_resumed, 4);
+}
+
+TEST_F(LabelRunTest, ShardsMergeIntoTheManifestOfOneRun) {
+  Run(Path("all"), 2);
+  Run(Path("s1"), 1, "1/2");
+  std::vector<LabelRecord> merged;
+  std::string error;
+  // Shard 0 is missing so far.
+  EXPECT_FALSE(MergeLabelShards({Path("s1")}, Path("merged"), &merged, &error));
+  EXPECT_TRUE(Contains(error, "shard 0/2 is missing"));
+  Run(Path("s0"), 1, "0/2");
+  ASSERT_TRUE(MergeLabelShards({Path("s1"), Path("s0")}, Path("merged"),
+                               &merged, &error))
+      << error;
+  std::vector<LabelRecord> all, read;
+  ASSERT_TRUE(ReadLabelManifest(Path("all/manifest.csv"), &all, &error));
+  ASSERT_TRUE(ReadLabelManifest(Path("merged/manifest.csv"), &read, &error));
+  ASSERT_EQ(read.size(), all.size());
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(read[i].frame, all[i].frame);
+    EXPECT_EQ(read[i].final_cost, all[i].final_cost);
+    EXPECT_EQ(read[i].image, all[i].image);  // merged/ and all/ are siblings
+    const std::string shard = i % 2 == 0 ? "s0" : "s1";
+    EXPECT_EQ(read[i].elevation, "../" + shard + "/" + all[i].elevation);
+    EXPECT_EQ(ReadText(Path("merged/" + read[i].elevation)),
+              ReadText(Path("all/" + all[i].elevation)));
+  }
+}
+
+TEST_F(LabelRunTest, AFailedFrameIsListedAndTheRunGoesOn) {
+  WriteText("seq/images/c1_000000.png", "garbage");
+  const LabelRunSummary summary = Run(Path("out"), 2);
+  EXPECT_EQ(summary.num_failed, 1);
+  EXPECT_EQ(summary.num_labelled, 3);
+  std::vector<LabelRecord> rows;
+  std::string error;
+  ASSERT_TRUE(ReadLabelManifest(Path("out/manifest.csv"), &rows, &error));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[2].status, kLabelFailed);
+  EXPECT_TRUE(Contains(rows[2].error, "c1_000000.png"));
+  EXPECT_EQ(rows[3].status, kLabelOk);
+}
+
+TEST_F(LabelRunTest, RefusesAFolderAnotherRunHolds) {
+  fs::create_directories(Path("out"));
+  const int fd =
+      ::open(Path("out/.label.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  LabelRunOptions options;
+  LabelRunSummary summary;
+  std::string error;
+  EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));
+  EXPECT_TRUE(Contains(error, "another fls3d label run"));
+  ::close(fd);
+}
+
+TEST_F(LabelRunTest, BadOptionsAndFramesAreErrorsWithoutOutput) {
+  LabelRunOptions options;
+  LabelRunSummary summary;
+  std::string error;
+  options.num_workers = -1;
+  EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));
+  EXPECT_TRUE(Contains(error, "num_workers = -1"));
+  options.num_workers = 0;
+  options.frame.solver.beta = 2.0;
+  EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));
+  EXPECT_TRUE(Contains(error, "frame.solver.beta"));
+  options.frame.solver.beta = 0.3;
+  options.frame_name = "nope";
+  EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));
+  EXPECT_TRUE(Contains(error, "no triplet has target frame 'nope'"));
+  options.frame_name = "c0_000001";
+  options.shard = Shard{0, 2};
+  EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));
+  EXPECT_TRUE(Contains(error, "'c0_000001' is not in shard 0/2"));
+  EXPECT_FALSE(fs::exists(Path("out")));
+}
+
+}  // namespace
+}  // namespace fls3d

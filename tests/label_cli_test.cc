@@ -1,0 +1,219 @@
+// End-to-end: `fls3d label` as a user runs it. The kill-and-resume test
+// interrupts a run with SIGKILL part-way, resumes it, and checks that every
+// frame is in manifest.csv exactly once, with valid files, and that frames
+// finished before the kill were not redone.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "io/label_manifest.h"
+#include "io/label_outputs.h"
+#include "io/npy_file.h"
+#include "io/png_image.h"
+#include "label/label_test_util.h"
+#include "tests/cli_runner.h"
+
+namespace fls3d {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Starts `fls3d args...` without a shell; returns its pid.
+pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    const std::string binary = Fls3dBinary();
+    argv.push_back(const_cast<char*>(binary.c_str()));
+    for (const std::string& a : args)
+      argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(binary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::vector<std::string> DoneFrames(const std::string& out) {
+  std::vector<std::string> frames;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 5 && name[0] != '.' &&
+        name.compare(name.size() - 5, 5, ".done") == 0) {
+      frames.push_back(name.substr(0, name.size() - 5));
+    }
+  }
+  return frames;
+}
+
+TEST(LabelCliTest, KilledPartWayAndResumedLosesAndRedoesNothing) {
+  const std::string dir = MakeTempDir("label_kill");
+  const std::string seq = MakeSampleCopies(dir + "/seq", 8);  // 16 triplets
+  const std::string out = dir + "/out";
+  const pid_t pid =
+      Spawn({"label", "--dataset", seq, "--output", out, "--threads", "2"});
+  ASSERT_GT(pid, 0);
+  // Kill it as soon as the first frame is recorded.
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (DoneFrames(out).empty() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+
+  // What the killed run finished, and when its files were written.
+  std::map<std::string, fs::file_time_type> finished;
+  for (const std::string& frame : DoneFrames(out)) {
+    LabelRecord record;
+    std::string error;
+    ASSERT_TRUE(ReadCompletionRecord(out, frame, &record, &error)) << error;
+    ASSERT_TRUE(IsFinished(out, record)) << frame;
+    finished[frame] = fs::last_write_time(out + "/" + record.elevation);
+  }
+  ASSERT_FALSE(finished.empty());
+  ASSERT_LT(finished.size(), 16u);
+
+  const CliResult r = RunFls3d("label --dataset " + seq + " --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(std::to_string(finished.size()) +
+                       " finished by an earlier run"),
+            std::string::npos)
+      << r.out;
+  std::vector<LabelRecord> rows;
+  std::string error;
+  ASSERT_TRUE(ReadLabelManifest(out + "/manifest.csv", &rows, &error)) << error;
+  ASSERT_EQ(rows.size(), 16u);
+  std::set<std::string> frames;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const LabelRecord& row = rows[i];
+    EXPECT_EQ(row.index, static_cast<int>(i));
+    EXPECT_TRUE(frames.insert(row.frame).second) << row.frame << " twice";
+    EXPECT_EQ(row.status, kLabelOk) << row.frame << ": " << row.error;
+    Image elevation, mask_values;
+    std::vector<uint8_t> mask;
+    EXPECT_TRUE(
+        ReadNpyFloat32(out + "/" + row.elevation, 128, 32, &elevation, &error))
+        << error;
+    EXPECT_TRUE(
+        ReadNpyFloat32(out + "/" + row.mask_npy, 128, 32, &mask_values, &error))
+        << error;
+    EXPECT_TRUE(ReadPngMask(out + "/" + row.mask, 128, 32, &mask, &error))
+        << error;
+    EXPECT_TRUE(fs::is_regular_file(out + "/" + row.report));
+    EXPECT_TRUE(fs::is_regular_file(out + "/" + row.image)) << row.image;
+    EXPECT_GT(row.num_training_pixels, 0);
+    const auto it = finished.find(row.frame);
+    if (it != finished.end()) {
+      EXPECT_EQ(fs::last_write_time(out + "/" + row.elevation), it->second)
+          << row.frame << " was labelled again";
+    }
+  }
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos)
+        << e.path();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(LabelCliTest, BadFlagsAreOneLineErrorsWithoutOutput) {
+  const std::string dir = MakeTempDir("label_bad");
+  const std::string sample = std::string(FLS3D_SOURCE_DIR) + "/datasets/sample";
+  const std::string out = dir + "/out";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--shard 3/2", "flag --shard = '3/2': shard index 3 must be in [0, 2)"},
+      {"--shard 1", "flag --shard = '1' is not of the form i/N"},
+      {"--threads -1", "flag --threads = -1 must be >= 0"},
+      {"--beta 2", "flag --beta"},
+      {"--frame nope", "no triplet has target frame 'nope'"},
+      {"--sweep_hypotheses 0", "sweep"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const CliResult r =
+        RunFls3d("label --dataset " + sample + " --output " + out + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("fls3d label: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  const CliResult missing =
+      RunFls3d("label --dataset " + dir + "/missing --output " + out);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find(dir + "/missing"), std::string::npos)
+      << missing.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST(LabelCliTest, AFailedFrameGivesExitCodeOneAndAManifestRow) {
+  const std::string dir = MakeTempDir("label_fail");
+  const std::string seq = MakeSampleCopies(dir + "/seq", 1);
+  {
+    std::ofstream f(seq + "/images/c0_000000_prev.png", std::ios::binary);
+    f << "not a png";
+  }
+  const CliResult r =
+      RunFls3d("label --dataset " + seq + " --output " + dir + "/out");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("frame c0_000000 failed: "), std::string::npos) << r.err;
+  std::vector<LabelRecord> rows;
+  std::string error;
+  ASSERT_TRUE(ReadLabelManifest(dir + "/out/manifest.csv", &rows, &error));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].status, kLabelFailed);
+  EXPECT_NE(rows[0].error.find("c0_000000_prev.png"), std::string::npos);
+  EXPECT_EQ(rows[1].status, kLabelOk);
+  fs::remove_all(dir);
+}
+
+TEST(LabelCliTest, ShardsAndTheirMerge) {
+  const std::string dir = MakeTempDir("label_shards");
+  const std::string seq = MakeSampleCopies(dir + "/seq", 1);
+  const CliResult first = RunFls3d("label --dataset " + seq + " --output " +
+                                   dir + "/shard_0 --shard 0/2 --threads 1");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("labelled 1 frames"), std::string::npos)
+      << first.out;
+  // Shard 1 as task 1 of a two-task Slurm job array would run it.
+  const std::string task =
+      "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=0 "
+      "SLURM_CPUS_PER_TASK=1 FLS3D=" +
+      Fls3dBinary() + " bash " + FLS3D_SOURCE_DIR + "/scripts/label_slurm.sh " +
+      seq + " " + dir + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(task.c_str()), 0) << task;
+  const CliResult bad =
+      RunFls3d("label --merge " + dir + "/shard_0 --output " + dir + "/merged");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("shard 1/2 is missing"), std::string::npos) << bad.err;
+  const CliResult r = RunFls3d("label --merge " + dir + "/shard_0," + dir +
+                               "/shard_1 --output " + dir + "/merged");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<LabelRecord> rows;
+  std::string error;
+  ASSERT_TRUE(ReadLabelManifest(dir + "/merged/manifest.csv", &rows, &error));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].frame, "c0_000000");
+  EXPECT_EQ(rows[0].elevation, "../shard_0/c0_000000.elevation.npy");
+  EXPECT_EQ(rows[1].elevation, "../shard_1/c0_000001.elevation.npy");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fls3d
