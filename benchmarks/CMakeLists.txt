@@ -34,3 +34,9 @@ fls3d_add_benchmark(NAME bench_diagnosis
   LIBS fls3d_datasets fls3d_io fls3d_solver)
 target_compile_definitions(bench_diagnosis PRIVATE
   FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+fls3d_add_benchmark(NAME bench_label
+  SOURCES label_benchmark.cc
+  LIBS fls3d_datasets fls3d_label)
+target_compile_definitions(bench_label PRIVATE
+  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -85,15 +86,18 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
       !SelectTriplets(sequence, std::string(), &all, error)) {
     return false;
   }
-  // The shard's triplets, with their index in the whole sequence.
-  std::vector<int> selected;
+  // The shard's triplets, with their index in the whole sequence, and which
+  // of them this run is asked to label (all, or --frame's).
+  std::vector<int> shard;
+  std::vector<char> wanted;
   for (int i = 0; i < static_cast<int>(all.size()); ++i) {
-    if (!options.frame_name.empty() && all[i].target != options.frame_name) {
-      continue;
-    }
-    if (options.shard.Contains(i)) selected.push_back(i);
+    if (!options.shard.Contains(i)) continue;
+    shard.push_back(i);
+    wanted.push_back(options.frame_name.empty() ||
+                     all[i].target == options.frame_name);
   }
-  if (!options.frame_name.empty() && selected.empty()) {
+  if (!options.frame_name.empty() &&
+      std::count(wanted.begin(), wanted.end(), 1) == 0) {
     bool exists = false;
     for (const Triplet& t : all) exists |= t.target == options.frame_name;
     return Fail(error, exists
@@ -108,23 +112,29 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     return false;
   }
 
-  // What an earlier run finished, and the leftovers of what it did not.
-  const int n = static_cast<int>(selected.size());
-  summary->num_frames = n;
-  summary->records.resize(n);
+  // What earlier runs recorded, and the leftovers of what they did not
+  // finish. The manifest lists every recorded frame of the shard (also those
+  // outside --frame); failed ones until they are relabelled.
+  const int n = static_cast<int>(shard.size());
+  std::vector<LabelRecord> records(n);
+  std::vector<char> listed(n, 0);
   std::vector<int> todo;
+  int total = 0;  // frames this run is asked for, finished or not
   std::vector<std::string> stale = {kLabelManifestName, kLabelRunName};
   for (int k = 0; k < n; ++k) {
-    const std::string& name = all[selected[k]].target;
-    LabelRecord record;
+    const std::string& name = all[shard[k]].target;
     std::string ignored;
-    if (ReadCompletionRecord(output, name, &record, &ignored) &&
-        IsFinished(output, record)) {
-      record.index = selected[k];
-      summary->records[k] = record;
-      ++summary->num_resumed;
+    const bool recorded =
+        ReadCompletionRecord(output, name, &records[k], &ignored);
+    records[k].index = shard[k];
+    const bool finished = recorded && IsFinished(output, records[k]);
+    listed[k] = finished || (recorded && records[k].status == kLabelFailed);
+    total += wanted[k];
+    if (finished) {
+      summary->num_resumed += wanted[k];
       continue;
     }
+    if (!wanted[k]) continue;
     todo.push_back(k);
     for (const std::string& suffix : LabelFileSuffixes()) {
       stale.push_back(name + suffix);
@@ -132,9 +142,16 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     stale.push_back(name + ".done");
   }
   RemoveStaleTemporaries(output, stale);
+  auto manifest_rows = [&]() {
+    std::vector<LabelRecord> rows;
+    for (int k = 0; k < n; ++k) {
+      if (listed[k]) rows.push_back(records[k]);
+    }
+    return rows;
+  };
 
   // The pool. Workers fill their own records; the main thread shows progress
-  // and rebuilds the manifest from the finished ones.
+  // and rebuilds the manifest from the recorded ones.
   const int workers = std::max(
       1, std::min(options.num_workers > 0
                       ? options.num_workers
@@ -142,8 +159,6 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
                   static_cast<int>(todo.size())));
   std::mutex mutex;
   std::condition_variable changed;
-  std::vector<char> finished(n, 0);
-  for (int k = 0; k < n; ++k) finished[k] = summary->records[k].index >= 0;
   int done = summary->num_resumed, failed = 0;
   std::atomic<size_t> next(0);
   auto work = [&]() {
@@ -151,12 +166,12 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     for (size_t t = next++; t < todo.size(); t = next++) {
       const int k = todo[t];
       LabelRecord record;
-      LabelFrame(options.frame, sequence, sonar, selected[k], all[selected[k]],
+      LabelFrame(options.frame, sequence, sonar, shard[k], all[shard[k]],
                  context.get(), output, &record);
       std::lock_guard<std::mutex> guard(mutex);
       if (record.status == kLabelFailed) ++failed;
-      summary->records[k] = std::move(record);
-      finished[k] = 1;
+      records[k] = std::move(record);
+      listed[k] = 1;
       ++done;
       changed.notify_one();
     }
@@ -168,34 +183,28 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
 
   LabelProgress progress(options.progress, options.progress_terminal,
                          options.progress_interval_s);
-  auto finished_records = [&]() {
-    std::vector<LabelRecord> rows;
-    for (int k = 0; k < n; ++k) {
-      if (finished[k]) rows.push_back(summary->records[k]);
-    }
-    return rows;
-  };
   double last_manifest_s = 0.0;
   {
     std::unique_lock<std::mutex> guard(mutex);
-    while (done < n) {
+    while (done < total) {
       changed.wait_for(guard, std::chrono::milliseconds(500));
       const double now = SecondsSince(start);
       if (options.progress != nullptr) {
-        progress.Update(done, failed, summary->num_resumed, n, now);
+        progress.Update(done, failed, summary->num_resumed, total, now);
       }
       if (now - last_manifest_s >= options.manifest_interval_s) {
         last_manifest_s = now;
         std::string ignored;  // retried next time, and at the end
         WriteLabelManifest(JoinPath(output, kLabelManifestName),
-                           finished_records(), &ignored);
+                           manifest_rows(), &ignored);
       }
     }
   }
   for (std::thread& t : pool) t.join();
   summary->seconds = SecondsSince(start);
   if (options.progress != nullptr) {
-    progress.Finish(done, failed, summary->num_resumed, n, summary->seconds);
+    progress.Finish(done, failed, summary->num_resumed, total,
+                    summary->seconds);
   }
 
   LabelRunInfo info;
@@ -206,16 +215,18 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
   info.shard_index = options.shard.index;
   info.shard_count = options.shard.count;
   info.num_frames = n;
-  for (const LabelRecord& r : summary->records) {
-    if (r.status == kLabelFailed) {
-      ++summary->num_failed;
-      ++info.num_failed;
-    } else {
-      ++info.num_finished;
-      if (r.status == kLabelDegenerate) ++summary->num_degenerate;
-    }
+  summary->num_frames = total;
+  summary->records = manifest_rows();
+  for (int k = 0; k < n; ++k) {
+    if (!listed[k]) continue;
+    const bool frame_failed = records[k].status == kLabelFailed;
+    info.num_failed += frame_failed;
+    info.num_finished += !frame_failed;
+    if (!wanted[k]) continue;
+    summary->num_failed += frame_failed;
+    summary->num_degenerate += records[k].status == kLabelDegenerate;
   }
-  summary->num_labelled = info.num_finished - summary->num_resumed;
+  summary->num_labelled = total - summary->num_resumed - summary->num_failed;
   return WriteLabelManifest(JoinPath(output, kLabelManifestName),
                             summary->records, error) &&
          WriteLabelRunInfo(output, info, error);

@@ -27,9 +27,11 @@ namespace fls3d {
 
 struct LabelRunOptions {
   LabelFrameOptions frame;
-  int num_workers = 0;     // >= 0; 0 = one per core
-  Shard shard;             // the share of the triplets to label
-  std::string frame_name;  // only this target frame; empty = all (of the shard)
+  int num_workers = 0;  // >= 0; 0 = one per core
+  Shard shard;          // the share of the triplets to label
+  // Only this target frame (it must be in the shard); empty = all of them.
+  // The manifest still lists every frame of the shard recorded in the folder.
+  std::string frame_name;
   // Progress output (null = none); `progress_terminal` redraws one line.
   std::ostream* progress = nullptr;
   bool progress_terminal = false;

@@ -91,6 +91,20 @@ TEST_F(LabelRunTest, ResumingRedoesOnlyWhatIsNotFinished) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(rows[i].index, i);
   // A third run has nothing left to do.
   EXPECT_EQ(Run(out, 2).num_resumed, 4);
+  // Relabelling one frame keeps the others in the manifest.
+  fs::remove(out + "/c0_000001.done");
+  LabelRunOptions options;
+  options.frame_name = "c0_000001";
+  LabelRunSummary one;
+  ASSERT_TRUE(RunLabelling(options, seq_, out, &one, &error)) << error;
+  EXPECT_EQ(one.num_frames, 1);
+  EXPECT_EQ(one.num_labelled, 1);
+  ASSERT_TRUE(ReadLabelManifest(out + "/manifest.csv", &rows, &error));
+  EXPECT_EQ(rows.size(), 4u);
+  LabelRunInfo info;
+  ASSERT_TRUE(ReadLabelRunInfo(out, &info, &error)) << error;
+  EXPECT_EQ(info.num_frames, 4);
+  EXPECT_EQ(info.num_finished, 4);
 }
 
 TEST_F(LabelRunTest, ShardsMergeIntoTheManifestOfOneRun) {
