@@ -13,6 +13,7 @@
 #include "apps/solver_flags.h"
 #include "label/label_merge.h"
 #include "label/label_run.h"
+#include "label/openmp_limit.h"
 
 DEFINE_string(shard, "",
               "Label only shard i/N of the triplets (those whose index in the "
@@ -64,6 +65,11 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
   if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
   if (!FLAGS_merge.empty()) return RunMerge();
   if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
+  // Cap SuiteSparse's OpenMP team (label/openmp_limit.h); gflags kept the
+  // arguments as they were given ("label", flags...).
+  std::vector<std::string> argv = {"fls3d"};
+  for (const std::string& arg : gflags::GetArgvs()) argv.push_back(arg);
+  RestartWithOpenMpThreadLimit(argv);
   LabelRunOptions options;
   options.frame.solver = SolverOptionsFromFlags();
   options.frame_name = FLAGS_frame;

@@ -12,6 +12,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "datasets/dataset_generator.h"
 #include "datasets/recipe.h"
 #include "label/label_run.h"
+#include "label/openmp_limit.h"
 
 namespace fls3d {
 namespace {
@@ -50,27 +52,43 @@ const std::string& SequenceFolder(int rows, int cols) {
   return folders[{rows, cols}] = folder;
 }
 
+// User + system CPU time of the process so far.
+double CpuSeconds() {
+  rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 void BM_LabelSequence(benchmark::State& state) {
   const int rows = static_cast<int>(state.range(0));
   const int cols = static_cast<int>(state.range(1));
   const std::string& folder = SequenceFolder(rows, cols);
   LabelRunOptions options;  // one worker per core
-  double seconds = 0.0;
+  double seconds = 0.0, cpu_seconds = 0.0;
   int frames = 0, iteration = 0;
   LabelRunSummary summary;
   for (auto _ : state) {
     const std::string output = folder + "_out" + std::to_string(iteration++);
     std::string error;
+    const double cpu_start = CpuSeconds();
     CHECK(RunLabelling(options, folder, output, &summary, &error)) << error;
     CHECK_EQ(summary.num_labelled, kTriplets);
     seconds += summary.seconds;
+    cpu_seconds += CpuSeconds() - cpu_start;
     frames += summary.num_labelled;
     std::filesystem::remove_all(output);
   }
   rusage usage;
   getrusage(RUSAGE_SELF, &usage);
   state.counters["frames_per_s"] = frames / seconds;
-  state.counters["workers"] = std::thread::hardware_concurrency();
+  // On a shared machine the wall-clock rate depends on the other load; the
+  // CPU time per frame does not, and the workers share nothing, so
+  // cores / cpu_s_per_frame is the rate with every core free.
+  const double cores = std::thread::hardware_concurrency();
+  state.counters["cpu_s_per_frame"] = cpu_seconds / frames;
+  state.counters["frames_per_s_free_cores"] = cores * frames / cpu_seconds;
+  state.counters["workers"] = cores;
   state.counters["peak_rss_MiB"] = usage.ru_maxrss / 1024.0;
 }
 BENCHMARK(BM_LabelSequence)
@@ -83,4 +101,16 @@ BENCHMARK(BM_LabelSequence)
 }  // namespace
 }  // namespace fls3d
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, after capping SuiteSparse's OpenMP team as `fls3d label`
+// does (label/openmp_limit.h); FLS3D_BENCH_OPENMP=1 measures without the cap.
+int main(int argc, char** argv) {
+  if (std::getenv("FLS3D_BENCH_OPENMP") == nullptr) {
+    fls3d::RestartWithOpenMpThreadLimit(
+        std::vector<std::string>(argv, argv + argc));
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

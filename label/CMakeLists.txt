@@ -5,6 +5,7 @@ add_library(fls3d_label
   label_merge.cc
   label_progress.cc
   label_run.cc
+  openmp_limit.cc
   shard.cc
 )
 target_include_directories(fls3d_label PUBLIC ${PROJECT_SOURCE_DIR})
