@@ -73,10 +73,10 @@ const std::vector<Command>& AllCommands() {
        "pseudo-labels for training: solve every triplet in parallel, "
        "resumably, with confidence, masks and a manifest.csv",
        "fls3d label --dataset SEQ --output OUT [--threads N] [--shard i/N] "
-       "[solver flags of fls3d solve]\n       fls3d label --merge "
-       "OUT0,OUT1,... "
-       "--output OUT",
-       {"label_command.cc", "solve_command.cc"},
+       "[solver flags of fls3d solve] [--observable_sigma_fraction 0.5] "
+       "[--degenerate_below 0.02]\n"
+       "       fls3d label --merge OUT0,OUT1,... --output OUT",
+       {"label_command.cc", "solve_command.cc", "diagnose_command.cc"},
        {"dataset", "frame", "output", "threads"},
        &RunLabel},
   };

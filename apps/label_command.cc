@@ -1,7 +1,8 @@
 // fls3d label: pseudo-labels for training networks, for every triplet of a
 // sequence (or a shard of them), in parallel and resumably
 // (label/label_run.h); or, with --merge, one manifest over shard outputs
-// (label/label_merge.h). The solver's flags are solve's (solver_flags.h).
+// (label/label_merge.h). The solver's flags are solve's (solver_flags.h),
+// the diagnosis flags diagnose's.
 #include <gflags/gflags.h>
 #include <unistd.h>
 
@@ -26,7 +27,15 @@ DEFINE_double(progress_interval_s, 10.0,
 // --dataset, --frame, --output and --threads (workers; 0 = one per core) are
 // common flags (apps/common_flags.cc).
 
+DECLARE_string(solution);
+DECLARE_bool(posterior);
+
 namespace fls3d {
+
+// The diagnosis flags (--observable_sigma_fraction, --degenerate_below,
+// --effective_from), defined in diagnose_command.cc.
+DiagnosisOptions DiagnosisOptionsFromFlags();
+
 namespace {
 
 constexpr char kName[] = "label";
@@ -72,6 +81,12 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
   RestartWithOpenMpThreadLimit(argv);
   LabelRunOptions options;
   options.frame.solver = SolverOptionsFromFlags();
+  if (gflags::GetCommandLineFlagInfoOrDie("linear_solver").is_default) {
+    // label's own default (label/label_frame.h): the same labels, faster.
+    options.frame.solver.linear_solver =
+        DefaultLabelSolverOptions().linear_solver;
+  }
+  options.frame.diagnosis = DiagnosisOptionsFromFlags();
   options.frame_name = FLAGS_frame;
   std::string error;
   if (FLAGS_threads < 0) {
@@ -86,8 +101,15 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
   options.progress = &std::cerr;
   options.progress_terminal = ::isatty(STDERR_FILENO) == 1;
   options.progress_interval_s = FLAGS_progress_interval_s;
-  if (!options.frame.solver.Check(&error)) {
+  if (!options.frame.solver.Check(&error) ||
+      !options.frame.diagnosis.Check(&error)) {
     return ReportError(kName, "flag --" + error);
+  }
+  if (!FLAGS_solution.empty() || !FLAGS_posterior) {
+    return ReportError(kName,
+                       "flags --solution and --posterior do not apply to "
+                       "label (it solves every frame and needs the posterior "
+                       "sigma)");
   }
   if (!(FLAGS_progress_interval_s > 0.0)) {
     return ReportError(kName, "flag --progress_interval_s = " +

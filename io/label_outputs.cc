@@ -46,7 +46,8 @@ nlohmann::json NumberOrNull(double value) {
 
 const std::vector<std::string>& LabelFileSuffixes() {
   static const std::vector<std::string> suffixes = {
-      ".elevation.npy", ".sigma.npy", ".mask.png", ".mask.npy", ".report.json"};
+      ".elevation.npy", ".sigma.npy",   ".mask.png",
+      ".mask.npy",      ".report.json", ".diagnosis.json"};
   return suffixes;
 }
 
@@ -80,6 +81,11 @@ bool WriteFrameLabels(const std::string& folder, const std::string& name,
                          error)) {
       return false;
     }
+  }
+  if (!files.diagnosis_json.empty() &&
+      !WriteFileAtomically(JoinPath(folder, name + ".diagnosis.json"),
+                           files.diagnosis_json, error)) {
+    return false;
   }
   return WritePngMask(JoinPath(folder, record->mask), elevation.rows(),
                       elevation.cols(), mask, error) &&
@@ -156,11 +162,8 @@ bool IsFinished(const std::string& folder, const LabelRecord& record) {
   for (const std::string* path :
        {&record.elevation, &record.sigma, &record.mask, &record.mask_npy,
         &record.report}) {
-    if (path->empty()) {
-      if (path == &record.sigma) continue;  // written only with diagnostics
-      return false;
-    }
-    if (!std::filesystem::is_regular_file(JoinPath(folder, *path), ec)) {
+    if (path->empty() ||
+        !std::filesystem::is_regular_file(JoinPath(folder, *path), ec)) {
       return false;
     }
   }

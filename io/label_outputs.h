@@ -4,6 +4,7 @@
 //   NAME.mask.png       8-bit 0/255: the pixels worth training on
 //   NAME.mask.npy       the same mask as <f4 0/1 (numpy cannot read PNG)
 //   NAME.report.json    the solve report (io/solve_outputs.h) + "label"
+//   NAME.diagnosis.json the diagnosis (FORMAT.md, io/diagnosis_outputs.h)
 //   NAME.done           the completion record, written last (see below)
 //   manifest.csv        io/label_manifest.h
 //   label_run.json      what the run covered: dataset, shard, frame counts
@@ -36,13 +37,15 @@ const std::vector<std::string>& LabelFileSuffixes();
 std::string CompletionRecordPath(const std::string& folder,
                                  const std::string& name);
 
-// The label files of one frame. `sigma_rad` may be empty (not written, the
-// record's sigma path stays empty). `report_json` is written as given.
+// The label files of one frame. `sigma_rad` may be null or empty and
+// `diagnosis_json` empty (not written; the record's sigma path stays empty).
+// The JSON texts are written as given.
 struct FrameLabelFiles {
   const Image* elevation_rad = nullptr;
   const Image* sigma_rad = nullptr;
   const std::vector<uint8_t>* training_mask = nullptr;  // row-major, 0/1
   std::string report_json;
+  std::string diagnosis_json;
 };
 
 // Writes the files of `name` into `folder`, each atomically, fsyncs the
@@ -58,7 +61,8 @@ bool WriteCompletionRecord(const std::string& folder, const LabelRecord& record,
 bool ReadCompletionRecord(const std::string& folder, const std::string& name,
                           LabelRecord* record, std::string* error);
 // True when `record` (read back from `folder`) is finished: a status other
-// than failed, and every label file it names exists.
+// than failed, and all its label files (elevation, sigma, both masks,
+// report) exist.
 bool IsFinished(const std::string& folder, const LabelRecord& record);
 
 // Removes the temporary files (io/atomic_file.h names them

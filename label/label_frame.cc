@@ -2,9 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/diagnosis_outputs.h"
 #include "io/label_outputs.h"
 #include "io/solve_outputs.h"
 #include "io/triplet_problem.h"
+#include "solver/check_error.h"
+#include "solver/motion_field.h"
+#include "solver/motion_observability.h"
 
 namespace fls3d {
 namespace {
@@ -27,10 +31,42 @@ std::string LabelReportJson(const LabelRecord& record,
   return j.dump(2) + "\n";
 }
 
+// The image-free analysis of each source's motion, for the diagnosis
+// report (what `fls3d diagnose` reports too).
+std::vector<MotionObservability> SourceMotionsOf(
+    const ElevationProblemData& problem) {
+  std::vector<MotionObservability> motions;
+  for (const ElevationSource& source : problem.sources) {
+    MotionObservability m;
+    std::string ignored;
+    if (AnalyzeMotionObservability(
+            *problem.sonar,
+            TwistFromSourceFromTarget(source.source_from_target),
+            MotionObservabilityOptions(), &m, &ignored)) {
+      motions.push_back(m);
+    }
+  }
+  return motions;
+}
+
 }  // namespace
 
+ElevationSolverOptions DefaultLabelSolverOptions() {
+  ElevationSolverOptions options;
+  options.linear_solver = "eigen_sparse_normal_cholesky";
+  return options;
+}
+
 bool LabelFrameOptions::Check(std::string* error) const {
-  return solver.Check(error);
+  std::string why;
+  if (!solver.Check(&why)) return check::Fail(error, "solver." + why);
+  if (!diagnosis.Check(&why)) return check::Fail(error, "diagnosis." + why);
+  if (!diagnosis.posterior) {
+    return check::Fail(error,
+                       "diagnosis.posterior = false: the labels need the "
+                       "posterior sigma");
+  }
+  return true;
 }
 
 void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
@@ -66,26 +102,44 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
     return fail(error);
   }
   record->final_cost = summary.final_cost;
+  ElevationDiagnosis diagnosis;
+  if (!DiagnoseElevation(options.diagnosis, solver_options, data.problem,
+                         solution.elevation_rad, &diagnosis, &error)) {
+    return fail("diagnosis: " + error);
+  }
+  record->observable_fraction = diagnosis.observable_fraction;
 
-  // Training mask: solved ∧ converged (a usable Ceres result).
+  // Training mask: solved ∧ observable ∧ converged; empty when degenerate.
   std::vector<uint8_t> training(solution.solved.size(), 0);
-  record->status = summary.usable ? kLabelOk : kLabelNotConverged;
+  record->status = !summary.usable        ? kLabelNotConverged
+                   : diagnosis.degenerate ? kLabelDegenerate
+                                          : kLabelOk;
   if (record->status == kLabelOk) {
     for (size_t p = 0; p < training.size(); ++p) {
-      training[p] = solution.solved[p];
+      training[p] = solution.solved[p] && diagnosis.sigma_data_rad.data()[p] <
+                                              diagnosis.sigma_threshold_rad;
       record->num_training_pixels += training[p];
     }
   }
 
   ElevationErrorStats stats;
+  DiagnosisContext diagnosis_context;
+  SigmaCalibration calibration;
   if (data.has_truth) {
     stats = CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
+    calibration = CalibrateSigma(solution.elevation_rad,
+                                 data.truth_elevation_rad, diagnosis.sigma_rad);
+    diagnosis_context.calibration = &calibration;
   }
+  diagnosis_context.motions = SourceMotionsOf(data.problem);
   FrameLabelFiles files;
   files.elevation_rad = &solution.elevation_rad;
+  files.sigma_rad = &diagnosis.sigma_rad;
   files.training_mask = &training;
   files.report_json = LabelReportJson(*record, summary, solution,
                                       data.has_truth ? &stats : nullptr);
+  files.diagnosis_json = DiagnosisJson(triplet.target, options.diagnosis,
+                                       diagnosis, diagnosis_context);
   if (!WriteFrameLabels(output, triplet.target, files, record, &error) ||
       !WriteCompletionRecord(output, *record, &error)) {
     return fail(error);

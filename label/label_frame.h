@@ -1,10 +1,22 @@
 // Labels one target frame: load its triplet, solve (solver/
-// elevation_solver.h), judge the result, write the label files and, last,
-// the completion record (io/label_outputs.h). The one place where a frame's
-// labels are decided, shared by `fls3d label` and library users.
+// elevation_solver.h), diagnose the solution (solver/elevation_diagnosis.h),
+// write the label files and, last, the completion record
+// (io/label_outputs.h). The one place where a frame's labels are decided,
+// shared by `fls3d label` and library users.
 //
 // Training mask (NAME.mask.png / .mask.npy): the pixels a network should be
-// trained on, solved ∧ converged, and empty for a frame that is not usable.
+// trained on, solved ∧ observable ∧ converged:
+//   solved      a finite elevation (a source sees the pixel)
+//   observable  σ_data < the diagnosis's threshold (observable_sigma_fraction
+//               × aperture): the pixel's own data carry elevation
+//               information, not only the smoothness prior
+//   converged   the solve is usable (Ceres's IsSolutionUsable: converged, or
+//               stopped at the iteration cap with a finite, lower cost; at
+//               512x128 the default 10 iterations end that way on most
+//               frames, with the ground-truth error already small)
+// and empty for a degenerate frame (diagnosis verdict) or an unusable solve.
+// NAME.sigma.npy is the posterior σ, NAME.diagnosis.json the diagnosis
+// (FORMAT.md), both for every frame that was solved.
 #ifndef FLS3D_LABEL_LABEL_FRAME_H_
 #define FLS3D_LABEL_LABEL_FRAME_H_
 
@@ -14,14 +26,23 @@
 
 #include "io/label_manifest.h"
 #include "io/sequence.h"
+#include "solver/elevation_diagnosis.h"
 #include "solver/elevation_solver.h"
 
 namespace fls3d {
 
+// The solver's defaults, but Eigen's sparse Cholesky instead of CHOLMOD's:
+// on 6 mixed-motion 512x128 frames with 2 workers the labels were
+// bit-identical and the run took 25.4 instead of 35.2 CPU-s (CHOLMOD's
+// OpenMP team and its system time; see openmp_limit.h).
+ElevationSolverOptions DefaultLabelSolverOptions();
+
 struct LabelFrameOptions {
   // The solve of each frame. num_threads and context are overridden by the
   // caller's worker (one thread and one Ceres context per worker).
-  ElevationSolverOptions solver;
+  ElevationSolverOptions solver = DefaultLabelSolverOptions();
+  // The diagnosis of each solution; `posterior` must stay on (σ is a label).
+  DiagnosisOptions diagnosis;
 
   bool Check(std::string* error) const;
 };

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -50,29 +51,89 @@ TEST_F(LabelFrameTest, LabelsAFrameAndRecordsItLast) {
   EXPECT_TRUE(IsFinished(out_, done));
   EXPECT_EQ(done.num_training_pixels, record.num_training_pixels);
 
-  // The training mask: solved (finite elevation) pixels of a usable solve,
-  // the same in the PNG and the .npy.
-  Image elevation, mask_values;
+  // The training mask: solved ∧ observable pixels of a usable, non-degenerate
+  // solve, the same in the PNG and the .npy; σ finite and positive on it.
+  Image elevation, mask_values, sigma;
   std::vector<uint8_t> mask;
   ASSERT_TRUE(ReadNpyFloat32(Path("out/" + record.elevation), 128, 32,
                              &elevation, &error));
   ASSERT_TRUE(ReadNpyFloat32(Path("out/" + record.mask_npy), 128, 32,
                              &mask_values, &error));
+  ASSERT_EQ(record.sigma, "c0_000000.sigma.npy");
+  ASSERT_TRUE(
+      ReadNpyFloat32(Path("out/" + record.sigma), 128, 32, &sigma, &error));
   ASSERT_TRUE(ReadPngMask(Path("out/" + record.mask), 128, 32, &mask, &error));
   int on = 0;
   for (size_t p = 0; p < mask.size(); ++p) {
     EXPECT_EQ(mask_values.data()[p], mask[p] ? 1.0f : 0.0f);
     if (mask[p]) {
       EXPECT_TRUE(std::isfinite(elevation.data()[p])) << p;
+      EXPECT_GT(sigma.data()[p], 0.0f) << p;
     }
     on += mask[p];
   }
   EXPECT_EQ(on, record.num_training_pixels);
   const nlohmann::json report =
       nlohmann::json::parse(ReadText(Path("out/" + record.report)));
-  EXPECT_EQ(report["pixels"]["solved"].get<int>(), on);
+  const int solved = report["pixels"]["solved"].get<int>();
+  // The w_x triplet is observable, but not at every solved pixel: the
+  // training pixels are the diagnosis's observable ones (its fraction counts
+  // them over all mask pixels). Measured at 128x32: 512 of 3353 solved
+  // (verdict "weak").
+  EXPECT_GT(on, solved / 20);
+  EXPECT_LT(on, solved);
+  const nlohmann::json diagnosis =
+      nlohmann::json::parse(ReadText(Path("out/c0_000000.diagnosis.json")));
+  EXPECT_NEAR(
+      on, record.observable_fraction * diagnosis["num_pixels"].get<int>(), 0.5);
   EXPECT_EQ(report["label"]["status"], "ok");
+  EXPECT_EQ(report["label"]["observable_fraction"].get<double>(),
+            record.observable_fraction);
   EXPECT_LT(report["ground_truth"]["mae_rad"].get<double>(), 0.03);
+  EXPECT_FALSE(diagnosis["degenerate"].get<bool>());
+  EXPECT_EQ(diagnosis["observable_fraction"].get<double>(),
+            record.observable_fraction);
+}
+
+TEST_F(LabelFrameTest, ADegenerateFrameIsLabelledWithAnEmptyTrainingMask) {
+  // The sample's second triplet is a pure sway (t_x): Section III's
+  // degenerate motion.
+  LabelRecord record;
+  LabelFrame(LabelFrameOptions(), sequence_, *sonar_, 1, sequence_.triplets[1],
+             context_.get(), out_, &record);
+  ASSERT_EQ(record.status, kLabelDegenerate) << record.error;
+  EXPECT_EQ(record.num_training_pixels, 0);
+  EXPECT_GE(record.observable_fraction, 0.0);
+  EXPECT_LT(record.observable_fraction, 0.02);
+  std::vector<uint8_t> mask;
+  std::string error;
+  ASSERT_TRUE(ReadPngMask(Path("out/" + record.mask), 128, 32, &mask, &error));
+  EXPECT_EQ(std::count(mask.begin(), mask.end(), 1), 0);
+  // Labelled, not dropped: elevation and σ are there, and it is finished.
+  Image sigma;
+  EXPECT_TRUE(
+      ReadNpyFloat32(Path("out/" + record.sigma), 128, 32, &sigma, &error));
+  LabelRecord done;
+  ASSERT_TRUE(ReadCompletionRecord(out_, "c0_000001", &done, &error));
+  EXPECT_TRUE(IsFinished(out_, done));
+  EXPECT_EQ(done.status, kLabelDegenerate);
+}
+
+TEST_F(LabelFrameTest, OptionsNameTheBadField) {
+  LabelFrameOptions options;
+  std::string error;
+  EXPECT_TRUE(options.Check(&error)) << error;
+  options.diagnosis.degenerate_below = 2.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_TRUE(Contains(error, "diagnosis.degenerate_below"));
+  options = LabelFrameOptions();
+  options.diagnosis.posterior = false;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_TRUE(Contains(error, "diagnosis.posterior"));
+  options = LabelFrameOptions();
+  options.solver.lambda_s = -1.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_TRUE(Contains(error, "solver.lambda_s"));
 }
 
 TEST_F(LabelFrameTest, AnUnreadableImageIsAFailedRecordNamingTheFile) {

@@ -57,7 +57,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 bool LabelRunOptions::Check(std::string* error) const {
   std::string why;
-  if (!frame.Check(&why)) return Fail(error, "frame.solver." + why);
+  if (!frame.Check(&why)) return Fail(error, "frame." + why);
   if (num_workers < 0) {
     return Fail(error, "num_workers = " + std::to_string(num_workers) +
                            " must be >= 0 (0 = one per core)");

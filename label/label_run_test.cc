@@ -56,9 +56,10 @@ TEST_F(LabelRunTest, LabelsAreTheSameForAnyWorkerCount) {
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(rows[i].index, i);
     EXPECT_EQ(rows[i].frame, names[i]);
-    EXPECT_EQ(rows[i].status, kLabelOk);
+    // *_000000 is the sample's w_x triplet, *_000001 its t_x one.
+    EXPECT_EQ(rows[i].status, i % 2 == 0 ? kLabelOk : kLabelDegenerate);
     for (const std::string& file :
-         {rows[i].elevation, rows[i].mask, rows[i].mask_npy}) {
+         {rows[i].elevation, rows[i].sigma, rows[i].mask, rows[i].mask_npy}) {
       EXPECT_EQ(ReadText(Path("one/" + file)), ReadText(Path("two/" + file)))
           << file;
     }
@@ -145,7 +146,8 @@ TEST_F(LabelRunTest, AFailedFrameIsListedAndTheRunGoesOn) {
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[2].status, kLabelFailed);
   EXPECT_TRUE(Contains(rows[2].error, "c1_000000.png"));
-  EXPECT_EQ(rows[3].status, kLabelOk);
+  EXPECT_EQ(rows[3].status, kLabelDegenerate);
+  EXPECT_EQ(summary.num_degenerate, 2);
 }
 
 TEST_F(LabelRunTest, RefusesAFolderAnotherRunHolds) {
@@ -173,6 +175,11 @@ TEST_F(LabelRunTest, BadOptionsAndFramesAreErrorsWithoutOutput) {
   options.frame.solver.beta = 2.0;
   EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));
   EXPECT_TRUE(Contains(error, "frame.solver.beta"));
+  options.frame.solver.beta = 0.3;
+  options.frame.diagnosis.effective_from = -1.0;
+  EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));
+  EXPECT_TRUE(Contains(error, "frame.diagnosis.effective_from"));
+  options.frame.diagnosis.effective_from = 0.25;
   options.frame.solver.beta = 0.3;
   options.frame_name = "nope";
   EXPECT_FALSE(RunLabelling(options, seq_, Path("out"), &summary, &error));

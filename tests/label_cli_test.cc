@@ -105,7 +105,10 @@ TEST(LabelCliTest, KilledPartWayAndResumedLosesAndRedoesNothing) {
     const LabelRecord& row = rows[i];
     EXPECT_EQ(row.index, static_cast<int>(i));
     EXPECT_TRUE(frames.insert(row.frame).second) << row.frame << " twice";
-    EXPECT_EQ(row.status, kLabelOk) << row.frame << ": " << row.error;
+    // c<k>_000000 are w_x triplets, c<k>_000001 t_x (degenerate) ones.
+    const bool roll = i % 2 == 0;
+    EXPECT_EQ(row.status, roll ? kLabelOk : kLabelDegenerate)
+        << row.frame << ": " << row.error;
     Image elevation, mask_values;
     std::vector<uint8_t> mask;
     EXPECT_TRUE(
@@ -118,7 +121,10 @@ TEST(LabelCliTest, KilledPartWayAndResumedLosesAndRedoesNothing) {
         << error;
     EXPECT_TRUE(fs::is_regular_file(out + "/" + row.report));
     EXPECT_TRUE(fs::is_regular_file(out + "/" + row.image)) << row.image;
-    EXPECT_GT(row.num_training_pixels, 0);
+    Image sigma;
+    EXPECT_TRUE(ReadNpyFloat32(out + "/" + row.sigma, 128, 32, &sigma, &error))
+        << error;
+    EXPECT_EQ(row.num_training_pixels > 0, roll) << row.frame;
     const auto it = finished.find(row.frame);
     if (it != finished.end()) {
       EXPECT_EQ(fs::last_write_time(out + "/" + row.elevation), it->second)
@@ -143,6 +149,9 @@ TEST(LabelCliTest, BadFlagsAreOneLineErrorsWithoutOutput) {
       {"--beta 2", "flag --beta"},
       {"--frame nope", "no triplet has target frame 'nope'"},
       {"--sweep_hypotheses 0", "sweep"},
+      {"--degenerate_below 2", "flag --degenerate_below"},
+      {"--posterior=false", "do not apply to label"},
+      {"--solution x", "do not apply to label"},
   };
   for (const auto& [args, expected] : cases) {
     const CliResult r =
@@ -179,7 +188,7 @@ TEST(LabelCliTest, AFailedFrameGivesExitCodeOneAndAManifestRow) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].status, kLabelFailed);
   EXPECT_NE(rows[0].error.find("c0_000000_prev.png"), std::string::npos);
-  EXPECT_EQ(rows[1].status, kLabelOk);
+  EXPECT_EQ(rows[1].status, kLabelDegenerate);
   fs::remove_all(dir);
 }
 
