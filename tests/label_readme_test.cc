@@ -73,6 +73,8 @@ for i in range(len(data)):
     assert item["mask"].dtype == bool
     assert int(item["mask"].sum()) == int(data.rows[i]["num_training_pixels"])
     assert np.isfinite(item["elevation"][item["mask"]]).all()
+    assert item["sigma"].shape == (128, 32)
+    assert (item["sigma"][item["mask"]] > 0).all()
     assert np.abs(item["elevation"]).max() <= np.radians(7.0) + 1e-6
     assert os.path.isfile(item["image_path"]), item["image_path"]
 print("snippet ok", len(data))
