@@ -33,8 +33,8 @@ namespace fls3d {
 
 // The solver's defaults, but Eigen's sparse Cholesky instead of CHOLMOD's:
 // on 6 mixed-motion 512x128 frames with 2 workers the labels were
-// bit-identical and the run took 25.4 instead of 35.2 CPU-s (CHOLMOD's
-// OpenMP team and its system time; see openmp_limit.h).
+// bit-identical and the run took 16.5 instead of 19.2 CPU-s (CHOLMOD with
+// its OpenMP team capped, openmp_limit.h; 23.0 uncapped).
 ElevationSolverOptions DefaultLabelSolverOptions();
 
 struct LabelFrameOptions {
