@@ -74,19 +74,16 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
   if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
   if (!FLAGS_merge.empty()) return RunMerge();
   if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
-  // Cap SuiteSparse's OpenMP team (label/openmp_limit.h); gflags kept the
-  // arguments as they were given ("label", flags...).
-  std::vector<std::string> argv = {"fls3d"};
-  for (const std::string& arg : gflags::GetArgvs()) argv.push_back(arg);
-  RestartWithOpenMpThreadLimit(argv);
   LabelRunOptions options;
   options.frame.solver = SolverOptionsFromFlags();
-  if (gflags::GetCommandLineFlagInfoOrDie("linear_solver").is_default) {
-    // label's own default (label/label_frame.h): the same labels, faster.
-    options.frame.solver.linear_solver =
-        DefaultLabelSolverOptions().linear_solver;
-  }
   options.frame.diagnosis = DiagnosisOptionsFromFlags();
+  if (options.frame.solver.linear_solver == "sparse_normal_cholesky") {
+    // Cap CHOLMOD's OpenMP team (label/openmp_limit.h); gflags kept the
+    // arguments as they were given ("label", flags...).
+    std::vector<std::string> argv = {"fls3d"};
+    for (const std::string& arg : gflags::GetArgvs()) argv.push_back(arg);
+    RestartWithOpenMpThreadLimit(argv);
+  }
   options.frame_name = FLAGS_frame;
   std::string error;
   if (FLAGS_threads < 0) {

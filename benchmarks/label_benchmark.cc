@@ -12,7 +12,6 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -20,7 +19,6 @@
 #include "datasets/dataset_generator.h"
 #include "datasets/recipe.h"
 #include "label/label_run.h"
-#include "label/openmp_limit.h"
 
 namespace fls3d {
 namespace {
@@ -101,16 +99,4 @@ BENCHMARK(BM_LabelSequence)
 }  // namespace
 }  // namespace fls3d
 
-// BENCHMARK_MAIN, after capping SuiteSparse's OpenMP team as `fls3d label`
-// does (label/openmp_limit.h); FLS3D_BENCH_OPENMP=1 measures without the cap.
-int main(int argc, char** argv) {
-  if (std::getenv("FLS3D_BENCH_OPENMP") == nullptr) {
-    fls3d::RestartWithOpenMpThreadLimit(
-        std::vector<std::string>(argv, argv + argc));
-  }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+BENCHMARK_MAIN();

@@ -51,12 +51,6 @@ std::vector<MotionObservability> SourceMotionsOf(
 
 }  // namespace
 
-ElevationSolverOptions DefaultLabelSolverOptions() {
-  ElevationSolverOptions options;
-  options.linear_solver = "eigen_sparse_normal_cholesky";
-  return options;
-}
-
 bool LabelFrameOptions::Check(std::string* error) const {
   std::string why;
   if (!solver.Check(&why)) return check::Fail(error, "solver." + why);

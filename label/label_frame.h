@@ -31,16 +31,10 @@
 
 namespace fls3d {
 
-// The solver's defaults, but Eigen's sparse Cholesky instead of CHOLMOD's:
-// on 6 mixed-motion 512x128 frames with 2 workers the labels were
-// bit-identical and the run took 16.5 instead of 19.2 CPU-s (CHOLMOD with
-// its OpenMP team capped, openmp_limit.h; 23.0 uncapped).
-ElevationSolverOptions DefaultLabelSolverOptions();
-
 struct LabelFrameOptions {
   // The solve of each frame. num_threads and context are overridden by the
   // caller's worker (one thread and one Ceres context per worker).
-  ElevationSolverOptions solver = DefaultLabelSolverOptions();
+  ElevationSolverOptions solver;
   // The diagnosis of each solution; `posterior` must stay on (σ is a label).
   DiagnosisOptions diagnosis;
 

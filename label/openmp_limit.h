@@ -1,4 +1,6 @@
-// Keeps SuiteSparse's OpenMP threads from oversubscribing a worker pool.
+// Keeps SuiteSparse's OpenMP threads from oversubscribing a worker pool
+// that solves with --linear_solver sparse_normal_cholesky (the default,
+// Eigen's Cholesky, uses no OpenMP; it took 16.5 CPU-s on the frames below).
 //
 // CHOLMOD (SuiteSparse 5, Debian 12; Ceres's sparse Cholesky) runs parts of
 // every supernodal factorization on a team of 4 OpenMP threads fixed at its

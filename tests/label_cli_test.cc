@@ -192,6 +192,24 @@ TEST(LabelCliTest, AFailedFrameGivesExitCodeOneAndAManifestRow) {
   fs::remove_all(dir);
 }
 
+// With CHOLMOD the command restarts itself with OMP_THREAD_LIMIT=1
+// (label/openmp_limit.h); the restarted run must see the same arguments.
+TEST(LabelCliTest, TheCholmodRestartKeepsTheArguments) {
+  const std::string dir = MakeTempDir("label_cholmod");
+  const std::string seq = MakeSampleCopies(dir + "/seq", 1);
+  const CliResult r = RunFls3d("label --dataset " + seq + " --output " + dir +
+                               "/out --frame c0_000000 --threads 1 "
+                               "--linear_solver sparse_normal_cholesky");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("labelled 1 frames"), std::string::npos) << r.out;
+  std::vector<LabelRecord> rows;
+  std::string error;
+  ASSERT_TRUE(ReadLabelManifest(dir + "/out/manifest.csv", &rows, &error));
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].status, kLabelOk);
+  fs::remove_all(dir);
+}
+
 TEST(LabelCliTest, ShardsAndTheirMerge) {
   const std::string dir = MakeTempDir("label_shards");
   const std::string seq = MakeSampleCopies(dir + "/seq", 1);
