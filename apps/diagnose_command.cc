@@ -41,23 +41,6 @@ DiagnosisOptions DiagnosisOptionsFromFlags() {
   return options;
 }
 
-// The image-free analysis of each source's motion (one frame's twist).
-std::vector<MotionObservability> SourceMotions(
-    const ElevationProblemData& problem) {
-  std::vector<MotionObservability> motions;
-  for (const ElevationSource& source : problem.sources) {
-    MotionObservability m;
-    std::string ignored;
-    if (AnalyzeMotionObservability(
-            *problem.sonar,
-            TwistFromSourceFromTarget(source.source_from_target),
-            MotionObservabilityOptions(), &m, &ignored)) {
-      motions.push_back(m);
-    }
-  }
-  return motions;
-}
-
 namespace {
 constexpr char kName[] = "diagnose";
 }  // namespace
@@ -103,7 +86,7 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
       }
     }
     if (ok) {
-      context.motions = SourceMotions(data.problem);
+      context.motions = AnalyzeSourceMotions(data.problem);
       ok = WriteDiagnosisOutputs(FLAGS_output, triplet.target, sonar, options,
                                  diagnosis, context, &error);
     }

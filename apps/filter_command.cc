@@ -23,8 +23,6 @@ DECLARE_string(solution);
 namespace fls3d {
 
 DiagnosisOptions DiagnosisOptionsFromFlags();
-std::vector<MotionObservability> SourceMotions(
-    const ElevationProblemData& problem);
 
 namespace {
 
@@ -91,7 +89,8 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
       continue;
     }
     std::string component, motion_verdict;
-    DominantMotion(SourceMotions(data.problem), &component, &motion_verdict);
+    DominantMotion(AnalyzeSourceMotions(data.problem), &component,
+                   &motion_verdict);
     csv << triplet.target << "," << std::setprecision(6)
         << diagnosis.observable_fraction << "," << diagnosis.verdict << ","
         << component << "," << motion_verdict << "," << diagnosis.effective_rank

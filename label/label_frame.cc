@@ -31,24 +31,6 @@ std::string LabelReportJson(const LabelRecord& record,
   return j.dump(2) + "\n";
 }
 
-// The image-free analysis of each source's motion, for the diagnosis
-// report (what `fls3d diagnose` reports too).
-std::vector<MotionObservability> SourceMotionsOf(
-    const ElevationProblemData& problem) {
-  std::vector<MotionObservability> motions;
-  for (const ElevationSource& source : problem.sources) {
-    MotionObservability m;
-    std::string ignored;
-    if (AnalyzeMotionObservability(
-            *problem.sonar,
-            TwistFromSourceFromTarget(source.source_from_target),
-            MotionObservabilityOptions(), &m, &ignored)) {
-      motions.push_back(m);
-    }
-  }
-  return motions;
-}
-
 }  // namespace
 
 bool LabelFrameOptions::Check(std::string* error) const {
@@ -125,7 +107,7 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
                                  data.truth_elevation_rad, diagnosis.sigma_rad);
     diagnosis_context.calibration = &calibration;
   }
-  diagnosis_context.motions = SourceMotionsOf(data.problem);
+  diagnosis_context.motions = AnalyzeSourceMotions(data.problem);
   FrameLabelFiles files;
   files.elevation_rad = &solution.elevation_rad;
   files.sigma_rad = &diagnosis.sigma_rad;

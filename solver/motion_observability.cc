@@ -251,4 +251,20 @@ Image ApertureDisplacementMap(const SonarModel& sonar, const Twist& twist,
   return map;
 }
 
+std::vector<MotionObservability> AnalyzeSourceMotions(
+    const ElevationProblemData& problem) {
+  std::vector<MotionObservability> motions;
+  for (const ElevationSource& source : problem.sources) {
+    MotionObservability m;
+    std::string ignored;
+    if (AnalyzeMotionObservability(
+            *problem.sonar,
+            TwistFromSourceFromTarget(source.source_from_target),
+            MotionObservabilityOptions(), &m, &ignored)) {
+      motions.push_back(m);
+    }
+  }
+  return motions;
+}
+
 }  // namespace fls3d

@@ -55,7 +55,9 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <vector>
 
+#include "solver/elevation_problem.h"
 #include "solver/image.h"
 #include "solver/motion_field.h"
 #include "solver/sonar_model.h"
@@ -145,6 +147,12 @@ bool AnalyzeMotionObservability(const SonarModel& sonar, const Twist& twist,
                                 const MotionObservabilityOptions& options,
                                 MotionObservability* result,
                                 std::string* error);
+
+// The analysis of each source's motion of a frame's problem (its twist is
+// the first-order log of source_from_target), with default options, in
+// source order; a source whose twist is not finite is left out.
+std::vector<MotionObservability> AnalyzeSourceMotions(
+    const ElevationProblemData& problem);
 
 // D [px] at every pixel centre of the sonar image (rows x cols), for heat
 // maps.
