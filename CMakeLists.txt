@@ -56,6 +56,17 @@ add_subdirectory(eval)
 add_subdirectory(io)
 add_subdirectory(datasets)
 add_subdirectory(label)
+if(FLS3D_WITH_TORCH)
+  # Debian's libtorch-dev (LibTorch 1.13, CPU). Only distill/ and the two
+  # commands built on it (distill, infer) link it; the default build never
+  # looks for it.
+  find_package(Torch REQUIRED)
+  if(FLS3D_SANITIZE)
+    message(FATAL_ERROR "FLS3D_WITH_TORCH and FLS3D_SANITIZE: Debian's "
+                        "libtorch is not built for AddressSanitizer")
+  endif()
+  add_subdirectory(distill)
+endif()
 add_subdirectory(apps)
 if(BUILD_TESTING)
   add_subdirectory(tests)
