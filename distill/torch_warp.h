@@ -24,6 +24,15 @@ struct TorchWarpResult {
                          // projects into the source fan (InverseWarp)
 };
 
+// Where every target pixel lands in the source (InverseWarp::Warp's
+// WarpedPixel on tensors), each (N, 1, H, W) in the elevation's dtype.
+struct TorchWarpCoordinates {
+  torch::Tensor row;            // continuous source row (pixel centres)
+  torch::Tensor col;            // continuous source column (pixel centres)
+  torch::Tensor elevation_rad;  // elevation seen from the source [rad]
+  torch::Tensor inside;         // 0/1, no gradient: WarpedPixel::inside
+};
+
 class TorchSonarWarp {
  public:
   // Copies what it needs from `sonar` (ranges, beam azimuths, aperture).
@@ -36,11 +45,20 @@ class TorchSonarWarp {
   // source: (N, 1, H, W) float source intensities;
   // rotation: (N, 3, 3) and translation: (N, 3) [m], source_from_target
   // (FORMAT.md), any floating dtype. Gradients flow to elevation_rad (and to
-  // source).
+  // source). The geometry runs in elevation_rad's dtype, the sampling and
+  // both results in source's. Elevations must be finite (the solver's
+  // WarpImage skips non-finite ones; here they would sample NaN).
   TorchWarpResult Warp(const torch::Tensor& elevation_rad,
                        const torch::Tensor& source,
                        const torch::Tensor& rotation,
                        const torch::Tensor& translation) const;
+
+  // Algorithm 1, lines 2-4, alone: the source coordinates of every target
+  // pixel, computed in the dtype of elevation_rad (rotation and translation
+  // are cast to it). Warp samples the source there.
+  TorchWarpCoordinates Project(const torch::Tensor& elevation_rad,
+                               const torch::Tensor& rotation,
+                               const torch::Tensor& translation) const;
 
  private:
   int rows_ = 0;
@@ -48,8 +66,10 @@ class TorchSonarWarp {
   double range_min_m_ = 0.0;
   double range_step_m_ = 0.0;
   double max_elevation_rad_ = 0.0;
-  torch::Tensor range_of_row_;   // (H) [m], float
-  torch::Tensor beam_rad_;       // (W) beam-centre azimuths [rad], float
+  // Kept in double and cast to the working dtype at use, so that a double
+  // warp keeps the solver's precision and a float warp loses nothing more.
+  torch::Tensor range_of_row_;  // (H) range-bin centres [m], double
+  torch::Tensor beam_rad_;      // (W) beam-centre azimuths [rad], double
 };
 
 // (N, 3, 3) rotation and (N, 3) translation tensors (float) of N motions.
