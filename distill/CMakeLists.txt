@@ -5,6 +5,7 @@
 # paper's self-supervised loss (Eq. 15-17) in LibTorch.
 add_library(fls3d_torch_warp
   torch_warp.cc
+  self_supervised_loss.cc
 )
 target_include_directories(fls3d_torch_warp PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_torch_warp PUBLIC fls3d_solver ${TORCH_LIBRARIES})
@@ -13,5 +14,6 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME torch_warp_test
     SOURCES
       torch_warp_test.cc
+      self_supervised_loss_test.cc
     LIBS fls3d_torch_warp fls3d_solver)
 endif()

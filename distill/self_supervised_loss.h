@@ -3,8 +3,23 @@
 // target mask, and the edge-aware smoothness L_s of Eq. 16, combined as
 // L = λr L_r + λs L_s. Terms are those of the Ceres solver (solver/): SSIM on
 // 3x3 windows with the constants of solver/ssim.h, (1 − SSIM) / 2, and the
-// smoothness on the elevation as a fraction of the aperture bound, so that
-// the two losses weigh alike for the network and for the solver.
+// smoothness on the paper's normalized elevation E = φ / aperture + 1/2
+// (aperture = 2 max_elevation_rad; the network's sigmoid output and the unit
+// of solver/smoothness_cost.h), so that the two losses weigh alike for the
+// network and for the solver.
+//
+// Choices the paper leaves open:
+// - SSIM windows of border pixels reflect the image about the border pixel
+//   (monodepth's ReflectionPad2d(1)); the solver instead keeps only windows
+//   whose nine pixels are solved.
+// - L_r averages over every (pixel, source) pair with mask * inside = 1:
+//   Σ_s Σ_p M inside_s ℓ_s(p) / Σ_s Σ_p M inside_s.
+// - Eq. 16's |∂(M E)| counts a forward difference (next row = range, next
+//   column = azimuth) only when both of its pixels are in the mask, as the
+//   solver links only solved neighbours: a step from a mask pixel to a
+//   masked-out one (M E = 0) would pull boundary elevations to E = 0. L_s is
+//   the sum of these terms divided by the number of mask pixels, i.e. the
+//   mean over the mask of each pixel's (up to two) forward terms.
 #ifndef FLS3D_DISTILL_SELF_SUPERVISED_LOSS_H_
 #define FLS3D_DISTILL_SELF_SUPERVISED_LOSS_H_
 
