@@ -1,6 +1,25 @@
 # distill/: the optional LibTorch network distilled from the solver's
 # pseudo-labels (issue 9). Built only with -DFLS3D_WITH_TORCH=ON.
 
+# The network, its training on `fls3d label` outputs and its inference.
+add_library(fls3d_distill
+  distill_trainer.cc
+  eae_net.cc
+  label_set.cc
+)
+target_include_directories(fls3d_distill PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fls3d_distill
+  PUBLIC fls3d_torch_warp fls3d_io fls3d_solver ${TORCH_LIBRARIES}
+  PRIVATE fls3d_label)
+
+if(BUILD_TESTING)
+  fls3d_add_test(NAME distill_test
+    SOURCES
+      distill_trainer_test.cc
+      eae_net_test.cc
+    LIBS fls3d_distill fls3d_label fls3d_io)
+endif()
+
 # The differentiable inverse warp (Algorithm 1 with grid_sample) and the
 # paper's self-supervised loss (Eq. 15-17) in LibTorch.
 add_library(fls3d_torch_warp

@@ -1,6 +1,7 @@
 # io/: every file format of fls3d (OpenCV, nlohmann-json live here).
 add_library(fls3d_io
   atomic_file.cc
+  distill_state.cc
   diagnosis_outputs.cc
   eval_outputs.cc
   frames_csv.cc
