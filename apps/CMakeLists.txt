@@ -9,6 +9,7 @@ add_executable(fls3d
   import_aris_command.cc
   label_command.cc
   main.cc
+  model_flag.cc
   motion_field_command.cc
   simulate_command.cc
   solve_command.cc
@@ -17,3 +18,8 @@ add_executable(fls3d
 target_link_libraries(fls3d PRIVATE fls3d_datasets fls3d_aris fls3d_io fls3d_solver gflags)
 target_link_libraries(fls3d PRIVATE fls3d_eval)
 target_link_libraries(fls3d PRIVATE fls3d_label)
+if(FLS3D_WITH_TORCH)
+  target_sources(fls3d PRIVATE distill_command.cc infer_command.cc)
+  target_compile_definitions(fls3d PRIVATE FLS3D_WITH_TORCH)
+  target_link_libraries(fls3d PRIVATE fls3d_distill)
+endif()

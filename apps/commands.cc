@@ -12,6 +12,10 @@ int RunDiagnose(int argc, char** argv);
 int RunFilter(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunLabel(int argc, char** argv);
+#ifdef FLS3D_WITH_TORCH
+int RunDistill(int argc, char** argv);
+int RunInfer(int argc, char** argv);
+#endif
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
@@ -28,7 +32,7 @@ const std::vector<Command>& AllCommands() {
        "fls3d import-aris --input FILE.aris --output SEQ [--range-bins N] "
        "[--frames a:b] [--poses poses.tum] [--beam-table CSV] "
        "[--elevation-aperture-deg X] [--model 1200|1800|3000]",
-       {"import_aris_command.cc"},
+       {"import_aris_command.cc", "model_flag.cc"},
        {"output"},
        &RunImportAris},
       {"solve",
@@ -79,6 +83,24 @@ const std::vector<Command>& AllCommands() {
        {"label_command.cc", "solve_command.cc", "diagnose_command.cc"},
        {"dataset", "frame", "output", "threads"},
        &RunLabel},
+#ifdef FLS3D_WITH_TORCH
+      {"distill",
+       "train the LibTorch network on fls3d label outputs (optional build)",
+       "fls3d distill --labels OUT[,OUT2...] --output model.pt [--epochs 40] "
+       "[--finetune_epochs N] [--base_channels 16] [--levels 4] "
+       "[--dataset SEQ] [--threads N]",
+       {"distill_command.cc"},
+       {"dataset", "output", "threads"},
+       &RunDistill},
+      {"infer",
+       "elevation maps of a sequence from a distilled network (optional "
+       "build)",
+       "fls3d infer --model model.pt --dataset SEQ [--frame NAME] --output "
+       "OUT [--threads N]",
+       {"infer_command.cc", "model_flag.cc"},
+       {"dataset", "frame", "output", "threads"},
+       &RunInfer},
+#endif
   };
   return commands;
 }

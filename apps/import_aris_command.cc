@@ -9,6 +9,7 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/model_flag.h"
 #include "io/aris_import.h"
 
 DEFINE_string(input, "", "The .aris recording to import.");
@@ -30,9 +31,6 @@ DEFINE_string(beam_table, "",
 DEFINE_double(elevation_aperture_deg, 0.0,
               "Elevation aperture [deg]; 0 = the model's (14 for ARIS "
               "1200/1800/3000 with the standard lens).");
-DEFINE_string(model, "",
-              "ARIS model (1200, 1800, 3000); empty = from the PingMode's beam "
-              "count. Checked against the recording.");
 DEFINE_int32(preview_width_px, 512,
              "Width of the fan-shaped preview/NAME.png pictures; 0 = none.");
 

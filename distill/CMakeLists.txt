@@ -6,6 +6,7 @@ add_library(fls3d_distill
   distill_trainer.cc
   eae_net.cc
   label_set.cc
+  network_inference.cc
 )
 target_include_directories(fls3d_distill PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_distill

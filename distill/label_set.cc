@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "distill/torch_warp.h"
 #include "io/label_manifest.h"
 #include "io/label_outputs.h"
 #include "io/npy_file.h"
@@ -89,18 +90,7 @@ bool LoadFrame(const std::string& folder, const LabelRecord& record,
     frame->sources[s] = ImageTensor(data.problem.sources[s].image);
     motions.push_back(data.problem.sources[s].source_from_target);
   }
-  frame->rotations = torch::empty({num_sources, 3, 3});
-  frame->translations = torch::empty({num_sources, 3});
-  for (int s = 0; s < num_sources; ++s) {
-    const Eigen::Matrix3d r =
-        motions[s].rotation.normalized().toRotationMatrix();
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        frame->rotations[s][i][j] = static_cast<float>(r(i, j));
-      }
-      frame->translations[s][i] = static_cast<float>(motions[s].translation(i));
-    }
-  }
+  MotionTensors(motions, &frame->rotations, &frame->translations);
   return true;
 }
 

@@ -7,6 +7,7 @@ add_library(fls3d_io
   frames_csv.cc
   label_manifest.cc
   label_outputs.cc
+  network_outputs.cc
   npy_file.cc
   pictures.cc
   png_image.cc

@@ -41,3 +41,11 @@ fls3d_add_test(NAME label_cli_test
   LIBS fls3d_io)
 target_include_directories(label_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(label_cli_test fls3d)
+
+if(FLS3D_WITH_TORCH)
+  fls3d_add_test(NAME distill_cli_test
+    SOURCES distill_cli_test.cc
+    LIBS fls3d_io nlohmann_json::nlohmann_json)
+  target_include_directories(distill_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(distill_cli_test fls3d)
+endif()
