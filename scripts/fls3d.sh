@@ -5,6 +5,8 @@
 #   bash scripts/fls3d.sh sanitize  ASan + UBSan build (build-asan/), unit tests
 #   bash scripts/fls3d.sh format    check clang-format on every C++ file
 #   bash scripts/fls3d.sh build     install what is missing and build
+#   bash scripts/fls3d.sh torch-test  the optional LibTorch build (build-torch/):
+#                                   also installs libtorch-dev, python3-torch
 # Packages are installed with apt-get (as root) only when missing.
 set -euo pipefail
 
@@ -20,6 +22,9 @@ PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev
 PACKAGES+=(libnanoflann-dev)
 # The test of the README's Python snippet (tests/label_readme_test.cc).
 PACKAGES+=(python3-numpy)
+# Only for the optional network (distill/, -DFLS3D_WITH_TORCH=ON): LibTorch,
+# and PyTorch for the test that loads the exported model in Python.
+TORCH_PACKAGES=(libtorch-dev python3-torch)
 
 log() { printf '[fls3d] %s\n' "$*" >&2; }
 
@@ -88,6 +93,12 @@ case "${1:-}" in
     configure_and_build "$BUILD"
     ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS"
     ;;
+  torch-test)
+    ensure_packages "${PACKAGES[@]}" "${TORCH_PACKAGES[@]}"
+    configure_and_build "$ROOT/build-torch" -DFLS3D_WITH_TORCH=ON
+    FLS3D_REQUIRE_PYTHON_TORCH=1 \
+      ctest --test-dir "$ROOT/build-torch" --output-on-failure -j"$JOBS"
+    ;;
   sanitize)
     ensure_packages "${PACKAGES[@]}"
     configure_and_build "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -106,7 +117,7 @@ case "${1:-}" in
     log "clang-format: clean"
     ;;
   *)
-    sed -n '2,8p' "$0"
+    sed -n '2,10p' "$0"
     exit 2
     ;;
 esac
