@@ -29,6 +29,16 @@ DEFINE_double(val_fraction, 0.1,
               "([0, 0.5]).");
 DEFINE_int32(base_channels, 16, "Channels of the network's finest level.");
 DEFINE_int32(levels, 4, "Resolution levels of the U-Net.");
+DEFINE_string(inputs, "triplet",
+              "What the network sees: 'image' = the target image alone (the "
+              "paper's EAE-Net); 'triplet' = also the photometric cost "
+              "volume of the triplet's sources (the parallax the solver "
+              "uses).");
+DEFINE_int32(hypotheses, 16,
+             "Elevation hypotheses of the cost volume (--inputs triplet).");
+DEFINE_int32(input_stride, 2,
+             "The network runs at 1/stride of the image resolution (1, 2, "
+             "4); its output is upsampled bilinearly.");
 DEFINE_uint64(train_seed, 1,
               "Seed of the initial weights and the batch order.");
 DEFINE_int32(max_epochs_this_run, 0,
@@ -65,6 +75,16 @@ int RunDistill(int /*argc*/, char** /*argv*/) {
   DistillOptions options;
   options.net.base_channels = FLAGS_base_channels;
   options.net.levels = FLAGS_levels;
+  options.net.hypotheses = FLAGS_hypotheses;
+  options.net.input_stride = FLAGS_input_stride;
+  if (FLAGS_inputs == "image") {
+    options.net.num_sources = 0;
+  } else if (FLAGS_inputs == "triplet") {
+    options.net.num_sources = 2;
+  } else {
+    return ReportError(kName, "flag --inputs = '" + FLAGS_inputs +
+                                  "' is neither 'image' nor 'triplet'");
+  }
   options.net.seed = FLAGS_train_seed;
   options.epochs = FLAGS_epochs;
   options.finetune_epochs = FLAGS_finetune_epochs;

@@ -40,3 +40,12 @@ fls3d_add_benchmark(NAME bench_label
   LIBS fls3d_datasets fls3d_label)
 target_compile_definitions(bench_label PRIVATE
   FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The distilled network against the solver per frame (issue 9; optional).
+if(FLS3D_WITH_TORCH)
+  fls3d_add_benchmark(NAME bench_network
+    SOURCES network_benchmark.cc
+    LIBS fls3d_distill fls3d_datasets fls3d_io fls3d_solver)
+  target_compile_definitions(bench_network PRIVATE
+    FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

@@ -18,6 +18,7 @@ if(BUILD_TESTING)
     SOURCES
       distill_trainer_test.cc
       eae_net_test.cc
+      cost_volume_test.cc
     LIBS fls3d_distill fls3d_label fls3d_io)
 endif()
 

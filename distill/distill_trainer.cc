@@ -29,9 +29,10 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 std::string Fingerprint(const DistillOptions& o, const LabelSet& set) {
   std::ostringstream s;
   s.precision(17);
-  s << "net " << o.net.base_channels << " " << o.net.levels << " " << o.net.seed
-    << "; epochs " << o.epochs << " batch " << o.batch_size << " lr "
-    << o.learning_rate << " val " << o.val_fraction << " finetune "
+  s << "net " << o.net.base_channels << " " << o.net.levels << " "
+    << o.net.num_sources << " " << o.net.hypotheses << " " << o.net.input_stride
+    << " " << o.net.seed << "; epochs " << o.epochs << " batch " << o.batch_size
+    << " lr " << o.learning_rate << " val " << o.val_fraction << " finetune "
     << o.finetune_epochs << " lr " << o.finetune_learning_rate << " loss "
     << o.loss.beta << " " << o.loss.lambda_r << " " << o.loss.lambda_s
     << " seed " << o.seed << "; sonar " << set.sonar.num_range_bins << "x"
@@ -49,6 +50,17 @@ torch::Tensor Stack(const LabelSet& set, const std::vector<int>& frames,
   std::vector<torch::Tensor> parts;
   for (int i : frames) parts.push_back(set.frames[i].*field);
   return torch::stack(parts);
+}
+
+// The batch's prediction: from the images alone or with their triplets.
+torch::Tensor Predict(const LabelSet& set, const std::vector<int>& frames,
+                      torch::jit::Module& net) {
+  const torch::Tensor images = Stack(set, frames, &DistillFrame::image);
+  if (net.attr("num_sources").toInt() == 0) return RunEaeNet(net, images);
+  return RunEaeNet(net, images,
+                   Stack(set, frames, &DistillFrame::sources).squeeze(2),
+                   Stack(set, frames, &DistillFrame::rotations),
+                   Stack(set, frames, &DistillFrame::translations));
 }
 
 bool SaveOptimizer(torch::optim::Adam& adam, const std::string& path,
@@ -90,7 +102,7 @@ torch::Tensor BatchLoss(const DistillOptions& options, const LabelSet& set,
                         const TorchSonarWarp& warp, torch::jit::Module& net,
                         const std::vector<int>& batch, bool finetune) {
   const torch::Tensor images = Stack(set, batch, &DistillFrame::image);
-  const torch::Tensor prediction = RunEaeNet(net, images);
+  const torch::Tensor prediction = Predict(set, batch, net);
   if (!finetune) {
     const torch::Tensor labels = Stack(set, batch, &DistillFrame::label);
     const torch::Tensor weights = Stack(set, batch, &DistillFrame::weight);
@@ -125,8 +137,7 @@ void Validate(const LabelSet& set, torch::jit::Module& net,
     const std::vector<int> batch(
         frames.begin() + b,
         frames.begin() + std::min(frames.size(), b + batch_size));
-    const torch::Tensor prediction =
-        RunEaeNet(net, Stack(set, batch, &DistillFrame::image));
+    const torch::Tensor prediction = Predict(set, batch, net);
     const torch::Tensor label_mask =
         (Stack(set, batch, &DistillFrame::weight) > 0).to(torch::kFloat32);
     label_sum += (label_mask *
@@ -225,6 +236,7 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
                      std::string* error) {
   if (!options.Check(error)) return false;
   *summary = DistillSummary();
+  PrepareTorchRuntime();
   const auto start = std::chrono::steady_clock::now();
   const int num_frames = static_cast<int>(set.frames.size());
   const std::vector<int> val =
@@ -244,6 +256,13 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
                std::to_string(set.frames[0].sources.size(0));
       return false;
     }
+  }
+  if (options.net.num_sources > 0 &&
+      set.frames[0].sources.size(0) != options.net.num_sources) {
+    *error = "net.num_sources = " + std::to_string(options.net.num_sources) +
+             " but the frames' triplets have " +
+             std::to_string(set.frames[0].sources.size(0)) + " sources";
+    return false;
   }
   summary->num_train_frames = static_cast<int>(train.size());
   summary->num_val_frames = static_cast<int>(val.size());
@@ -309,6 +328,20 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
         return false;
       }
       adam_phase = phase;
+    }
+    // Cosine decay within each phase, from the phase's rate to 5% of it.
+    {
+      const int first = finetune ? options.epochs + 1 : 1;
+      const int count = finetune ? options.finetune_epochs : options.epochs;
+      const double progress =
+          count > 1 ? static_cast<double>(epoch - first) / (count - 1) : 0.0;
+      const double base =
+          finetune ? options.finetune_learning_rate : options.learning_rate;
+      const double rate =
+          base * (0.05 + 0.95 * 0.5 * (1.0 + std::cos(M_PI * progress)));
+      for (torch::optim::OptimizerParamGroup& group : adam->param_groups()) {
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
+      }
     }
     std::vector<int> order = train;
     std::mt19937_64 rng(options.seed * 1000003ULL + epoch);

@@ -34,13 +34,67 @@ std::string Conv(const std::string& in, const std::string& name) {
          "_b, [1, 1], [1, 1])";
 }
 
+// The TorchScript source of cost_volume (eae_net.h): Algorithm 1 at K
+// constant elevations for every source, as distill/torch_warp.h computes it
+// (the tests compare the two), so that the saved model needs nothing else.
+//   image (N, 1, H, W); sources (N, S, H, W); rotation (N, S, 3, 3) and
+//   translation (N, S, 3) of source_from_target -> cost (N, S K, H, W).
+constexpr char kCostVolumeSource[] = R"JIT(
+def cost_volume(self, image, sources, rotation, translation):
+    n = sources.size(0)
+    s = sources.size(1)
+    h = sources.size(2)
+    w = sources.size(3)
+    k = self.hypotheses
+    b = self.max_elevation_rad
+    step = 2.0 * b / k
+    phi = torch.linspace(-b + 0.5 * step, b - 0.5 * step, k,
+                         dtype=image.dtype).view(k, 1, 1)
+    r = self.range_of_row.view(1, h, 1)
+    a = self.beam_rad.view(1, 1, w)
+    x = r * torch.cos(phi) * torch.cos(a)
+    y = r * torch.cos(phi) * torch.sin(a)
+    z = (r * torch.sin(phi)).expand(k, h, w)
+    p = torch.stack([x, y, z], 0).view(1, 1, 3, k * h * w)
+    q = torch.matmul(rotation, p) + translation.view(n, s, 3, 1)
+    qx = q[:, :, 0]
+    qy = q[:, :, 1]
+    qz = q[:, :, 2]
+    rho = torch.sqrt(qx * qx + qy * qy)
+    range_s = torch.sqrt(rho * rho + qz * qz)
+    azimuth = torch.atan2(qy, qx)
+    elevation = torch.atan2(qz, rho)
+    row = (range_s - self.range_min_m) / self.range_step_m - 0.5
+    j = torch.clamp(torch.searchsorted(self.beam_rad, azimuth.contiguous(),
+                                       right=True) - 1, 0, w - 2)
+    a0 = self.beam_rad[j]
+    a1 = self.beam_rad[j + 1]
+    col = j.to(image.dtype) + (azimuth - a0) / (a1 - a0)
+    inside = ((qx > 0.0) & (row >= -0.5) & (row <= h - 0.5) & (col >= -0.5)
+              & (col <= w - 0.5) & (torch.abs(elevation) <= b))
+    grid = torch.stack([2.0 * col / (w - 1) - 1.0, 2.0 * row / (h - 1) - 1.0],
+                       -1).view(n * s, k * h, w, 2)
+    warped = torch.grid_sampler(sources.reshape(n * s, 1, h, w), grid, 0, 1,
+                                True).view(n, s, k, h, w)
+    difference = torch.abs(warped - image.view(n, 1, 1, h, w))
+    cost = torch.where(inside.view(n, s, k, h, w), difference,
+                       torch.ones_like(difference))
+    return cost.view(n, s * k, h, w)
+)JIT";
+
 // The TorchScript source of forward for `options`.
 std::string ForwardSource(const EaeNetOptions& options) {
   const int levels = options.levels;
-  const int multiple = 1 << (levels - 1);
+  const int stride = options.input_stride;
+  const int multiple = stride << (levels - 1);
   std::ostringstream s;
-  s << "def forward(self, image):\n"
-       "    n = image.size(0)\n"
+  if (options.num_sources == 0) {
+    s << "def forward(self, image):\n";
+  } else {
+    s << "def forward(self, image, sources, rotation, translation):\n"
+         "    cost = self.cost_volume(image, sources, rotation, translation)\n";
+  }
+  s << "    n = image.size(0)\n"
        "    h = image.size(2)\n"
        "    w = image.size(3)\n"
        "    mean = torch.mean(image, [2, 3], True)\n"
@@ -49,14 +103,24 @@ std::string ForwardSource(const EaeNetOptions& options) {
        "    rows = torch.linspace(-1.0, 1.0, h, dtype=image.dtype)"
        ".view(1, 1, h, 1).expand(n, 1, h, w)\n"
        "    cols = torch.linspace(-1.0, 1.0, w, dtype=image.dtype)"
-       ".view(1, 1, 1, w).expand(n, 1, h, w)\n"
-       "    x = torch.cat([x, rows, cols], 1)\n"
-    << "    ph = (" << multiple << " - h % " << multiple << ") % " << multiple
+       ".view(1, 1, 1, w).expand(n, 1, h, w)\n";
+  if (options.num_sources == 0) {
+    s << "    x = torch.cat([x, rows, cols], 1)\n";
+  } else {
+    // The photometric cost of each elevation hypothesis and source, in the
+    // target's standardized units.
+    s << "    x = torch.cat([x, cost / (std + 1e-3), rows, cols], 1)\n";
+  }
+  s << "    ph = (" << multiple << " - h % " << multiple << ") % " << multiple
     << "\n"
     << "    pw = (" << multiple << " - w % " << multiple << ") % " << multiple
     << "\n"
     << "    if ph > 0 or pw > 0:\n"
        "        x = torch.replication_pad2d(x, [0, pw, 0, ph])\n";
+  if (stride > 1) {
+    s << "    x = torch.avg_pool2d(x, [" << stride << ", " << stride << "], ["
+      << stride << ", " << stride << "])\n";
+  }
   for (int l = 0; l < levels; ++l) {
     const std::string e = "e" + std::to_string(l);
     const std::string in = l == 0
@@ -67,7 +131,15 @@ std::string ForwardSource(const EaeNetOptions& options) {
     s << "    " << e << " = torch.elu(" << Conv(in, name + "_0") << ")\n";
     s << "    " << e << " = torch.elu(" << Conv(e, name + "_1") << ")\n";
   }
-  s << "    d = e" << levels - 1 << "\n";
+  // Context at the coarsest level: the mean of its features over range (per
+  // beam) and over the whole image, broadcast back. A pixel's elevation
+  // depends on the sensor's height and tilt, which only the whole fan shows
+  // (where the seafloor enters and leaves the beam).
+  const std::string last = "e" + std::to_string(levels - 1);
+  s << "    d = torch.cat([" << last << ", torch.mean(" << last
+    << ", [2], True).expand_as(" << last << "), torch.mean(" << last
+    << ", [2, 3], True).expand_as(" << last << ")], 1)\n";
+  s << "    d = torch.elu(" << Conv("d", "context") << ")\n";
   for (int l = levels - 2; l >= 0; --l) {
     const std::string up = "up" + std::to_string(l);
     const std::string name = "dec" + std::to_string(l);
@@ -77,8 +149,12 @@ std::string ForwardSource(const EaeNetOptions& options) {
     s << "    d = torch.elu(" << Conv("d", name + "_0") << ")\n";
     s << "    d = torch.elu(" << Conv("d", name + "_1") << ")\n";
   }
-  s << "    z = " << Conv("d", "out") << "\n"
-    << "    z = z[:, :, 0:h, 0:w]\n"
+  s << "    z = " << Conv("d", "out") << "\n";
+  if (stride > 1) {
+    s << "    z = torch.upsample_bilinear2d(z, [h + ph, w + pw], False, None, "
+         "None)\n";
+  }
+  s << "    z = z[:, :, 0:h, 0:w]\n"
        "    return (torch.sigmoid(z) * 2.0 - 1.0) * self.max_elevation_rad\n";
   return s.str();
 }
@@ -95,6 +171,21 @@ bool EaeNetOptions::Check(std::string* error) const {
     *error = "levels = " + std::to_string(levels) + " is outside [1, 6]";
     return false;
   }
+  if (hypotheses < 2 || hypotheses > 64) {
+    *error =
+        "hypotheses = " + std::to_string(hypotheses) + " is outside [2, 64]";
+    return false;
+  }
+  if (input_stride != 1 && input_stride != 2 && input_stride != 4) {
+    *error =
+        "input_stride = " + std::to_string(input_stride) + " is not 1, 2 or 4";
+    return false;
+  }
+  if (num_sources < 0 || num_sources > 4) {
+    *error =
+        "num_sources = " + std::to_string(num_sources) + " is outside [0, 4]";
+    return false;
+  }
   return true;
 }
 
@@ -104,7 +195,8 @@ torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
   CHECK(options.Check(&error)) << error;
   torch::manual_seed(options.seed);
   torch::jit::Module net("EaeNet");
-  constexpr int kInputChannels = 3;  // image, row, column
+  // Image, row, column, and the cost volume's channels.
+  const int kInputChannels = 3 + options.num_sources * options.hypotheses;
   for (int l = 0; l < options.levels; ++l) {
     const int in = l == 0 ? kInputChannels : LevelChannels(options, l - 1);
     const int out = LevelChannels(options, l);
@@ -112,6 +204,8 @@ torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
     AddConv(&net, name + "_0", in, out, 3, false);
     AddConv(&net, name + "_1", out, out, 3, false);
   }
+  const int coarsest = LevelChannels(options, options.levels - 1);
+  AddConv(&net, "context", 3 * coarsest, coarsest, 3, false);
   for (int l = options.levels - 2; l >= 0; --l) {
     const int coarse = LevelChannels(options, l + 1);
     const int fine = LevelChannels(options, l);
@@ -131,13 +225,39 @@ torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
                          static_cast<int64_t>(options.base_channels));
   net.register_attribute("levels", c10::IntType::get(),
                          static_cast<int64_t>(options.levels));
+  net.register_attribute("num_sources", c10::IntType::get(),
+                         static_cast<int64_t>(options.num_sources));
+  net.register_attribute("hypotheses", c10::IntType::get(),
+                         static_cast<int64_t>(options.hypotheses));
+  net.register_attribute("input_stride", c10::IntType::get(),
+                         static_cast<int64_t>(options.input_stride));
   net.register_attribute("num_rows", c10::IntType::get(),
                          static_cast<int64_t>(sonar.num_range_bins));
   net.register_attribute("num_cols", c10::IntType::get(),
                          static_cast<int64_t>(sonar.num_beams));
+  if (options.num_sources > 0) {
+    const SonarModel model(sonar);
+    torch::Tensor range = torch::empty({model.rows()});
+    torch::Tensor beams = torch::empty({model.cols()});
+    for (int i = 0; i < model.rows(); ++i) {
+      range[i] = model.RangeOfRow(static_cast<double>(i));
+    }
+    for (int j = 0; j < model.cols(); ++j) {
+      beams[j] = model.beam_azimuths_rad()[j];
+    }
+    net.register_buffer("range_of_row", range);
+    net.register_buffer("beam_rad", beams);
+    net.register_attribute("range_min_m", c10::FloatType::get(),
+                           sonar.range_min_m);
+    net.register_attribute("range_step_m", c10::FloatType::get(),
+                           model.range_resolution_m());
+    net.define(kCostVolumeSource);
+  }
   net.define(ForwardSource(options));
   return net;
 }
+
+void PrepareTorchRuntime() { at::globalContext().setFlushDenormal(true); }
 
 std::vector<torch::Tensor> NetParameters(const torch::jit::Module& net) {
   std::vector<torch::Tensor> parameters;
@@ -156,14 +276,30 @@ void SetOutputElevation(torch::jit::Module* net, double elevation_rad) {
   net->attr("out_b").toTensor().fill_(std::log(fraction / (1.0 - fraction)));
 }
 
-torch::Tensor RunEaeNet(torch::jit::Module& net, const torch::Tensor& images) {
-  return net.forward({images}).toTensor();
+torch::Tensor RunEaeNet(torch::jit::Module& net, const torch::Tensor& images,
+                        const torch::Tensor& sources,
+                        const torch::Tensor& rotations,
+                        const torch::Tensor& translations) {
+  if (net.attr("num_sources").toInt() == 0) {
+    return net.forward({images}).toTensor();
+  }
+  return net.forward({images, sources, rotations, translations}).toTensor();
+}
+
+torch::Tensor RunCostVolume(torch::jit::Module& net,
+                            const torch::Tensor& images,
+                            const torch::Tensor& sources,
+                            const torch::Tensor& rotations,
+                            const torch::Tensor& translations) {
+  return net.run_method("cost_volume", images, sources, rotations, translations)
+      .toTensor();
 }
 
 bool ReadEaeNetInfo(const torch::jit::Module& net, EaeNetInfo* info,
                     std::string* error) {
-  for (const char* name : {"fls3d_version", "base_channels", "levels",
-                           "num_rows", "num_cols", "max_elevation_rad"}) {
+  for (const char* name :
+       {"fls3d_version", "base_channels", "levels", "num_sources", "hypotheses",
+        "input_stride", "num_rows", "num_cols", "max_elevation_rad"}) {
     if (!net.hasattr(name)) {
       *error = std::string("not a fls3d network (no attribute '") + name + "')";
       return false;
@@ -177,6 +313,9 @@ bool ReadEaeNetInfo(const torch::jit::Module& net, EaeNetInfo* info,
   }
   info->base_channels = static_cast<int>(net.attr("base_channels").toInt());
   info->levels = static_cast<int>(net.attr("levels").toInt());
+  info->num_sources = static_cast<int>(net.attr("num_sources").toInt());
+  info->hypotheses = static_cast<int>(net.attr("hypotheses").toInt());
+  info->input_stride = static_cast<int>(net.attr("input_stride").toInt());
   info->rows = static_cast<int>(net.attr("num_rows").toInt());
   info->cols = static_cast<int>(net.attr("num_cols").toInt());
   info->max_elevation_rad = net.attr("max_elevation_rad").toDouble();

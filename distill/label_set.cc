@@ -106,6 +106,7 @@ bool LabelSetOptions::Check(std::string* error) const {
     *error = "max_weight = " + std::to_string(max_weight) + " must be >= 1";
     return false;
   }
+
   return true;
 }
 

@@ -22,11 +22,23 @@ NetworkElevation InferElevation(torch::jit::Module& net,
                                 const ElevationProblemData& problem,
                                 const SelfSupervisedLossOptions& loss) {
   torch::NoGradGuard no_grad;
+  PrepareTorchRuntime();
   net.eval();
   const int rows = problem.target.rows(), cols = problem.target.cols();
   const torch::Tensor target = Batch(problem.target);
+  std::vector<Rigid3d> motions;
+  std::vector<torch::Tensor> source_images;
+  for (const ElevationSource& s : problem.sources) {
+    motions.push_back(s.source_from_target);
+    source_images.push_back(Batch(s.image)[0]);
+  }
+  const torch::Tensor sources = torch::stack(source_images);
   const auto start = std::chrono::steady_clock::now();
-  const torch::Tensor prediction = RunEaeNet(net, target);
+  torch::Tensor rotation, translation;
+  MotionTensors(motions, &rotation, &translation);
+  const torch::Tensor prediction =
+      RunEaeNet(net, target, sources.squeeze(1).unsqueeze(0),
+                rotation.unsqueeze(0), translation.unsqueeze(0));
   NetworkElevation out;
   out.inference_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -37,21 +49,16 @@ NetworkElevation InferElevation(torch::jit::Module& net,
   for (size_t i = 0; i < problem.mask.size(); ++i) {
     m[i] = problem.mask[i] != 0 ? 1.f : 0.f;
   }
-  std::vector<Rigid3d> motions;
-  for (const ElevationSource& s : problem.sources) {
-    motions.push_back(s.source_from_target);
-  }
-  torch::Tensor rotation, translation;
-  MotionTensors(motions, &rotation, &translation);
   const double bound = problem.sonar->max_elevation_rad();
   auto score = [&](const torch::Tensor& elevation) {
-    std::vector<TorchWarpResult> warped;
+    std::vector<TorchWarpResult> warped_sources;
     for (size_t s = 0; s < problem.sources.size(); ++s) {
-      warped.push_back(warp.Warp(elevation, Batch(problem.sources[s].image),
-                                 rotation.narrow(0, s, 1),
-                                 translation.narrow(0, s, 1)));
+      warped_sources.push_back(
+          warp.Warp(elevation, Batch(problem.sources[s].image),
+                    rotation.narrow(0, s, 1), translation.narrow(0, s, 1)));
     }
-    return SelfSupervisedLoss(target, mask, warped, elevation, bound, loss);
+    return SelfSupervisedLoss(target, mask, warped_sources, elevation, bound,
+                              loss);
   };
   const SelfSupervisedLossTerms flat = score(torch::zeros_like(prediction));
   const SelfSupervisedLossTerms terms = score(prediction);

@@ -156,20 +156,28 @@ TEST_F(DistillCliTest, TheReadmeSnippetLoadsTheModelInPython) {
       RunFls3d("infer --model " + Dir() + "/model.pt --dataset " + Dir() +
                "/seq --frame c0_000000 --output " + pred);
   ASSERT_EQ(infer.exit_code, 0) << infer.err;
-  // The target image as .npy, for Python to read without an image library.
-  Image image;
-  std::string error;
-  ASSERT_TRUE(ReadPngImage(Dir() + "/seq/images/c0_000000.png", 128, 32, &image,
-                           &error))
-      << error;
-  ASSERT_TRUE(WriteNpyFloat32(Dir() + "/image.npy", image, &error)) << error;
+  // The triplet's images as .npy, for Python to read without an image
+  // library.
+  for (const char* name : {"c0_000000", "c0_000000_prev", "c0_000000_next"}) {
+    Image image;
+    std::string error;
+    ASSERT_TRUE(ReadPngImage(Dir() + "/seq/images/" + name + ".png", 128, 32,
+                             &image, &error))
+        << error;
+    ASSERT_TRUE(WriteNpyFloat32(Dir() + "/" + name + ".npy", image, &error))
+        << error;
+  }
   const std::string script = Dir() + "/snippet.py";
   {
     std::ofstream f(script);
     f << snippet << R"(
 import sys
-image = np.load(sys.argv[2])
-elevation = predict_elevation(sys.argv[1], image)
+model, folder, seq = sys.argv[1], sys.argv[2], sys.argv[4]
+names = ["c0_000000", "c0_000000_prev", "c0_000000_next"]
+image, prev, next_ = (np.load(f"{folder}/{n}.npy") for n in names)
+poses = read_poses(f"{seq}/frames.csv")
+motions = [source_from_target(poses, n, names[0]) for n in names[1:]]
+elevation = predict_elevation(model, image, [prev, next_], motions)
 assert elevation.shape == (128, 32), elevation.shape
 ours = np.load(sys.argv[3])
 seen = np.isfinite(ours)
@@ -181,8 +189,8 @@ print("network snippet ok", int(seen.sum()))
 )";
   }
   const std::string command = "cd / && " + python + " " + script + " " + Dir() +
-                              "/model.pt " + Dir() + "/image.npy " + pred +
-                              "/c0_000000.elevation.npy 2>&1";
+                              "/model.pt " + Dir() + " " + pred +
+                              "/c0_000000.elevation.npy " + Dir() + "/seq 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string output;
