@@ -27,14 +27,14 @@ DEFINE_double(finetune_learning_rate, 2e-4,
 DEFINE_double(val_fraction, 0.1,
               "Share of frames held out for validation, every k-th frame "
               "([0, 0.5]).");
-DEFINE_int32(base_channels, 16, "Channels of the network's finest level.");
+DEFINE_int32(base_channels, 8, "Channels of the network's finest level.");
 DEFINE_int32(levels, 4, "Resolution levels of the U-Net.");
 DEFINE_string(inputs, "triplet",
               "What the network sees: 'image' = the target image alone (the "
               "paper's EAE-Net); 'triplet' = also the photometric cost "
               "volume of the triplet's sources (the parallax the solver "
               "uses).");
-DEFINE_int32(hypotheses, 16,
+DEFINE_int32(hypotheses, 8,
              "Elevation hypotheses of the cost volume (--inputs triplet).");
 DEFINE_int32(input_stride, 2,
              "The network runs at 1/stride of the image resolution (1, 2, "

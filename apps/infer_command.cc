@@ -45,6 +45,7 @@ int RunInfer(int /*argc*/, char** /*argv*/) {
       !SelectTriplets(sequence, FLAGS_frame, &triplets, &error)) {
     return ReportError(kName, error);
   }
+  torch::jit::Module inference = InferenceModule(net);
   const SonarModel sonar(sequence.sonar);
   // Every frame's input is read and checked before anything is written.
   for (const Triplet& triplet : triplets) {
@@ -62,8 +63,8 @@ int RunInfer(int /*argc*/, char** /*argv*/) {
     if (!LoadTripletData(sequence, triplet, sonar, &data, &error)) {
       return ReportError(kName, error);
     }
-    const NetworkElevation result =
-        InferElevation(net, warp, data.problem, SelfSupervisedLossOptions());
+    const NetworkElevation result = InferElevation(
+        inference, info, warp, data.problem, SelfSupervisedLossOptions());
     NetworkReport report;
     report.frame = triplet.target;
     report.model = FLAGS_model;

@@ -5,12 +5,13 @@
 //
 //   build-torch/benchmarks/bench_network [--benchmark_filter=512]
 //
-// BM_NetworkForward: the forward pass alone (what a training pipeline or a
-// robot would call). BM_NetworkInferFrame: `fls3d infer`'s per-frame work
-// after loading: forward pass, the loss of the prediction on the triplet and
-// the flat map's (report fields). BM_SolveFrame: the solver with its
-// defaults. The network has the default size (16 channels, 4 levels);
-// weights do not change its cost.
+// BM_NetworkForward: the network `fls3d distill` trains by default, one
+// frame's forward pass including the cost volume it builds from the triplet
+// (what a training pipeline or a robot would call). BM_NetworkForwardVariant:
+// other sizes and inputs at 512x128. BM_NetworkInferFrame: `fls3d infer`'s
+// per-frame work after loading: the forward pass, the loss of the prediction
+// on the triplet and the flat map's (report fields). BM_SolveFrame: the
+// solver with its defaults. Weights do not change a network's cost.
 #include <benchmark/benchmark.h>
 #include <glog/logging.h>
 
@@ -47,38 +48,95 @@ Frame LoadFrame(int rows, int cols) {
 void SetThreads() {
   torch::set_num_threads(
       static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  PrepareTorchRuntime();
 }
 
-// Args: rows, cols, and optionally base_channels and levels (default net
-// otherwise), to size the network against the speed goal.
-void BM_NetworkForward(benchmark::State& state) {
+// The network `fls3d distill` trains by default (its flags' defaults): a
+// triplet network, 8 channels, 4 levels, 8 hypotheses, half resolution.
+EaeNetOptions DistillDefaults() {
+  EaeNetOptions options;
+  options.base_channels = 8;
+  options.levels = 4;
+  options.num_sources = 2;
+  options.hypotheses = 8;
+  options.input_stride = 2;
+  return options;
+}
+
+struct Inputs {
+  torch::Tensor image, sources, rotation, translation;
+};
+
+Inputs NetworkInputs(const Frame& frame) {
+  auto tensor = [](const Image& image) {
+    return torch::from_blob(const_cast<float*>(image.data()),
+                            {1, 1, image.rows(), image.cols()})
+        .clone();
+  };
+  Inputs in;
+  in.image = tensor(frame.data.problem.target);
+  std::vector<torch::Tensor> sources;
+  std::vector<Rigid3d> motions;
+  for (const ElevationSource& s : frame.data.problem.sources) {
+    sources.push_back(tensor(s.image)[0][0]);
+    motions.push_back(s.source_from_target);
+  }
+  in.sources = torch::stack(sources).unsqueeze(0);
+  MotionTensors(motions, &in.rotation, &in.translation);
+  in.rotation = in.rotation.unsqueeze(0);
+  in.translation = in.translation.unsqueeze(0);
+  return in;
+}
+
+void RunForward(benchmark::State& state, const EaeNetOptions& options) {
   SetThreads();
   const Frame frame = LoadFrame(state.range(0), state.range(1));
-  EaeNetOptions options;
-  if (state.range(2) > 0) options.base_channels = state.range(2);
-  if (state.range(3) > 0) options.levels = state.range(3);
-  torch::jit::Module net = BuildEaeNet(options, frame.sequence.sonar);
-  net.eval();
-  const Image& target = frame.data.problem.target;
-  const torch::Tensor image =
-      torch::from_blob(const_cast<float*>(target.data()),
-                       {1, 1, target.rows(), target.cols()})
-          .clone();
+  // What fls3d infer runs: the frozen, optimized module.
+  torch::jit::Module net =
+      InferenceModule(BuildEaeNet(options, frame.sequence.sonar));
+  Inputs in = NetworkInputs(frame);
+  if (options.num_sources == 0) in.sources = torch::Tensor();
   torch::NoGradGuard no_grad;
-  RunEaeNet(net, image);  // warm-up: TorchScript and oneDNN set up once
+  // Warm-up: TorchScript and oneDNN set up once.
+  RunEaeNet(net, in.image, in.sources, in.rotation, in.translation);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(RunEaeNet(net, image));
+    benchmark::DoNotOptimize(
+        RunEaeNet(net, in.image, in.sources, in.rotation, in.translation));
   }
+}
+
+// The default network: cost volume and U-Net.
+void BM_NetworkForward(benchmark::State& state) {
+  RunForward(state, DistillDefaults());
+}
+
+// Variants at 512x128, to size the network against the speed goal. Args:
+// rows, cols, base_channels, levels, input_stride, num_sources (0 = image),
+// hypotheses.
+void BM_NetworkForwardVariant(benchmark::State& state) {
+  EaeNetOptions options = DistillDefaults();
+  options.base_channels = static_cast<int>(state.range(2));
+  options.levels = static_cast<int>(state.range(3));
+  options.input_stride = static_cast<int>(state.range(4));
+  options.num_sources = static_cast<int>(state.range(5));
+  options.hypotheses = static_cast<int>(state.range(6));
+  RunForward(state, options);
 }
 
 void BM_NetworkInferFrame(benchmark::State& state) {
   SetThreads();
   const Frame frame = LoadFrame(state.range(0), state.range(1));
-  torch::jit::Module net = BuildEaeNet(EaeNetOptions(), frame.sequence.sonar);
+  const torch::jit::Module trained =
+      BuildEaeNet(DistillDefaults(), frame.sequence.sonar);
+  EaeNetInfo info;
+  std::string error;
+  CHECK(ReadEaeNetInfo(trained, &info, &error)) << error;
+  torch::jit::Module net = InferenceModule(trained);
   const TorchSonarWarp warp(*frame.sonar);
-  InferElevation(net, warp, frame.data.problem, SelfSupervisedLossOptions());
+  InferElevation(net, info, warp, frame.data.problem,
+                 SelfSupervisedLossOptions());
   for (auto _ : state) {
-    benchmark::DoNotOptimize(InferElevation(net, warp, frame.data.problem,
+    benchmark::DoNotOptimize(InferElevation(net, info, warp, frame.data.problem,
                                             SelfSupervisedLossOptions()));
   }
 }
@@ -97,20 +155,36 @@ void BM_SolveFrame(benchmark::State& state) {
 
 #define FLS3D_SIZES ->Args({128, 32})->Args({256, 64})->Args({512, 128})
 BENCHMARK(BM_NetworkForward)
-    ->Args({128, 32, 0, 0})
-    ->Args({256, 64, 0, 0})
-    ->Args({512, 128, 0, 0})
-    ->Args({512, 128, 8, 4})
-    ->Args({512, 128, 8, 5})
-    ->Args({512, 128, 16, 5})
-    ->Args({512, 128, 12, 4})
+FLS3D_SIZES->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_NetworkForwardVariant)
+    ->Args({512, 128, 16, 4, 1, 2, 16})
+    ->Args({512, 128, 8, 4, 2, 2, 16})
+    ->Args({512, 128, 8, 4, 2, 2, 8})
+    ->Args({512, 128, 16, 4, 2, 2, 8})
+    ->Args({512, 128, 12, 4, 2, 2, 8})
+    ->Args({512, 128, 16, 4, 2, 0, 16})
+    ->Args({512, 128, 16, 4, 1, 0, 16})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
-    ->MinTime(2.0);
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 BENCHMARK(BM_NetworkInferFrame)
-FLS3D_SIZES->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+FLS3D_SIZES->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 BENCHMARK(BM_SolveFrame)
-FLS3D_SIZES->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+FLS3D_SIZES->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace fls3d

@@ -1,12 +1,13 @@
 // The cost volume a triplet network computes in TorchScript (eae_net.h)
-// against the same volume built from distill/torch_warp.h, whose warp the
-// torch_warp tests check against the solver's.
+// against the same volume built from the solver's warp and sampler.
 #include <gtest/gtest.h>
 
 #include "distill/eae_net.h"
 #include "distill/torch_warp.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
+#include "solver/bilinear_sampler.h"
+#include "solver/inverse_warp.h"
 
 namespace fls3d {
 namespace {
@@ -17,27 +18,47 @@ torch::Tensor AsTensor(const Image& image) {
       .clone();
 }
 
-// The reference: one TorchSonarWarp per hypothesis and source.
+// The reference, from the solver's own warp (solver/inverse_warp.h) and
+// sampler: for each block of stride x stride pixels, its centre warped at
+// each hypothesis, the block-averaged source sampled there.
 torch::Tensor ReferenceCostVolume(const SonarModel& sonar,
                                   const torch::Tensor& target,
                                   const torch::Tensor& sources,
-                                  const std::vector<Rigid3d>& motions, int k) {
-  const TorchSonarWarp warp(sonar);
+                                  const std::vector<Rigid3d>& motions, int k,
+                                  int stride) {
+  const int hb = sonar.rows() / stride, wb = sonar.cols() / stride;
+  auto pool = [&](const torch::Tensor& image) {  // (1, H, W) -> Image
+    const torch::Tensor p =
+        torch::avg_pool2d(image.unsqueeze(0), {stride, stride})[0][0]
+            .contiguous();
+    Image out(hb, wb);
+    std::copy(p.data_ptr<float>(), p.data_ptr<float>() + hb * wb, out.data());
+    return out;
+  };
+  const Image pooled_target = pool(target);
   const double b = sonar.max_elevation_rad(), step = 2.0 * b / k;
-  std::vector<torch::Tensor> out;
+  const double centre = 0.5 * (stride - 1);
+  torch::Tensor out =
+      torch::empty({static_cast<int64_t>(motions.size()) * k, hb, wb});
   for (size_t s = 0; s < motions.size(); ++s) {
-    torch::Tensor rotation, translation;
-    MotionTensors({motions[s]}, &rotation, &translation);
+    const Image pooled_source = pool(sources[s]);
+    const InverseWarp warp(sonar, motions[s]);
     for (int i = 0; i < k; ++i) {
-      const torch::Tensor phi = torch::full({1, 1, sonar.rows(), sonar.cols()},
-                                            -b + (i + 0.5) * step);
-      const TorchWarpResult w =
-          warp.Warp(phi, sources[s].unsqueeze(0), rotation, translation);
-      const torch::Tensor d = (w.image - target.unsqueeze(0)).abs();
-      out.push_back(torch::where(w.inside > 0.5, d, torch::ones_like(d))[0][0]);
+      const double phi = -b + (i + 0.5) * step;
+      for (int r = 0; r < hb; ++r) {
+        for (int c = 0; c < wb; ++c) {
+          const WarpedPixel<double> w =
+              warp.Warp(stride * r + centre, stride * c + centre, phi);
+          const double value =
+              SampleBilinear(pooled_source, (w.row - centre) / stride,
+                             (w.col - centre) / stride);
+          out[s * k + i][r][c] =
+              w.inside ? std::abs(value - pooled_target(r, c)) : 1.0;
+        }
+      }
     }
   }
-  return torch::stack(out);
+  return out;
 }
 
 struct Triplet3 {
@@ -74,10 +95,11 @@ Triplet3 LoadSampleWx(const std::vector<double>& beam_angles_deg = {}) {
   return t;
 }
 
-torch::Tensor NetworkCostVolume(const Triplet3& t, int k) {
+torch::Tensor NetworkCostVolume(const Triplet3& t, int k, int stride = 1) {
   EaeNetOptions options;
   options.base_channels = 2;
   options.levels = 1;
+  options.input_stride = stride;
   options.num_sources = static_cast<int>(t.motions.size());
   options.hypotheses = k;
   torch::jit::Module net = BuildEaeNet(options, t.sonar->geometry());
@@ -88,30 +110,34 @@ torch::Tensor NetworkCostVolume(const Triplet3& t, int k) {
                        translation.unsqueeze(0))[0];
 }
 
-void ExpectSameVolume(const Triplet3& t, int k) {
-  const torch::Tensor ours = NetworkCostVolume(t, k);
+void ExpectSameVolume(const Triplet3& t, int k, int stride) {
+  const torch::Tensor ours = NetworkCostVolume(t, k, stride);
   const torch::Tensor reference =
-      ReferenceCostVolume(*t.sonar, t.target, t.sources, t.motions, k);
+      ReferenceCostVolume(*t.sonar, t.target, t.sources, t.motions, k, stride);
   ASSERT_EQ(ours.sizes(), reference.sizes());
   const torch::Tensor gap = (ours - reference).abs();
   // Float rounding of the geometry can move a pixel across the fan's edge:
   // allow a handful of flipped inside flags, nothing else.
   EXPECT_LT(gap.gt(1e-3).sum().item<int>(), 5) << gap.max().item<double>();
-  EXPECT_LT(gap.median().item<double>(), 1e-6);
+  EXPECT_LT(gap.median().item<double>(), 1e-5);
+  EXPECT_LT(gap.le(1e-3).logical_not().to(torch::kFloat).mean().item<double>(),
+            1e-3);
 }
 
-TEST(CostVolumeTest, TheNetworksVolumeEqualsTheWarpsWithUniformBeams) {
-  ExpectSameVolume(LoadSampleWx(), 8);
+TEST(CostVolumeTest, TheNetworksVolumeEqualsTheSolversWarpWithUniformBeams) {
+  ExpectSameVolume(LoadSampleWx(), 8, 1);
+  ExpectSameVolume(LoadSampleWx(), 8, 2);
 }
 
-TEST(CostVolumeTest, TheNetworksVolumeEqualsTheWarpsWithABeamTable) {
+TEST(CostVolumeTest, TheNetworksVolumeEqualsTheSolversWarpWithABeamTable) {
   // 32 beams, denser at the centre, as ARIS beam tables are.
   std::vector<double> beams;
   for (int j = 0; j < 32; ++j) {
     const double u = (j + 0.5) / 32.0 * 2.0 - 1.0;  // (-1, 1)
     beams.push_back(15.0 * u * (0.6 + 0.4 * u * u));
   }
-  ExpectSameVolume(LoadSampleWx(beams), 8);
+  ExpectSameVolume(LoadSampleWx(beams), 8, 1);
+  ExpectSameVolume(LoadSampleWx(beams), 8, 2);
 }
 
 TEST(CostVolumeTest, IdentityMotionCostsTheSameForEveryHypothesis) {

@@ -35,51 +35,72 @@ std::string Conv(const std::string& in, const std::string& name) {
 }
 
 // The TorchScript source of cost_volume (eae_net.h): Algorithm 1 at K
-// constant elevations for every source, as distill/torch_warp.h computes it
-// (the tests compare the two), so that the saved model needs nothing else.
+// constant elevations for every source, at the network's working resolution
+// (pixels of input_stride x input_stride blocks, images averaged over the
+// blocks), as distill/torch_warp.h computes it (the tests compare the two),
+// so that the saved model needs nothing else.
 //   image (N, 1, H, W); sources (N, S, H, W); rotation (N, S, 3, 3) and
-//   translation (N, S, 3) of source_from_target -> cost (N, S K, H, W).
+//   translation (N, S, 3) of source_from_target -> cost (N, S K, H', W'),
+//   H' = ceil(H / stride), W' = ceil(W / stride).
+// Buffers (built from sonar.json): block_range (H') and block_azimuth (W'),
+// the range and azimuth at the blocks' centres; beam_rad (W); and a table
+// for ColOfAzimuth without a binary search: azimuth_segment[m] is the beam
+// segment at azimuth azimuth_lo + m azimuth_step, a step finer than any beam
+// spacing, so that one comparison with the next beam settles the segment.
 constexpr char kCostVolumeSource[] = R"JIT(
 def cost_volume(self, image, sources, rotation, translation):
     n = sources.size(0)
     s = sources.size(1)
     h = sources.size(2)
     w = sources.size(3)
+    stride = self.input_stride
     k = self.hypotheses
     b = self.max_elevation_rad
+    if stride > 1:
+        image = torch.avg_pool2d(image, [stride, stride], [stride, stride],
+                                 [0, 0], True, False)
+        sources = torch.avg_pool2d(sources, [stride, stride],
+                                   [stride, stride], [0, 0], True, False)
+    hb = sources.size(2)
+    wb = sources.size(3)
     step = 2.0 * b / k
     phi = torch.linspace(-b + 0.5 * step, b - 0.5 * step, k,
-                         dtype=image.dtype).view(k, 1, 1)
-    r = self.range_of_row.view(1, h, 1)
-    a = self.beam_rad.view(1, 1, w)
+                         dtype=image.dtype).view(1, 1, k, 1, 1)
+    r = self.block_range.view(1, 1, 1, hb, 1)
+    a = self.block_azimuth.view(1, 1, 1, 1, wb)
     x = r * torch.cos(phi) * torch.cos(a)
     y = r * torch.cos(phi) * torch.sin(a)
-    z = (r * torch.sin(phi)).expand(k, h, w)
-    p = torch.stack([x, y, z], 0).view(1, 1, 3, k * h * w)
-    q = torch.matmul(rotation, p) + translation.view(n, s, 3, 1)
-    qx = q[:, :, 0]
-    qy = q[:, :, 1]
-    qz = q[:, :, 2]
+    z = r * torch.sin(phi)
+    m = rotation.view(n, s, 9, 1, 1, 1)
+    t = translation.view(n, s, 3, 1, 1, 1)
+    qx = m[:, :, 0] * x + m[:, :, 1] * y + m[:, :, 2] * z + t[:, :, 0]
+    qy = m[:, :, 3] * x + m[:, :, 4] * y + m[:, :, 5] * z + t[:, :, 1]
+    qz = m[:, :, 6] * x + m[:, :, 7] * y + m[:, :, 8] * z + t[:, :, 2]
     rho = torch.sqrt(qx * qx + qy * qy)
     range_s = torch.sqrt(rho * rho + qz * qz)
     azimuth = torch.atan2(qy, qx)
-    elevation = torch.atan2(qz, rho)
     row = (range_s - self.range_min_m) / self.range_step_m - 0.5
-    j = torch.clamp(torch.searchsorted(self.beam_rad, azimuth.contiguous(),
-                                       right=True) - 1, 0, w - 2)
+    cell = torch.clamp(((azimuth - self.azimuth_lo) / self.azimuth_step)
+                       .floor().long(), 0, self.azimuth_segment.size(0) - 1)
+    j = self.azimuth_segment[cell]
+    j = torch.clamp(j + (azimuth >= self.beam_rad[j + 1]).long(), 0, w - 2)
     a0 = self.beam_rad[j]
     a1 = self.beam_rad[j + 1]
     col = j.to(image.dtype) + (azimuth - a0) / (a1 - a0)
     inside = ((qx > 0.0) & (row >= -0.5) & (row <= h - 0.5) & (col >= -0.5)
-              & (col <= w - 0.5) & (torch.abs(elevation) <= b))
-    grid = torch.stack([2.0 * col / (w - 1) - 1.0, 2.0 * row / (h - 1) - 1.0],
-                       -1).view(n * s, k * h, w, 2)
-    warped = torch.grid_sampler(sources.reshape(n * s, 1, h, w), grid, 0, 1,
-                                True).view(n, s, k, h, w)
-    difference = torch.abs(warped - image.view(n, 1, 1, h, w))
-    cost = torch.where(inside.view(n, s, k, h, w), difference,
-                       torch.ones_like(difference))
-    return cost.view(n, s * k, h, w)
+              & (col <= w - 0.5)
+              & (torch.abs(qz) <= self.tan_max_elevation * rho))
+    # Full-resolution source coordinates -> the blocks' grid.
+    bcol = (col - 0.5 * (stride - 1)) / stride
+    brow = (row - 0.5 * (stride - 1)) / stride
+    grid = torch.stack([2.0 * bcol / (wb - 1) - 1.0,
+                        2.0 * brow / (hb - 1) - 1.0],
+                       -1).view(n * s, k * hb, wb, 2)
+    warped = torch.grid_sampler(sources.reshape(n * s, 1, hb, wb), grid, 0, 1,
+                                True).view(n, s, k, hb, wb)
+    difference = torch.abs(warped - image.view(n, 1, 1, hb, wb))
+    cost = torch.where(inside, difference, torch.ones_like(difference))
+    return cost.view(n, s * k, hb, wb)
 )JIT";
 
 // The TorchScript source of forward for `options`.
@@ -107,9 +128,7 @@ std::string ForwardSource(const EaeNetOptions& options) {
   if (options.num_sources == 0) {
     s << "    x = torch.cat([x, rows, cols], 1)\n";
   } else {
-    // The photometric cost of each elevation hypothesis and source, in the
-    // target's standardized units.
-    s << "    x = torch.cat([x, cost / (std + 1e-3), rows, cols], 1)\n";
+    s << "    x = torch.cat([x, rows, cols], 1)\n";
   }
   s << "    ph = (" << multiple << " - h % " << multiple << ") % " << multiple
     << "\n"
@@ -120,6 +139,15 @@ std::string ForwardSource(const EaeNetOptions& options) {
   if (stride > 1) {
     s << "    x = torch.avg_pool2d(x, [" << stride << ", " << stride << "], ["
       << stride << ", " << stride << "])\n";
+  }
+  if (options.num_sources > 0) {
+    // The photometric cost of each elevation hypothesis and source, at the
+    // working resolution, in the target's standardized units, padded as x.
+    s << "    cost = cost / (std + 1e-3)\n"
+         "    if cost.size(2) < x.size(2) or cost.size(3) < x.size(3):\n"
+         "        cost = torch.replication_pad2d(cost, [0, x.size(3) - "
+         "cost.size(3), 0, x.size(2) - cost.size(2)])\n"
+         "    x = torch.cat([x, cost], 1)\n";
   }
   for (int l = 0; l < levels; ++l) {
     const std::string e = "e" + std::to_string(l);
@@ -237,20 +265,49 @@ torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
                          static_cast<int64_t>(sonar.num_beams));
   if (options.num_sources > 0) {
     const SonarModel model(sonar);
-    torch::Tensor range = torch::empty({model.rows()});
-    torch::Tensor beams = torch::empty({model.cols()});
-    for (int i = 0; i < model.rows(); ++i) {
-      range[i] = model.RangeOfRow(static_cast<double>(i));
+    const int stride = options.input_stride;
+    const int hb = (model.rows() + stride - 1) / stride;
+    const int wb = (model.cols() + stride - 1) / stride;
+    const double centre = 0.5 * (stride - 1);  // of a block, in pixels
+    torch::Tensor block_range = torch::empty({hb});
+    torch::Tensor block_azimuth = torch::empty({wb});
+    for (int i = 0; i < hb; ++i) {
+      block_range[i] = model.RangeOfRow(stride * i + centre);
     }
+    for (int j = 0; j < wb; ++j) {
+      block_azimuth[j] = model.AzimuthOfCol(stride * j + centre);
+    }
+    const std::vector<double>& beams = model.beam_azimuths_rad();
+    torch::Tensor beam_rad = torch::empty({model.cols()});
+    double min_spacing = beams[1] - beams[0];
     for (int j = 0; j < model.cols(); ++j) {
-      beams[j] = model.beam_azimuths_rad()[j];
+      beam_rad[j] = beams[j];
+      if (j > 0) min_spacing = std::min(min_spacing, beams[j] - beams[j - 1]);
     }
-    net.register_buffer("range_of_row", range);
-    net.register_buffer("beam_rad", beams);
+    // The segment table covers the inner beams; beyond them the outer
+    // segments extrapolate (clamped cells).
+    const double lo = beams.front(), hi = beams.back();
+    const double step = min_spacing / 4.0;
+    const int cells = static_cast<int>(std::ceil((hi - lo) / step)) + 1;
+    torch::Tensor segment = torch::empty({cells}, torch::kLong);
+    int j = 0;
+    for (int m = 0; m < cells; ++m) {
+      const double az = lo + m * step;
+      while (j + 1 < model.cols() - 1 && beams[j + 1] <= az) ++j;
+      segment[m] = std::min(j, model.cols() - 2);
+    }
+    net.register_buffer("block_range", block_range);
+    net.register_buffer("block_azimuth", block_azimuth);
+    net.register_buffer("beam_rad", beam_rad);
+    net.register_buffer("azimuth_segment", segment);
+    net.register_attribute("azimuth_lo", c10::FloatType::get(), lo);
+    net.register_attribute("azimuth_step", c10::FloatType::get(), step);
     net.register_attribute("range_min_m", c10::FloatType::get(),
                            sonar.range_min_m);
     net.register_attribute("range_step_m", c10::FloatType::get(),
                            model.range_resolution_m());
+    net.register_attribute("tan_max_elevation", c10::FloatType::get(),
+                           std::tan(model.max_elevation_rad()));
     net.define(kCostVolumeSource);
   }
   net.define(ForwardSource(options));
@@ -280,10 +337,15 @@ torch::Tensor RunEaeNet(torch::jit::Module& net, const torch::Tensor& images,
                         const torch::Tensor& sources,
                         const torch::Tensor& rotations,
                         const torch::Tensor& translations) {
-  if (net.attr("num_sources").toInt() == 0) {
-    return net.forward({images}).toTensor();
-  }
+  if (!sources.defined()) return net.forward({images}).toTensor();
   return net.forward({images, sources, rotations, translations}).toTensor();
+}
+
+torch::jit::Module InferenceModule(const torch::jit::Module& net) {
+  torch::jit::Module copy = net.clone();
+  copy.eval();
+  torch::jit::Module frozen = torch::jit::freeze(copy);
+  return torch::jit::optimize_for_inference(frozen);
 }
 
 torch::Tensor RunCostVolume(torch::jit::Module& net,

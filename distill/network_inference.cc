@@ -17,13 +17,12 @@ torch::Tensor Batch(const Image& image) {
 
 }  // namespace
 
-NetworkElevation InferElevation(torch::jit::Module& net,
+NetworkElevation InferElevation(torch::jit::Module& net, const EaeNetInfo& info,
                                 const TorchSonarWarp& warp,
                                 const ElevationProblemData& problem,
                                 const SelfSupervisedLossOptions& loss) {
   torch::NoGradGuard no_grad;
   PrepareTorchRuntime();
-  net.eval();
   const int rows = problem.target.rows(), cols = problem.target.cols();
   const torch::Tensor target = Batch(problem.target);
   std::vector<Rigid3d> motions;
@@ -37,8 +36,10 @@ NetworkElevation InferElevation(torch::jit::Module& net,
   torch::Tensor rotation, translation;
   MotionTensors(motions, &rotation, &translation);
   const torch::Tensor prediction =
-      RunEaeNet(net, target, sources.squeeze(1).unsqueeze(0),
-                rotation.unsqueeze(0), translation.unsqueeze(0));
+      info.num_sources == 0
+          ? RunEaeNet(net, target)
+          : RunEaeNet(net, target, sources.squeeze(1).unsqueeze(0),
+                      rotation.unsqueeze(0), translation.unsqueeze(0));
   NetworkElevation out;
   out.inference_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)

@@ -7,6 +7,7 @@
 
 #include <torch/script.h>
 
+#include "distill/eae_net.h"
 #include "distill/self_supervised_loss.h"
 #include "distill/torch_warp.h"
 #include "solver/elevation_problem.h"
@@ -24,9 +25,10 @@ struct NetworkElevation {
   double smoothness_cost = 0.0;      // its L_s
 };
 
-// Runs `net` on `problem.target` and scores the result on the problem's
-// sources. `warp` must be built from problem.sonar.
-NetworkElevation InferElevation(torch::jit::Module& net,
+// Runs `net` (a network, or its InferenceModule, described by `info`) on
+// `problem.target` (and its sources, for a triplet network) and scores the
+// result on the problem's sources. `warp` must be built from problem.sonar.
+NetworkElevation InferElevation(torch::jit::Module& net, const EaeNetInfo& info,
                                 const TorchSonarWarp& warp,
                                 const ElevationProblemData& problem,
                                 const SelfSupervisedLossOptions& loss);
