@@ -56,6 +56,19 @@ int RunInfer(int /*argc*/, char** /*argv*/) {
   }
   if (!MakeDirectories(FLAGS_output, &error)) return ReportError(kName, error);
   const TorchSonarWarp warp(sonar);
+  // One untimed pass first: TorchScript specializes the graph and oneDNN
+  // builds its kernels during the first two runs (about 0.1 s, once per
+  // process), which is not a per-frame cost.
+  {
+    TripletData data;
+    if (!LoadTripletData(sequence, triplets[0], sonar, &data, &error)) {
+      return ReportError(kName, error);
+    }
+    for (int i = 0; i < 2; ++i) {
+      InferElevation(inference, info, warp, data.problem,
+                     SelfSupervisedLossOptions());
+    }
+  }
   std::vector<double> inference_seconds;
   for (const Triplet& triplet : triplets) {
     const auto start = std::chrono::steady_clock::now();
