@@ -136,3 +136,37 @@ TEST(EaeNetTest, OptionsCheckNamesTheField) {
 
 }  // namespace
 }  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+TEST(EaeNetTest, TheInferenceModuleGivesTheSameElevations) {
+  SonarGeometry sonar;
+  sonar.num_range_bins = 32;
+  sonar.num_beams = 16;
+  for (int sources : {0, 2}) {
+    EaeNetOptions options;
+    options.base_channels = 4;
+    options.levels = 3;
+    options.num_sources = sources;
+    options.hypotheses = 4;
+    options.input_stride = 2;
+    torch::jit::Module net = BuildEaeNet(options, sonar);
+    net.eval();
+    torch::jit::Module fast = InferenceModule(net);
+    const torch::Tensor image = torch::rand({1, 1, 32, 16});
+    torch::Tensor s, r, t;
+    if (sources > 0) {
+      s = torch::rand({1, 2, 32, 16});
+      r = torch::eye(3).expand({1, 2, 3, 3}).contiguous();
+      t = torch::full({1, 2, 3}, 0.01);
+    }
+    torch::NoGradGuard no_grad;
+    EXPECT_TRUE(torch::allclose(RunEaeNet(net, image, s, r, t),
+                                RunEaeNet(fast, image, s, r, t), 1e-5, 1e-6))
+        << "num_sources " << sources;
+  }
+}
+
+}  // namespace
+}  // namespace fls3d
