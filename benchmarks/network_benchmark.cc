@@ -20,6 +20,7 @@
 #include "benchmarks/bench_sequence.h"
 #include "distill/eae_net.h"
 #include "distill/network_inference.h"
+#include "distill/triplet_tensors.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_solver.h"
@@ -68,23 +69,12 @@ struct Inputs {
 };
 
 Inputs NetworkInputs(const Frame& frame) {
-  auto tensor = [](const Image& image) {
-    return torch::from_blob(const_cast<float*>(image.data()),
-                            {1, 1, image.rows(), image.cols()})
-        .clone();
-  };
+  const TripletTensors t = ToTensors(frame.data.problem);
   Inputs in;
-  in.image = tensor(frame.data.problem.target);
-  std::vector<torch::Tensor> sources;
-  std::vector<Rigid3d> motions;
-  for (const ElevationSource& s : frame.data.problem.sources) {
-    sources.push_back(tensor(s.image)[0][0]);
-    motions.push_back(s.source_from_target);
-  }
-  in.sources = torch::stack(sources).unsqueeze(0);
-  MotionTensors(motions, &in.rotation, &in.translation);
-  in.rotation = in.rotation.unsqueeze(0);
-  in.translation = in.translation.unsqueeze(0);
+  in.image = t.target.unsqueeze(0);
+  in.sources = t.sources.squeeze(1).unsqueeze(0);
+  in.rotation = t.rotations.unsqueeze(0);
+  in.translation = t.translations.unsqueeze(0);
   return in;
 }
 

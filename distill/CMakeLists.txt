@@ -25,8 +25,9 @@ endif()
 # The differentiable inverse warp (Algorithm 1 with grid_sample) and the
 # paper's self-supervised loss (Eq. 15-17) in LibTorch.
 add_library(fls3d_torch_warp
-  torch_warp.cc
   self_supervised_loss.cc
+  torch_warp.cc
+  triplet_tensors.cc
 )
 target_include_directories(fls3d_torch_warp PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_torch_warp PUBLIC fls3d_solver ${TORCH_LIBRARIES})

@@ -4,6 +4,7 @@
 
 #include "distill/eae_net.h"
 #include "distill/torch_warp.h"
+#include "distill/triplet_tensors.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
 #include "solver/bilinear_sampler.h"
@@ -11,12 +12,6 @@
 
 namespace fls3d {
 namespace {
-
-torch::Tensor AsTensor(const Image& image) {
-  return torch::from_blob(const_cast<float*>(image.data()),
-                          {1, image.rows(), image.cols()})
-      .clone();
-}
 
 // The reference, from the solver's own warp (solver/inverse_warp.h) and
 // sampler: for each block of stride x stride pixels, its centre warped at
@@ -86,11 +81,11 @@ Triplet3 LoadSampleWx(const std::vector<double>& beam_angles_deg = {}) {
   std::vector<torch::Tensor> sources;
   for (const ElevationSource& s : data.problem.sources) {
     t.motions.push_back(s.source_from_target);
-    sources.push_back(AsTensor(s.image));
+    sources.push_back(ImageTensor(s.image));
   }
-  t.target = AsTensor(data.problem.target);
+  t.target = ImageTensor(data.problem.target);
   t.sources = torch::stack(sources);  // (S, 1, H, W)
-  t.truth = AsTensor(data.truth_elevation_rad)[0].to(torch::kFloat64);
+  t.truth = ImageTensor(data.truth_elevation_rad)[0].to(torch::kFloat64);
   t.mask = data.problem.mask;
   return t;
 }

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "distill/torch_warp.h"
+#include "distill/triplet_tensors.h"
 #include "io/label_manifest.h"
 #include "io/label_outputs.h"
 #include "io/npy_file.h"
@@ -14,19 +14,6 @@
 
 namespace fls3d {
 namespace {
-
-torch::Tensor ImageTensor(const Image& image) {
-  return torch::from_blob(const_cast<float*>(image.data()),
-                          {1, image.rows(), image.cols()}, torch::kFloat32)
-      .clone();
-}
-
-torch::Tensor MaskTensor(const std::vector<uint8_t>& mask, int rows, int cols) {
-  torch::Tensor out = torch::empty({1, rows, cols}, torch::kFloat32);
-  float* data = out.data_ptr<float>();
-  for (size_t i = 0; i < mask.size(); ++i) data[i] = mask[i] != 0 ? 1.f : 0.f;
-  return out;
-}
 
 std::string InFolder(const std::string& folder, const std::string& path) {
   return (std::filesystem::path(folder) / path).string();
@@ -67,8 +54,12 @@ bool LoadFrame(const std::string& folder, const LabelRecord& record,
   }
   frame->name = record.frame;
   frame->label_folder = folder;
-  frame->image = ImageTensor(data.problem.target);
-  frame->signal_mask = MaskTensor(data.problem.mask, rows, cols);
+  TripletTensors triplet_tensors = ToTensors(data.problem);
+  frame->image = triplet_tensors.target;
+  frame->signal_mask = triplet_tensors.mask;
+  frame->sources = triplet_tensors.sources;
+  frame->rotations = triplet_tensors.rotations;
+  frame->translations = triplet_tensors.translations;
   torch::Tensor train = MaskTensor(training_mask, rows, cols);
   torch::Tensor label_t = ImageTensor(label);
   torch::Tensor sigma_t = ImageTensor(sigma);
@@ -83,14 +74,6 @@ bool LoadFrame(const std::string& folder, const LabelRecord& record,
                             .to(torch::kFloat32);
     frame->truth = torch::nan_to_num(truth, 0.0, 0.0, 0.0);
   }
-  const int num_sources = static_cast<int>(data.problem.sources.size());
-  frame->sources = torch::empty({num_sources, 1, rows, cols});
-  std::vector<Rigid3d> motions;
-  for (int s = 0; s < num_sources; ++s) {
-    frame->sources[s] = ImageTensor(data.problem.sources[s].image);
-    motions.push_back(data.problem.sources[s].source_from_target);
-  }
-  MotionTensors(motions, &frame->rotations, &frame->translations);
   return true;
 }
 
@@ -106,7 +89,6 @@ bool LabelSetOptions::Check(std::string* error) const {
     *error = "max_weight = " + std::to_string(max_weight) + " must be >= 1";
     return false;
   }
-
   return true;
 }
 

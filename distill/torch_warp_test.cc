@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "distill/triplet_tensors.h"
 #include "solver/inverse_warp.h"
 
 namespace fls3d {
@@ -60,9 +61,7 @@ Image RandomElevation(const SonarModel& sonar, unsigned seed) {
 torch::Tensor Stack(const std::vector<Image>& images, torch::Dtype dtype) {
   std::vector<torch::Tensor> planes;
   for (const Image& im : images) {
-    planes.push_back(torch::from_blob(const_cast<float*>(im.data()),
-                                      {1, im.rows(), im.cols()}, torch::kFloat)
-                         .clone());
+    planes.push_back(ImageTensor(im));
   }
   return torch::stack(planes).to(dtype);
 }
@@ -170,9 +169,11 @@ Discrepancy CompareWithSolver(bool uniform, torch::Dtype dtype) {
   return d;
 }
 
-TEST(TorchWarpTest, MatchesSolverWarpWithUniformBeams) {
-  const Discrepancy d = CompareWithSolver(/*uniform=*/true, torch::kFloat);
-  std::cout << "uniform float: max |Δrow|,|Δcol| = " << d.coordinate
+// The float warp against the solver's, on the uniform or the table sonar.
+void ExpectFloatWarpMatchesSolver(bool uniform) {
+  const Discrepancy d = CompareWithSolver(uniform, torch::kFloat);
+  std::cout << (uniform ? "uniform" : "table")
+            << " float: max |Δrow|,|Δcol| = " << d.coordinate
             << " px, max |Δφ_s| = " << d.elevation
             << " rad, max |ΔI| = " << d.intensity
             << ", inside flips = " << d.inside_flips << " of " << d.inside
@@ -186,19 +187,12 @@ TEST(TorchWarpTest, MatchesSolverWarpWithUniformBeams) {
   EXPECT_GT(d.beyond_table, 0);
 }
 
+TEST(TorchWarpTest, MatchesSolverWarpWithUniformBeams) {
+  ExpectFloatWarpMatchesSolver(/*uniform=*/true);
+}
+
 TEST(TorchWarpTest, MatchesSolverWarpWithNonUniformBeamTable) {
-  const Discrepancy d = CompareWithSolver(/*uniform=*/false, torch::kFloat);
-  std::cout << "table float: max |Δrow|,|Δcol| = " << d.coordinate
-            << " px, max |Δφ_s| = " << d.elevation
-            << " rad, max |ΔI| = " << d.intensity
-            << ", inside flips = " << d.inside_flips << " of " << d.inside
-            << " inside, " << d.beyond_table << " beyond the beam table\n";
-  EXPECT_LT(d.coordinate, 1e-4);
-  EXPECT_LT(d.elevation, 1e-6);
-  EXPECT_LT(d.intensity, 1e-4);
-  EXPECT_GT(d.inside, 2 * 24 * 16 / 2);
-  EXPECT_LT(d.inside, 2 * 24 * 16);
-  EXPECT_GT(d.beyond_table, 0);
+  ExpectFloatWarpMatchesSolver(/*uniform=*/false);
 }
 
 TEST(TorchWarpTest, DoubleWarpMatchesSolverToRounding) {
