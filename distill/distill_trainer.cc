@@ -52,10 +52,10 @@ torch::Tensor Stack(const LabelSet& set, const std::vector<int>& frames,
   return torch::stack(parts);
 }
 
-// The batch's prediction: from the images alone or with their triplets.
+// The batch's prediction from its stacked `images`, alone or with their
+// triplets.
 torch::Tensor Predict(const LabelSet& set, const std::vector<int>& frames,
-                      torch::jit::Module& net) {
-  const torch::Tensor images = Stack(set, frames, &DistillFrame::image);
+                      const torch::Tensor& images, torch::jit::Module& net) {
   if (net.attr("num_sources").toInt() == 0) return RunEaeNet(net, images);
   return RunEaeNet(net, images,
                    Stack(set, frames, &DistillFrame::sources).squeeze(2),
@@ -102,7 +102,7 @@ torch::Tensor BatchLoss(const DistillOptions& options, const LabelSet& set,
                         const TorchSonarWarp& warp, torch::jit::Module& net,
                         const std::vector<int>& batch, bool finetune) {
   const torch::Tensor images = Stack(set, batch, &DistillFrame::image);
-  const torch::Tensor prediction = Predict(set, batch, net);
+  const torch::Tensor prediction = Predict(set, batch, images, net);
   if (!finetune) {
     const torch::Tensor labels = Stack(set, batch, &DistillFrame::label);
     const torch::Tensor weights = Stack(set, batch, &DistillFrame::weight);
@@ -137,7 +137,8 @@ void Validate(const LabelSet& set, torch::jit::Module& net,
     const std::vector<int> batch(
         frames.begin() + b,
         frames.begin() + std::min(frames.size(), b + batch_size));
-    const torch::Tensor prediction = Predict(set, batch, net);
+    const torch::Tensor prediction =
+        Predict(set, batch, Stack(set, batch, &DistillFrame::image), net);
     const torch::Tensor label_mask =
         (Stack(set, batch, &DistillFrame::weight) > 0).to(torch::kFloat32);
     label_sum += (label_mask *
@@ -219,16 +220,6 @@ bool DistillOptions::Check(std::string* error) const {
     return false;
   }
   return loss.Check(error);
-}
-
-double MaskedMae(const torch::Tensor& prediction,
-                 const torch::Tensor& reference, const torch::Tensor& mask) {
-  const double count = (mask > 0).sum().item<double>();
-  if (count == 0) return -1.0;
-  return ((mask > 0).to(torch::kFloat32) * (prediction - reference).abs())
-             .sum()
-             .item<double>() /
-         count;
 }
 
 bool RunDistillation(const DistillOptions& options, const LabelSet& set,

@@ -67,11 +67,6 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
                      const std::string& model_path, DistillSummary* summary,
                      std::string* error);
 
-// Mean |prediction − reference| [rad] over pixels where `mask` > 0; -1 when
-// the mask is empty.
-double MaskedMae(const torch::Tensor& prediction,
-                 const torch::Tensor& reference, const torch::Tensor& mask);
-
 }  // namespace fls3d
 
 #endif  // FLS3D_DISTILL_DISTILL_TRAINER_H_
