@@ -6,10 +6,10 @@
 
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/frame_solution.h"
 #include "distill/distill_trainer.h"
 #include "distill/label_set.h"
 
@@ -101,10 +101,7 @@ int RunDistill(int /*argc*/, char** /*argv*/) {
   LabelSetOptions set_options;
   set_options.dataset = FLAGS_dataset;
 
-  const int threads =
-      FLAGS_threads > 0
-          ? FLAGS_threads
-          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = ThreadsFromFlag(FLAGS_threads);
   torch::set_num_threads(threads);
   LabelSet set;
   if (!LoadLabelSet(SplitCommas(FLAGS_labels), set_options, &set, &error)) {

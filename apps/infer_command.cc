@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
-#include <thread>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/frame_solution.h"
 #include "apps/model_flag.h"
 #include "distill/eae_net.h"
 #include "distill/network_inference.h"
@@ -30,10 +30,7 @@ int RunInfer(int /*argc*/, char** /*argv*/) {
                        "flag --threads = " + std::to_string(FLAGS_threads) +
                            " must be >= 0 (0 = one per core)");
   }
-  torch::set_num_threads(FLAGS_threads > 0
-                             ? FLAGS_threads
-                             : static_cast<int>(std::max(
-                                   1u, std::thread::hardware_concurrency())));
+  torch::set_num_threads(ThreadsFromFlag(FLAGS_threads));
   std::string error;
   torch::jit::Module net;
   EaeNetInfo info;
