@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "io/atomic_file.h"
 
@@ -247,22 +249,18 @@ torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
   const double max_elevation = DegToRad(sonar.elevation_aperture_deg) / 2.0;
   net.register_attribute("max_elevation_rad", c10::FloatType::get(),
                          max_elevation);
-  net.register_attribute("fls3d_version", c10::IntType::get(),
-                         static_cast<int64_t>(kEaeNetVersion));
-  net.register_attribute("base_channels", c10::IntType::get(),
-                         static_cast<int64_t>(options.base_channels));
-  net.register_attribute("levels", c10::IntType::get(),
-                         static_cast<int64_t>(options.levels));
-  net.register_attribute("num_sources", c10::IntType::get(),
-                         static_cast<int64_t>(options.num_sources));
-  net.register_attribute("hypotheses", c10::IntType::get(),
-                         static_cast<int64_t>(options.hypotheses));
-  net.register_attribute("input_stride", c10::IntType::get(),
-                         static_cast<int64_t>(options.input_stride));
-  net.register_attribute("num_rows", c10::IntType::get(),
-                         static_cast<int64_t>(sonar.num_range_bins));
-  net.register_attribute("num_cols", c10::IntType::get(),
-                         static_cast<int64_t>(sonar.num_beams));
+  for (const auto& [name, value] : std::vector<std::pair<const char*, int>>{
+           {"fls3d_version", kEaeNetVersion},
+           {"base_channels", options.base_channels},
+           {"levels", options.levels},
+           {"num_sources", options.num_sources},
+           {"hypotheses", options.hypotheses},
+           {"input_stride", options.input_stride},
+           {"num_rows", sonar.num_range_bins},
+           {"num_cols", sonar.num_beams}}) {
+    net.register_attribute(name, c10::IntType::get(),
+                           static_cast<int64_t>(value));
+  }
   if (options.num_sources > 0) {
     const SonarModel model(sonar);
     const int stride = options.input_stride;
