@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <utility>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -44,27 +45,24 @@ int RunInfer(int /*argc*/, char** /*argv*/) {
   }
   torch::jit::Module inference = InferenceModule(net);
   const SonarModel sonar(sequence.sonar);
-  // Every frame's input is read and checked before anything is written.
-  for (const Triplet& triplet : triplets) {
+  // Every frame's input is read and checked before anything is written (the
+  // first frame is kept for the warm-up below).
+  TripletData first;
+  for (size_t i = 0; i < triplets.size(); ++i) {
     TripletData data;
-    if (!LoadTripletData(sequence, triplet, sonar, &data, &error)) {
+    if (!LoadTripletData(sequence, triplets[i], sonar, &data, &error)) {
       return ReportError(kName, error);
     }
+    if (i == 0) first = std::move(data);
   }
   if (!MakeDirectories(FLAGS_output, &error)) return ReportError(kName, error);
   const TorchSonarWarp warp(sonar);
   // One untimed pass first: TorchScript specializes the graph and oneDNN
   // builds its kernels during the first two runs (about 0.1 s, once per
   // process), which is not a per-frame cost.
-  {
-    TripletData data;
-    if (!LoadTripletData(sequence, triplets[0], sonar, &data, &error)) {
-      return ReportError(kName, error);
-    }
-    for (int i = 0; i < 2; ++i) {
-      InferElevation(inference, info, warp, data.problem,
-                     SelfSupervisedLossOptions());
-    }
+  for (int i = 0; i < 2; ++i) {
+    InferElevation(inference, info, warp, first.problem,
+                   SelfSupervisedLossOptions());
   }
   std::vector<double> inference_seconds;
   for (const Triplet& triplet : triplets) {
