@@ -28,6 +28,7 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME io_test
     SOURCES
       atomic_file_test.cc
+      distill_state_test.cc
       eval_outputs_test.cc
       frames_csv_test.cc
       label_manifest_test.cc
