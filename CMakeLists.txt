@@ -46,10 +46,9 @@ if(BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
-# Absolute path of the read-only shared material, for tests that use the real
-# ARIS beam tables and recordings.
-set(FLS3D_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
-    "Folder holding shared/data (ARIS tables and samples)")
+# The repository's own test data (the real ARIS recording and beam tables,
+# testdata/README.md), so that the tests need nothing beside the clone.
+set(FLS3D_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/testdata")
 
 add_subdirectory(solver)
 add_subdirectory(eval)

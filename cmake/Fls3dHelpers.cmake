@@ -5,9 +5,9 @@ function(fls3d_add_test)
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_compile_definitions(${ARG_NAME} PRIVATE
-    FLS3D_SHARED_DIR="${FLS3D_SHARED_DIR}"
-    FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    FLS3D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    FLS3D_TEST_DATA_DIR="${FLS3D_TEST_DATA_DIR}"
+    FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLS3D_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS unit)
 endfunction()

@@ -42,11 +42,11 @@ bool ParseArisBeamTable(const std::string& text, const std::string& source,
 bool ReadArisBeamTable(const std::string& path, ArisBeamTable* table,
                        std::string* error);
 
-// The file name of the shared table for a beam count (48:
+// The file name of the Sound Metrics table for a beam count (48:
 // beam_angles_ARIS1800_1200_48.csv, 96: ..._ARIS1800_96, 64 and 128: the
 // ARIS3000 tables), or "" for other counts.
 std::string ArisBeamTableName(int num_beams);
-// That table, compiled into fls3d (a byte-exact copy of shared/data/aris, see
+// That table, compiled into fls3d (a byte-exact copy of testdata/aris, see
 // aris_beam_tables_data.cc). False with a message for other beam counts.
 bool BuiltInArisBeamTable(int num_beams, ArisBeamTable* table,
                           std::string* error);

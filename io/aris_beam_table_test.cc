@@ -8,7 +8,7 @@
 namespace fls3d {
 namespace {
 
-const std::string kTableDir = std::string(FLS3D_SHARED_DIR) + "/data/aris/";
+const std::string kTableDir = std::string(FLS3D_TEST_DATA_DIR) + "/aris/";
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -16,15 +16,15 @@ std::string ReadText(const std::string& path) {
                      std::istreambuf_iterator<char>());
 }
 
-TEST(ArisBeamTable, BuiltInTablesEqualTheSharedFiles) {
+TEST(ArisBeamTable, BuiltInTablesEqualTheSoundMetricsFiles) {
   for (int beams : {48, 64, 96, 128}) {
     const std::string name = ArisBeamTableName(beams);
     ASSERT_FALSE(name.empty()) << beams;
     const char* text = BuiltInArisBeamTableText(name);
     ASSERT_NE(text, nullptr) << name;
-    const std::string shared = ReadText(kTableDir + name);
-    ASSERT_FALSE(shared.empty()) << kTableDir + name;
-    EXPECT_EQ(std::string(text), shared) << name;
+    const std::string file_text = ReadText(kTableDir + name);
+    ASSERT_FALSE(file_text.empty()) << kTableDir + name;
+    EXPECT_EQ(std::string(text), file_text) << name;
     ArisBeamTable table;
     std::string error;
     ASSERT_TRUE(BuiltInArisBeamTable(beams, &table, &error)) << error;

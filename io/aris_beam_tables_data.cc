@@ -1,7 +1,7 @@
-// Byte-exact copies of shared/data/aris/beam_angles_*.csv (Sound Metrics'
+// Byte-exact copies of testdata/aris/beam_angles_*.csv (Sound Metrics'
 // approximate ARIS beam tables, published under the MIT licence in their
-// file SDK), compiled in so that `fls3d import-aris` works without the shared
-// folder. aris_beam_table_test.cc checks that they equal the shared files.
+// file SDK), compiled in so that `fls3d import-aris` works without any data
+// folder. aris_beam_table_test.cc checks that they equal those files.
 // Regenerate by pasting each file between the R"csv( )csv" delimiters.
 #include <string>
 

@@ -11,7 +11,7 @@
 namespace fls3d {
 namespace {
 
-// Frame header field offsets (shared/data/aris/README.md).
+// Frame header field offsets (testdata/aris/README.md).
 constexpr int kFrameIndexOffset = 0;
 constexpr int kFrameTimeOffset = 4;
 constexpr int kVersionOffset = 12;

@@ -1,5 +1,5 @@
 // Sound Metrics ARIS recordings (.aris), read without the vendor SDK. The
-// facts used (shared/data/aris/README.md): little-endian; a 1024-byte file
+// facts used (testdata/aris/README.md): little-endian; a 1024-byte file
 // header, then frames of a 1024-byte frame header plus beams × samples uint8
 // samples stored sample-major (for each range sample, every beam); ARIS beam 0
 // is the right-most beam (beams are numbered right to left).

@@ -15,9 +15,9 @@ namespace fls3d {
 namespace {
 
 const std::string kSamplePath =
-    std::string(FLS3D_SHARED_DIR) + "/data/aris/sample.aris";
+    std::string(FLS3D_TEST_DATA_DIR) + "/aris/sample.aris";
 
-// Facts of sample.aris (shared/data/aris/README.md).
+// Facts of sample.aris (testdata/aris/README.md).
 constexpr int kBeams = 48;
 constexpr int kSamples = 2000;
 constexpr int kFrames = 6;

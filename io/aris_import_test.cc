@@ -12,7 +12,7 @@ namespace fls3d {
 namespace {
 
 const std::string kSamplePath =
-    std::string(FLS3D_SHARED_DIR) + "/data/aris/sample.aris";
+    std::string(FLS3D_TEST_DATA_DIR) + "/aris/sample.aris";
 
 std::string TempFolder() {
   std::string pattern = ::testing::TempDir() + "/aris_import_XXXXXX";
@@ -128,7 +128,7 @@ TEST(ArisImport, BadOptionsAreErrorsNamingTheFlag) {
   EXPECT_NE(error.find("ARIS 3000"), std::string::npos) << error;
   options = ArisImportOptions();
   options.beam_table_path =
-      std::string(FLS3D_SHARED_DIR) + "/data/aris/beam_angles_ARIS3000_64.csv";
+      std::string(FLS3D_TEST_DATA_DIR) + "/aris/beam_angles_ARIS3000_64.csv";
   EXPECT_FALSE(PlanArisImport(kSamplePath, options, &plan, &error));
   EXPECT_NE(error.find("64 beams"), std::string::npos) << error;
   options = ArisImportOptions();

@@ -119,7 +119,7 @@ TEST_F(SonarJsonTest, RoundTripsWithBeamAngles) {
 // The real ARIS Explorer 3000 beam table (128 beams, column center_deg).
 TEST_F(SonarJsonTest, RoundTripsArisBeamTable) {
   const std::string table_path =
-      std::string(FLS3D_SHARED_DIR) + "/data/aris/beam_angles_ARIS3000_128.csv";
+      std::string(FLS3D_TEST_DATA_DIR) + "/aris/beam_angles_ARIS3000_128.csv";
   std::ifstream in(table_path);
   ASSERT_TRUE(in.good()) << table_path;
   std::string line;

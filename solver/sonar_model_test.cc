@@ -10,7 +10,7 @@ namespace {
 
 // Reads the center_deg column of an ARIS beam table (beam,center_deg,...).
 std::vector<double> ReadBeamCentres(const std::string& file) {
-  std::ifstream in(std::string(FLS3D_SHARED_DIR) + "/data/aris/" + file);
+  std::ifstream in(std::string(FLS3D_TEST_DATA_DIR) + "/aris/" + file);
   EXPECT_TRUE(in.good()) << file;
   std::string line;
   std::getline(in, line);  // header

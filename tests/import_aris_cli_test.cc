@@ -1,4 +1,4 @@
-// End-to-end: `fls3d import-aris` turns the shared ARIS sample into a
+// End-to-end: `fls3d import-aris` turns the ARIS sample (testdata/aris) into a
 // sequence that LoadSequence reads back, with the file's bytes as pixels
 // (beams reversed), and rejects bad input with a one-line error and no
 // output.
@@ -15,7 +15,7 @@ namespace fls3d {
 namespace {
 
 const std::string kSample =
-    std::string(FLS3D_SHARED_DIR) + "/data/aris/sample.aris";
+    std::string(FLS3D_TEST_DATA_DIR) + "/aris/sample.aris";
 
 int CountLines(const std::string& text) {
   int lines = 0;
