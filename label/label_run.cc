@@ -53,6 +53,48 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+// What `output` covers, from the records: the shard's frames, and those
+// recorded finished or failed (listed).
+LabelRunInfo RunInfo(const std::string& dataset, const Shard& shard,
+                     const std::vector<LabelRecord>& records,
+                     const std::vector<char>& listed) {
+  LabelRunInfo info;
+  std::error_code ec;
+  info.dataset = std::filesystem::weakly_canonical(
+                     std::filesystem::absolute(dataset, ec), ec)
+                     .string();
+  info.shard_index = shard.index;
+  info.shard_count = shard.count;
+  info.num_frames = static_cast<int>(records.size());
+  for (size_t k = 0; k < records.size(); ++k) {
+    if (!listed[k]) continue;
+    const bool failed = records[k].status == kLabelFailed;
+    info.num_failed += failed;
+    info.num_finished += !failed;
+  }
+  return info;
+}
+
+// An output folder holds the frames of one dataset. Without this check, a
+// run of another sequence into it (simulated ones share frame names) would
+// take the frames recorded there as finished. Another shard of the same
+// dataset may reuse them (they are the same frames); label_run.json then
+// names the new shard, and the merge checks the shard counts.
+bool CheckSameRun(const std::string& output, const LabelRunInfo& ours,
+                  std::string* error) {
+  const std::string path = JoinPath(output, kLabelRunName);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return true;
+  LabelRunInfo theirs;
+  if (!ReadLabelRunInfo(output, &theirs, error)) return false;
+  if (theirs.dataset == ours.dataset) return true;
+  return Fail(error, path + ": field 'dataset' is " + theirs.dataset +
+                         ", not " + ours.dataset +
+                         ": the folder holds labels of another sequence; use "
+                         "another --output, or remove " +
+                         output + " to label it afresh");
+}
+
 }  // namespace
 
 bool LabelRunOptions::Check(std::string* error) const {
@@ -141,6 +183,14 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     }
     stale.push_back(name + ".done");
   }
+  // Checked before anything is removed; written now (counts so far) so that
+  // a run killed from here on leaves the folder marked as this dataset's and
+  // this shard's, and incomplete for the merge.
+  const LabelRunInfo before = RunInfo(dataset, options.shard, records, listed);
+  if (!CheckSameRun(output, before, error) ||
+      !WriteLabelRunInfo(output, before, error)) {
+    return false;
+  }
   RemoveStaleTemporaries(output, stale);
   auto manifest_rows = [&]() {
     std::vector<LabelRecord> rows;
@@ -207,29 +257,18 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
                     summary->seconds);
   }
 
-  LabelRunInfo info;
-  std::error_code ec;
-  info.dataset = std::filesystem::weakly_canonical(
-                     std::filesystem::absolute(dataset, ec), ec)
-                     .string();
-  info.shard_index = options.shard.index;
-  info.shard_count = options.shard.count;
-  info.num_frames = n;
   summary->num_frames = total;
   summary->records = manifest_rows();
   for (int k = 0; k < n; ++k) {
-    if (!listed[k]) continue;
-    const bool frame_failed = records[k].status == kLabelFailed;
-    info.num_failed += frame_failed;
-    info.num_finished += !frame_failed;
-    if (!wanted[k]) continue;
-    summary->num_failed += frame_failed;
+    if (!listed[k] || !wanted[k]) continue;
+    summary->num_failed += records[k].status == kLabelFailed;
     summary->num_degenerate += records[k].status == kLabelDegenerate;
   }
   summary->num_labelled = total - summary->num_resumed - summary->num_failed;
   return WriteLabelManifest(JoinPath(output, kLabelManifestName),
                             summary->records, error) &&
-         WriteLabelRunInfo(output, info, error);
+         WriteLabelRunInfo(
+             output, RunInfo(dataset, options.shard, records, listed), error);
 }
 
 }  // namespace fls3d

@@ -135,6 +135,26 @@ TEST_F(LabelRunTest, ShardsMergeIntoTheManifestOfOneRun) {
   }
 }
 
+// A folder holds one sequence's labels: labelling another sequence into it
+// (the simulator's frame names repeat) used to take the frames recorded
+// there as finished.
+TEST_F(LabelRunTest, RefusesAFolderOfAnotherSequence) {
+  Run(Path("out"), 1, "0/2");
+  const std::string other = MakeSampleCopies(Path("other"), 2);
+  LabelRunOptions options;
+  options.num_workers = 1;
+  options.shard = Shard{0, 2};
+  LabelRunSummary summary;
+  std::string error;
+  EXPECT_FALSE(RunLabelling(options, other, Path("out"), &summary, &error));
+  EXPECT_TRUE(Contains(error, "label_run.json: field 'dataset' is")) << error;
+  EXPECT_TRUE(Contains(error, "another sequence")) << error;
+  options.shard = Shard{0, 2};
+  EXPECT_TRUE(RunLabelling(options, seq_, Path("out"), &summary, &error))
+      << error;
+  EXPECT_EQ(summary.num_resumed, 2);
+}
+
 TEST_F(LabelRunTest, AFailedFrameIsListedAndTheRunGoesOn) {
   WriteText("seq/images/c1_000000.png", "garbage");
   const LabelRunSummary summary = Run(Path("out"), 2);
