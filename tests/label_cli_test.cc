@@ -10,8 +10,10 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "io/label_manifest.h"
@@ -210,6 +212,13 @@ TEST(LabelCliTest, TheCholmodRestartKeepsTheArguments) {
   fs::remove_all(dir);
 }
 
+std::string FileText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 TEST(LabelCliTest, ShardsAndTheirMerge) {
   const std::string dir = MakeTempDir("label_shards");
   const std::string seq = MakeSampleCopies(dir + "/seq", 1);
@@ -218,13 +227,22 @@ TEST(LabelCliTest, ShardsAndTheirMerge) {
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_NE(first.out.find("labelled 1 frames"), std::string::npos)
       << first.out;
-  // Shard 1 as task 1 of a two-task Slurm job array would run it.
-  const std::string task =
-      "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=0 "
-      "SLURM_CPUS_PER_TASK=1 FLS3D=" +
-      Fls3dBinary() + " bash " + FLS3D_SOURCE_DIR + "/scripts/label_slurm.sh " +
-      seq + " " + dir + " >/dev/null 2>&1";
-  ASSERT_EQ(std::system(task.c_str()), 0) << task;
+  // Shard 1 as Slurm runs it when task 1 alone is resubmitted
+  // (sbatch --array=1): the array no longer says how many shards there are.
+  const std::string script = "FLS3D=" + Fls3dBinary() + " bash " +
+                             FLS3D_SOURCE_DIR + "/scripts/label_slurm.sh " +
+                             seq + " " + dir + " >" + dir + "/task.log 2>&1";
+  const std::string resubmitted =
+      "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=1 SLURM_ARRAY_TASK_MIN=1 "
+      "SLURM_ARRAY_TASK_MAX=1 SLURM_CPUS_PER_TASK=1 ";
+  // It used to label everything into shard_0 as shard 0/1.
+  EXPECT_NE(std::system((resubmitted + script).c_str()), 0);
+  EXPECT_NE(FileText(dir + "/task.log").find("set FLS3D_SHARDS"),
+            std::string::npos)
+      << FileText(dir + "/task.log");
+  EXPECT_FALSE(fs::exists(dir + "/shard_1"));
+  ASSERT_EQ(std::system((resubmitted + "FLS3D_SHARDS=2 " + script).c_str()), 0)
+      << FileText(dir + "/task.log");
   const CliResult bad =
       RunFls3d("label --merge " + dir + "/shard_0 --output " + dir + "/merged");
   EXPECT_EQ(bad.exit_code, 2);
