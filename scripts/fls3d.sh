@@ -7,6 +7,8 @@
 #   bash scripts/fls3d.sh build     install what is missing and build
 #   bash scripts/fls3d.sh torch-test  the optional LibTorch build (build-torch/):
 #                                   also installs libtorch-dev, python3-torch
+#   bash scripts/fls3d.sh slurm-test  label on a real one-node Slurm cluster
+#                                   (as root): also installs slurm-wlm, munge
 # Packages are installed with apt-get (as root) only when missing.
 set -euo pipefail
 
@@ -25,6 +27,8 @@ PACKAGES+=(python3-numpy)
 # Only for the optional network (distill/, -DFLS3D_WITH_TORCH=ON): LibTorch,
 # and PyTorch for the test that loads the exported model in Python.
 TORCH_PACKAGES=(libtorch-dev python3-torch)
+# Only for the real-Slurm test of `fls3d label` (tests/label_slurm_test.sh).
+SLURM_PACKAGES=(slurm-wlm munge)
 
 log() { printf '[fls3d] %s\n' "$*" >&2; }
 
@@ -91,7 +95,12 @@ case "${1:-}" in
   test)
     ensure_packages "${PACKAGES[@]}"
     configure_and_build "$BUILD"
-    ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS"
+    ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" -LE slurm
+    ;;
+  slurm-test)
+    ensure_packages "${PACKAGES[@]}" "${SLURM_PACKAGES[@]}"
+    configure_and_build "$BUILD"
+    ctest --test-dir "$BUILD" --output-on-failure -L slurm
     ;;
   torch-test)
     ensure_packages "${PACKAGES[@]}" "${TORCH_PACKAGES[@]}"
@@ -117,7 +126,7 @@ case "${1:-}" in
     log "clang-format: clean"
     ;;
   *)
-    sed -n '2,10p' "$0"
+    sed -n '2,12p' "$0"
     exit 2
     ;;
 esac

@@ -49,3 +49,11 @@ if(FLS3D_WITH_TORCH)
   target_include_directories(distill_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(distill_cli_test fls3d)
 endif()
+
+# fls3d label on a real one-node Slurm cluster (slurm-wlm, munge; as root):
+# `bash scripts/fls3d.sh slurm-test` runs it, `test` leaves it out. It fails
+# (never skips) when Slurm cannot start.
+add_test(NAME label_slurm_test
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/label_slurm_test.sh
+          $<TARGET_FILE:fls3d> ${CMAKE_CURRENT_BINARY_DIR}/label_slurm_test)
+set_tests_properties(label_slurm_test PROPERTIES LABELS slurm TIMEOUT 420)
