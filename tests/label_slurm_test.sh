@@ -225,10 +225,11 @@ bash "$SLURM_LOCAL" start-node "$STATE"
 # The requeued task waits for a begin time; start it now rather than in
 # Slurm's two minutes.
 wait_until "${third}_2 to be requeued" task_is "${third}_2" PENDING
-say "after the node came back:"
+say "after the node came back (the task requeued by Slurm):"
 show_states "$third"
 scontrol update jobid="${third}_2" starttime=now
 wait_until "array $third to end" array_ended "$third"
+say "the requeued task ended:"
 show_states "$third"
 [ "$(task_state "${third}_2")" = COMPLETED ] || fail "${third}_2 is $(task_state "${third}_2")"
 say "  task 2: $(grep '^labelled ' "logs/${third}_2.log" | tail -n 1)"
