@@ -27,8 +27,9 @@ PACKAGES+=(python3-numpy)
 # Only for the optional network (distill/, -DFLS3D_WITH_TORCH=ON): LibTorch,
 # and PyTorch for the test that loads the exported model in Python.
 TORCH_PACKAGES=(libtorch-dev python3-torch)
-# Only for the real-Slurm test of `fls3d label` (tests/label_slurm_test.sh).
-SLURM_PACKAGES=(slurm-wlm munge)
+# Only for the real-Slurm test of `fls3d label` (tests/label_slurm_test.sh);
+# scripts/slurm_local.sh also uses ss (iproute2) and pgrep (procps).
+SLURM_PACKAGES=(slurm-wlm munge iproute2 procps)
 
 log() { printf '[fls3d] %s\n' "$*" >&2; }
 
