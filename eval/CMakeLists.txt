@@ -5,6 +5,7 @@ add_library(fls3d_eval
   elevation_error.cc
   frame_metrics.cc
   point_cloud.cc
+  surface_polylines.cc
 )
 target_include_directories(fls3d_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_eval
@@ -18,5 +19,6 @@ if(BUILD_TESTING)
       elevation_error_test.cc
       frame_metrics_test.cc
       point_cloud_test.cc
+      surface_metrics_test.cc
     LIBS fls3d_eval)
 endif()

@@ -111,6 +111,7 @@ CloudComparison CompareClouds(const PointCloud& predicted,
   // over an empty set), the means have no value.
   if (truth.empty()) out.accuracy_m2 = kNaN;
   if (predicted.empty()) out.completeness_m2 = kNaN;
+  out.chamfer_scale = options.chamfer_scale;
   out.chamfer = options.chamfer_scale * (out.accuracy_m2 + out.completeness_m2);
   for (size_t k = 0; k < tau.size(); ++k) {
     out.fscores.push_back({tau[k], precision[k], recall[k],

@@ -46,6 +46,7 @@ struct CloudComparison {
   // S2 -> S1 (completeness) [m²]; NaN when either cloud is empty.
   double accuracy_m2 = 0.0;
   double completeness_m2 = 0.0;
+  double chamfer_scale = 0.0;   // the ν used
   double chamfer = 0.0;         // Eq. 19: ν (accuracy + completeness) [m²]
   std::vector<FScore> fscores;  // one per options threshold, same order
 };

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "eval/point_cloud.h"
+#include "solver/check_error.h"
 
 namespace fls3d {
 namespace {
@@ -21,11 +22,25 @@ std::string ThresholdLabel(double threshold_m) {
   return s.str();
 }
 
+const char* CloudTruthName(CloudTruth truth) {
+  return truth == CloudTruth::kSurface ? "surface" : "grid";
+}
+
 bool EvalOptions::Check(std::string* error) const {
   std::string why;
   if (!cloud.Check(&why)) {
     if (error != nullptr) *error = "cloud." + why;
     return false;
+  }
+  if (!(surface_spacing_m > 0.0 && surface_spacing_m <= 0.001)) {
+    return check::Fail(error, "surface_spacing_m = " +
+                                  check::Num(surface_spacing_m) +
+                                  " must be in (0, 0.001]");
+  }
+  if (max_surface_samples < 1) {
+    return check::Fail(error, "max_surface_samples = " +
+                                  check::Num(max_surface_samples) +
+                                  " must be >= 1");
   }
   return true;
 }
@@ -34,6 +49,14 @@ bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,
                    const Image& predicted_rad, const Image& truth_rad,
                    const EvalOptions& options, FrameMetrics* metrics,
                    std::string* error) {
+  return EvaluateFrame(sonar, frame, predicted_rad, truth_rad, nullptr,
+                       options, metrics, error);
+}
+
+bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,
+                   const Image& predicted_rad, const Image& truth_rad,
+                   const SurfacePolylines* surface, const EvalOptions& options,
+                   FrameMetrics* metrics, std::string* error) {
   const std::string expected =
       std::to_string(sonar.rows()) + "x" + std::to_string(sonar.cols());
   for (const auto& [what, image] :
@@ -45,11 +68,27 @@ bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,
       return false;
     }
   }
+  PointCloud truth_cloud;
+  if (surface != nullptr) {
+    const double samples =
+        SurfaceSampleCount(*surface, options.surface_spacing_m);
+    if (samples > options.max_surface_samples) {
+      *error = "frame " + frame + ": its ground-truth surface would give " +
+               check::Num(samples) + " samples every " +
+               check::Num(options.surface_spacing_m) + " m, more than " +
+               check::Num(options.max_surface_samples);
+      return false;
+    }
+    truth_cloud = SampleSurfacePolylines(*surface, options.surface_spacing_m);
+  } else {
+    truth_cloud = PointCloudFromElevation(sonar, truth_rad);
+  }
   metrics->frame = frame;
+  metrics->cloud_truth =
+      surface != nullptr ? CloudTruth::kSurface : CloudTruth::kGrid;
   metrics->elevation = CompareElevation(predicted_rad, truth_rad);
-  metrics->cloud =
-      CompareClouds(PointCloudFromElevation(sonar, predicted_rad),
-                    PointCloudFromElevation(sonar, truth_rad), options.cloud);
+  metrics->cloud = CompareClouds(PointCloudFromElevation(sonar, predicted_rad),
+                                 truth_cloud, options.cloud);
   return true;
 }
 

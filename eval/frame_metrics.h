@@ -3,7 +3,12 @@
 //   MAE (Eq. 18, radians; elevation_error.h), chamfer distance (Eq. 19) and
 //   f-scores (cloud_metrics.h) between the point clouds of Eq. 3
 //   (point_cloud.h). The predicted cloud holds every pixel with a finite
-//   prediction, the ground-truth cloud every pixel with a finite truth.
+//   prediction. The ground-truth cloud is, when the frame has one, the dense
+//   surface of surface_polylines.h sampled every surface_spacing_m (the
+//   paper's "entire sensible region"), else every pixel with a finite truth
+//   (the "grid" ground truth: a grid point lies about one beam width from
+//   its azimuth neighbours, so its chamfer distance and f-score are not
+//   comparable with the paper's Table II).
 #ifndef FLS3D_EVAL_FRAME_METRICS_H_
 #define FLS3D_EVAL_FRAME_METRICS_H_
 
@@ -13,6 +18,7 @@
 
 #include "eval/cloud_metrics.h"
 #include "eval/elevation_error.h"
+#include "eval/surface_polylines.h"
 #include "solver/image.h"
 #include "solver/sonar_model.h"
 
@@ -20,18 +26,39 @@ namespace fls3d {
 
 struct EvalOptions {
   CloudMetricsOptions cloud;
+  // Spacing of the samples on a dense ground-truth surface [m], in
+  // (0, 1 mm]: a sample is at most half of it from the curve, well below
+  // the 1 mm f-score threshold.
+  double surface_spacing_m = 0.0002;
+  // The most samples one surface may give (bounds the allocation a
+  // surface/NAME.ply drives); more is an error naming the frame.
+  int max_surface_samples = 50000000;
 
   bool Check(std::string* error) const;  // names the field: "cloud.<field>"
 };
 
+// Which ground-truth cloud the point-cloud metrics used.
+enum class CloudTruth { kGrid, kSurface };
+// "grid" or "surface", as eval's outputs name it.
+const char* CloudTruthName(CloudTruth truth);
+
 struct FrameMetrics {
   std::string frame;  // the target frame's name
+  CloudTruth cloud_truth = CloudTruth::kGrid;
   ElevationErrorStats elevation;
   CloudComparison cloud;
 };
 
 // False, naming the map, when predicted or truth is not
-// sonar.rows() x sonar.cols(). Requires options.Check().
+// sonar.rows() x sonar.cols(), or when `surface` would give more than
+// options.max_surface_samples samples. `surface` (may be null: the grid
+// ground truth) is the frame's dense ground truth in the sonar frame.
+// Requires options.Check().
+bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,
+                   const Image& predicted_rad, const Image& truth_rad,
+                   const SurfacePolylines* surface, const EvalOptions& options,
+                   FrameMetrics* metrics, std::string* error);
+// The grid ground truth only.
 bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,
                    const Image& predicted_rad, const Image& truth_rad,
                    const EvalOptions& options, FrameMetrics* metrics,
