@@ -1,6 +1,7 @@
 # io/: every file format of fls3d (OpenCV, nlohmann-json live here).
 add_library(fls3d_io
   atomic_file.cc
+  surface_ply.cc
   distill_state.cc
   diagnosis_outputs.cc
   eval_outputs.cc
@@ -37,6 +38,7 @@ if(BUILD_TESTING)
       pictures_test.cc
       png_image_test.cc
       sequence_test.cc
+      surface_ply_test.cc
       solve_outputs_test.cc
       sonar_json_test.cc
       triplets_csv_test.cc

@@ -55,7 +55,33 @@ std::vector<MarkdownColumn> MarkdownColumns(const FrameMetrics& any) {
                        100.0, 2});
   }
   columns.push_back({"coverage", "coverage [%]", 100.0, 1});
+  // The two halves of the CD (ν times each direction's mean squared
+  // distance) and of each f-score, so accuracy and completeness show apart.
+  const double nu = any.cloud.chamfer_scale;
+  columns.push_back({"accuracy_m2", "CD pred→truth", nu, 3});
+  columns.push_back({"completeness_m2", "CD truth→pred", nu, 3});
+  for (const FScore& f : any.cloud.fscores) {
+    const std::string tau = ThresholdLabel(f.threshold_m);
+    const std::string mm = tau.substr(0, tau.size() - 2) + " mm [%]";
+    columns.push_back({"precision_" + tau, "precision < " + mm, 100.0, 2});
+    columns.push_back({"recall_" + tau, "recall < " + mm, 100.0, 2});
+  }
   return columns;
+}
+
+// The sentence eval.md opens with: which cloud the point-cloud metrics
+// compared the predictions with.
+std::string GroundTruthSentence(CloudTruth truth) {
+  if (truth == CloudTruth::kSurface) {
+    return "Point-cloud ground truth: the dense sensed surface "
+           "(surface/NAME.ply, the paper's \"entire sensible region\"), "
+           "as Table II measures it.\n\n";
+  }
+  return "Point-cloud ground truth: the pixel grid of elevation/NAME.npy (no "
+         "surface/NAME.ply). A grid point lies about one beam width from its "
+         "azimuth neighbours, so CD and f-score here are NOT comparable with "
+         "the paper's Table II; simulate the sequence again to get the dense "
+         "surface.\n\n";
 }
 
 }  // namespace
@@ -102,12 +128,17 @@ std::string EvalJson(const EvalProvenance& provenance,
                 {"chamfer", "m^2 (Eq. 19: nu times mean squared distance)"},
                 {"fscore", "fraction in [0, 1]"}};
   j["options"] = {{"chamfer_scale", options.cloud.chamfer_scale},
-                  {"fscore_thresholds_m", options.cloud.fscore_thresholds_m}};
+                  {"fscore_thresholds_m", options.cloud.fscore_thresholds_m},
+                  {"surface_spacing_m", options.surface_spacing_m}};
+  j["cloud_truth"] =
+      frames.empty() ? nullptr : nlohmann::ordered_json(CloudTruthName(
+                                     frames[0].cloud_truth));
   j["num_frames"] = frames.size();
   nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();
   for (const FrameMetrics& f : frames) {
     nlohmann::ordered_json row;
     row["frame"] = f.frame;
+    row["cloud_truth"] = CloudTruthName(f.cloud_truth);
     for (const auto& [name, value] : MetricValues(f)) {
       row[name] = JsonValue(name, value);
     }
@@ -129,6 +160,7 @@ std::string EvalMarkdown(const std::vector<FrameMetrics>& frames,
   if (frames.empty()) return "No frames.\n";
   const std::vector<MarkdownColumn> columns = MarkdownColumns(frames[0]);
   std::ostringstream md;
+  md << GroundTruthSentence(frames[0].cloud_truth);
   md << "| frame |";
   for (const MarkdownColumn& c : columns) md << " " << c.header << " |";
   md << "\n|---|";

@@ -4,9 +4,12 @@
 //                     MetricValues (eval/frame_metrics.h)
 //   eval_summary.csv  rows `mean`, `median`, `count` (frames with a defined
 //                     value) of the same columns
-//   eval.json         the options, every frame and the aggregate
-//   eval.md           a Markdown table of the Table II metrics per frame,
-//                     then the mean and the median
+//   eval.json         the options, `cloud_truth` ("surface" or "grid"),
+//                     every frame and the aggregate
+//   eval.md           which ground-truth cloud was used (the dense surface
+//                     or the pixel grid), then a Markdown table of the
+//                     Table II metrics per frame, both halves of the CD and
+//                     of each f-score, then the mean and the median
 // Undefined values (e.g. the chamfer distance of an empty prediction) are
 // `nan` in CSV and Markdown, `null` in JSON.
 #ifndef FLS3D_IO_EVAL_OUTPUTS_H_

@@ -8,6 +8,7 @@
 #include "io/npy_file.h"
 #include "io/png_image.h"
 #include "io/sonar_json.h"
+#include "io/surface_ply.h"
 
 namespace fls3d {
 namespace {
@@ -53,6 +54,10 @@ std::string Sequence::MaskPath(const std::string& name) const {
 
 std::string Sequence::ElevationPath(const std::string& name) const {
   return JoinPath(JoinPath(root, "elevation"), name + ".npy");
+}
+
+std::string Sequence::SurfacePath(const std::string& name) const {
+  return JoinPath(JoinPath(root, "surface"), name + ".ply");
 }
 
 bool LoadSequence(const std::string& root, Sequence* sequence,
@@ -153,6 +158,22 @@ bool LoadGroundTruthElevation(const Sequence& sequence, const std::string& name,
   if (!FileExists(path)) return true;
   if (!ReadNpyFloat32(path, sequence.sonar.num_range_bins,
                       sequence.sonar.num_beams, elevation, error)) {
+    return false;
+  }
+  *present = true;
+  return true;
+}
+
+bool LoadGroundTruthSurface(const Sequence& sequence, const std::string& name,
+                            SurfacePolylines* surface, bool* present,
+                            std::string* error) {
+  if (!CheckName(sequence, name, error)) return false;
+  const std::string path = sequence.SurfacePath(name);
+  *present = false;
+  *surface = SurfacePolylines();
+  if (!FileExists(path)) return true;
+  if (!ReadSurfacePly(path, 2.0 * sequence.sonar.range_max_m, surface,
+                      error)) {
     return false;
   }
   *present = true;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/surface_polylines.h"
 #include "io/frames_csv.h"
 #include "io/triplets_csv.h"
 #include "solver/image.h"
@@ -30,6 +31,8 @@ struct Sequence {
   std::string ImagePath(const std::string& name) const;
   std::string MaskPath(const std::string& name) const;
   std::string ElevationPath(const std::string& name) const;
+  // surface/NAME.ply (docs/format_extensions.md).
+  std::string SurfacePath(const std::string& name) const;
 };
 
 // Reads sonar.json, frames.csv and triplets.csv (or derives the default
@@ -56,6 +59,12 @@ bool LoadMask(const Sequence& sequence, const std::string& name,
 bool LoadGroundTruthElevation(const Sequence& sequence, const std::string& name,
                               Image* elevation, bool* present,
                               std::string* error);
+// The dense ground-truth surface surface/NAME.ply (io/surface_ply.h) when it
+// exists (*present = true); its vertices may lie at most twice range_max_m
+// from the sonar.
+bool LoadGroundTruthSurface(const Sequence& sequence, const std::string& name,
+                            SurfacePolylines* surface, bool* present,
+                            std::string* error);
 
 // Writers used by the simulator and importers. WriteSequenceMetadata creates
 // the folder layout and writes sonar.json, frames.csv and (when non-empty)
