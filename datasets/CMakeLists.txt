@@ -9,6 +9,7 @@ add_library(fls3d_datasets
   random.cc
   recipe.cc
   scene.cc
+  sensed_surface.cc
   sensor_noise.cc
   sonar_renderer.cc
   terrain.cc
@@ -24,7 +25,8 @@ if(BUILD_TESTING)
       dataset_generator_test.cc
       noise_test.cc
       recipe_test.cc
+      sensed_surface_test.cc
       sonar_renderer_test.cc
       warp_consistency_test.cc
-    LIBS fls3d_datasets fls3d_io)
+    LIBS fls3d_datasets fls3d_io fls3d_eval)
 endif()

@@ -8,12 +8,14 @@
 
 #include "datasets/random.h"
 #include "datasets/scene.h"
+#include "datasets/sensed_surface.h"
 #include "datasets/sensor_noise.h"
 #include "datasets/sonar_renderer.h"
 #include "io/atomic_file.h"
 #include "io/npy_file.h"
 #include "io/pictures.h"
 #include "io/sequence.h"
+#include "io/surface_ply.h"
 
 namespace fls3d {
 namespace {
@@ -77,7 +79,24 @@ struct FrameOutput {
   std::string name;
   Rigid3d world_from_sonar;
   bool ground_truth = true;
+  bool surface = false;  // write surface/NAME.ply (triplet targets)
 };
+
+// surface/NAME.ply: the dense ground truth eval compares clouds against,
+// traced with the renderer's ray density and joining rule.
+bool WriteSensedSurface(const Scene& scene, const SonarModel& sonar,
+                        const RendererOptions& renderer,
+                        const std::string& root, const FrameOutput& frame_out,
+                        std::string* error) {
+  SensedSurfaceOptions options;
+  options.elevation_rays = renderer.elevation_rays;
+  options.min_graze_deg = renderer.min_graze_deg;
+  options.num_threads = renderer.num_threads;
+  return WriteSurfacePly(
+      JoinPath(root, "surface/" + frame_out.name + ".ply"),
+      TraceSensedSurface(scene, sonar, frame_out.world_from_sonar, options),
+      error);
+}
 
 bool WriteOneFrame(const Recipe& recipe, const SonarModel& sonar,
                    const std::string& root, const FrameOutput& frame_out,
@@ -158,8 +177,9 @@ bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
       return false;
     }
   }
-  for (const char* folder : {"", "images", "masks", "elevation",
-                             "elevation_spread", "hits", "preview"}) {
+  for (const char* folder :
+       {"", "images", "masks", "elevation", "elevation_spread", "hits",
+        "surface", "preview"}) {
     if (std::string(folder) == "preview" && recipe.preview_width_px == 0)
       continue;
     if (!MakeDirectories(JoinPath(output_dir, folder), error)) return false;
@@ -203,7 +223,7 @@ bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
       const FrameOutput outputs[3] = {
           {base + "_prev", world_from_target * prev_delta,
            recipe.ground_truth_for_sources},
-          {base, world_from_target, true},
+          {base, world_from_target, true, true},
           {base + "_next", world_from_target * next_delta,
            recipe.ground_truth_for_sources}};
       for (int f = 0; f < 3; ++f) {
@@ -211,7 +231,10 @@ bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
         RenderSonarFrame(scene, sonar, outputs[f].world_from_sonar, renderer,
                          &frame);
         if (!WriteOneFrame(recipe, sonar, output_dir, outputs[f], frame,
-                           DeriveSeed(sample_seed, 100 + f), summary, error)) {
+                           DeriveSeed(sample_seed, 100 + f), summary, error) ||
+            (outputs[f].surface &&
+             !WriteSensedSurface(scene, sonar, renderer, output_dir, outputs[f],
+                                 error))) {
           return false;
         }
         frames[3 * i + f] =

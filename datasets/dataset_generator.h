@@ -15,6 +15,8 @@
 //   elevation_spread/NAME.npy  <f4, energy-weighted std of hit elevations [rad]
 //   hits/NAME.npy              <f4, number of ray/segment contributions
 //   preview/NAME.png           fan-shaped picture for people
+//   surface/NAME.ply           triplet targets only: the dense ground-truth
+//                              surface of eval (datasets/sensed_surface.h)
 // sonar.json, frames.csv and triplets.csv are written last, so an interrupted
 // run never looks like a complete sequence.
 #ifndef FLS3D_DATASETS_DATASET_GENERATOR_H_

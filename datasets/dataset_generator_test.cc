@@ -44,6 +44,7 @@ std::vector<std::string> SampleFiles(const Sequence& sequence) {
       files.push_back("elevation/" + frame.name + ".npy");
       files.push_back("elevation_spread/" + frame.name + ".npy");
       files.push_back("hits/" + frame.name + ".npy");
+      files.push_back("surface/" + frame.name + ".ply");
     }
   }
   return files;
@@ -103,6 +104,19 @@ TEST(DatasetGeneratorTest, SampleHasGroundTruthAndFormatLayout) {
     }
     EXPECT_GT(signal, 0.7 * mask.size());  // the seabed fills the image
     EXPECT_EQ(with_truth, signal);         // every signal pixel has truth
+    // The dense surface: one polyline or more per beam, none for sources.
+    SurfacePolylines surface;
+    ASSERT_TRUE(
+        LoadGroundTruthSurface(sequence, t.target, &surface, &present, &error))
+        << error;
+    ASSERT_TRUE(present) << sequence.SurfacePath(t.target);
+    EXPECT_GT(surface.vertices.size(), 100u * sequence.sonar.num_beams);
+    EXPECT_GE(surface.vertices.size() - surface.edges.size(),
+              static_cast<size_t>(sequence.sonar.num_beams));
+    ASSERT_TRUE(
+        LoadGroundTruthSurface(sequence, t.prev, &surface, &present, &error))
+        << error;
+    EXPECT_FALSE(present);
   }
 }
 
