@@ -1,6 +1,9 @@
 // fls3d eval: the paper's Table II metrics (MAE, chamfer distance, f-score
 // at 1 and 3 mm) of predicted elevation maps against a sequence's ground
-// truth, per frame and aggregated (eval/frame_metrics.h).
+// truth, per frame and aggregated (eval/frame_metrics.h). The clouds are
+// compared with the dense surface/NAME.ply when the sequence has one for
+// every evaluated frame, with the ground-truth map's pixel grid when it has
+// none; a mix would average incomparable numbers, so it is an error.
 #include <gflags/gflags.h>
 
 #include <cmath>
@@ -64,19 +67,32 @@ int RunEval(int /*argc*/, char** /*argv*/) {
   std::vector<FrameMetrics> frames;
   for (const Triplet& triplet : triplets) {
     Image truth, predicted;
-    bool present = false;
+    SurfacePolylines surface;
+    bool present = false, has_surface = false;
     if (!LoadGroundTruthElevation(sequence, triplet.target, &truth, &present,
-                                  &error)) {
+                                  &error) ||
+        !LoadGroundTruthSurface(sequence, triplet.target, &surface,
+                                &has_surface, &error)) {
       return ReportError(kName, error);
     }
     if (!present) {
       return ReportError(kName, sequence.ElevationPath(triplet.target) +
                                     ": missing (eval needs ground truth)");
     }
+    if (!frames.empty() &&
+        (frames[0].cloud_truth == CloudTruth::kSurface) != has_surface) {
+      return ReportError(
+          kName, sequence.SurfacePath(triplet.target) +
+                     (has_surface ? ": exists but " : ": missing but ") +
+                     sequence.SurfacePath(frames[0].frame) +
+                     (has_surface ? " does not" : " exists") +
+                     " (evaluate frames of one kind of ground truth together)");
+    }
     FrameMetrics metrics;
     if (!LoadPrediction(sequence, triplet.target, &predicted, &error) ||
-        !EvaluateFrame(sonar, triplet.target, predicted, truth, options,
-                       &metrics, &error)) {
+        !EvaluateFrame(sonar, triplet.target, predicted, truth,
+                       has_surface ? &surface : nullptr, options, &metrics,
+                       &error)) {
       return ReportError(kName, error);
     }
     frames.push_back(metrics);

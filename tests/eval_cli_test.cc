@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "io/npy_file.h"
@@ -78,6 +79,56 @@ TEST_F(EvalCliTest, ScoresTheSolvedSample) {
               0.5 * (wx["mae_rad"].get<double>() + tx["mae_rad"].get<double>()),
               1e-12);
   EXPECT_EQ(j["aggregate"]["mae_rad"]["count"].get<int>(), 2);
+}
+
+// The shipped sample has surface/NAME.ply for its targets: eval scores the
+// clouds against them and says so; a copy without them falls back to the
+// pixel grid and says that is not the paper's measure; a copy with one of
+// the two, or a damaged one, is an error naming the file.
+TEST_F(EvalCliTest, NamesTheGroundTruthCloudItUsed) {
+  const std::string out = *dir_ + "/eval_truth";
+  CliResult r = RunFls3d("eval --dataset " + kSample + " --predictions " +
+                         Predictions() + " --output " + out + "/surface");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(
+      r.out.rfind("Point-cloud ground truth: the dense sensed surface", 0), 0u)
+      << r.out;
+  nlohmann::json j =
+      nlohmann::json::parse(ReadWholeFile(out + "/surface/eval.json"));
+  EXPECT_EQ(j["cloud_truth"], "surface");
+  const int surface_points = j["frames"][0]["num_truth_points"].get<int>();
+
+  const std::string copy = *dir_ + "/sample_copy";
+  std::filesystem::copy(kSample, copy,
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::remove(copy + "/surface/000001.ply");
+  r = RunFls3d("eval --dataset " + copy + " --predictions " + Predictions() +
+               " --output " + out + "/mixed");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("000001.ply: missing"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/mixed"));
+
+  std::filesystem::remove_all(copy + "/surface");
+  r = RunFls3d("eval --dataset " + copy + " --predictions " + Predictions() +
+               " --output " + out + "/grid");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("NOT comparable with the paper's Table II"),
+            std::string::npos)
+      << r.out;
+  j = nlohmann::json::parse(ReadWholeFile(out + "/grid/eval.json"));
+  EXPECT_EQ(j["cloud_truth"], "grid");
+  // The grid has one point per truth pixel, the surface far more.
+  EXPECT_EQ(j["frames"][0]["num_truth_points"].get<int>(),
+            j["frames"][0]["num_truth_pixels"].get<int>());
+  EXPECT_GT(surface_points, 10 * j["frames"][0]["num_truth_points"].get<int>());
+
+  std::filesystem::create_directories(copy + "/surface");
+  std::ofstream(copy + "/surface/000000.ply") << "ply\nformat ascii 1.0\n";
+  r = RunFls3d("eval --dataset " + copy + " --predictions " + Predictions() +
+               " --frame 000000 --output " + out + "/bad");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("surface/000000.ply"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/bad"));
 }
 
 TEST_F(EvalCliTest, OneFrame) {
