@@ -33,14 +33,14 @@ bool EvalOptions::Check(std::string* error) const {
     return false;
   }
   if (!(surface_spacing_m > 0.0 && surface_spacing_m <= 0.001)) {
-    return check::Fail(error, "surface_spacing_m = " +
-                                  check::Num(surface_spacing_m) +
-                                  " must be in (0, 0.001]");
+    return check::Fail(error,
+                       "surface_spacing_m = " + check::Num(surface_spacing_m) +
+                           " must be in (0, 0.001]");
   }
   if (max_surface_samples < 1) {
-    return check::Fail(error, "max_surface_samples = " +
-                                  check::Num(max_surface_samples) +
-                                  " must be >= 1");
+    return check::Fail(
+        error, "max_surface_samples = " + check::Num(max_surface_samples) +
+                   " must be >= 1");
   }
   return true;
 }
@@ -49,8 +49,8 @@ bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,
                    const Image& predicted_rad, const Image& truth_rad,
                    const EvalOptions& options, FrameMetrics* metrics,
                    std::string* error) {
-  return EvaluateFrame(sonar, frame, predicted_rad, truth_rad, nullptr,
-                       options, metrics, error);
+  return EvaluateFrame(sonar, frame, predicted_rad, truth_rad, nullptr, options,
+                       metrics, error);
 }
 
 bool EvaluateFrame(const SonarModel& sonar, const std::string& frame,

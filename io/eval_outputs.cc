@@ -131,8 +131,9 @@ std::string EvalJson(const EvalProvenance& provenance,
                   {"fscore_thresholds_m", options.cloud.fscore_thresholds_m},
                   {"surface_spacing_m", options.surface_spacing_m}};
   j["cloud_truth"] =
-      frames.empty() ? nullptr : nlohmann::ordered_json(CloudTruthName(
-                                     frames[0].cloud_truth));
+      frames.empty()
+          ? nullptr
+          : nlohmann::ordered_json(CloudTruthName(frames[0].cloud_truth));
   j["num_frames"] = frames.size();
   nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();
   for (const FrameMetrics& f : frames) {

@@ -172,8 +172,7 @@ bool LoadGroundTruthSurface(const Sequence& sequence, const std::string& name,
   *present = false;
   *surface = SurfacePolylines();
   if (!FileExists(path)) return true;
-  if (!ReadSurfacePly(path, 2.0 * sequence.sonar.range_max_m, surface,
-                      error)) {
+  if (!ReadSurfacePly(path, 2.0 * sequence.sonar.range_max_m, surface, error)) {
     return false;
   }
   *present = true;
