@@ -4,7 +4,11 @@
 // default ElevationSolverOptions, evaluates the solutions against ground
 // truth (eval/frame_metrics.h) and prints one Markdown row per motion with
 // the mean MAE, chamfer distance and f-scores beside the paper's figures,
-// then the wall time.
+// then the wall time. The point-cloud metrics use the simulator's dense
+// sensed surface (surface/NAME.ply), as the paper's "entire sensible
+// region"; the f-score against the pixel grid is printed beside it for
+// contrast. The paper's supervised rows (EAE, A2FNet) are printed as they
+// are: we train no network here.
 //
 //   build/benchmarks/table2                      # 3 triplets per motion
 //   build/benchmarks/table2 --triplets 20        # the recipes' test size
@@ -21,10 +25,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -55,12 +61,18 @@ DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
 namespace fls3d {
 namespace {
 
-// Table II, the self-supervised rows: MAE [rad], CD, f-score < 1 mm and
-// < 3 mm [%].
+// Table II: MAE [rad] (NaN: not reported), CD, f-score < 1 mm and < 3 mm
+// [%]. First the supervised rows, which we only print, then the
+// self-supervised rows of the six motions, which we reproduce.
 struct PaperRow {
   const char* motion;
   const char* label;
   double mae, cd, f1, f3;
+};
+constexpr PaperRow kSupervised[] = {
+    {"eae", "EAE (supervised)", 0.0234, 1.210, 72.71, 90.61},
+    {"a2fnet", "A2FNet (supervised)", std::numeric_limits<double>::quiet_NaN(),
+     1.784, 63.52, 84.77},
 };
 constexpr PaperRow kPaper[] = {
     {"tx", "t_x", 0.0956, 161.300, 0.06, 0.18},
@@ -89,6 +101,7 @@ std::string CpuModel() {
 }
 
 std::string Fixed(double v, int digits) {
+  if (std::isnan(v)) return "–";
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
   return buffer;
@@ -96,8 +109,9 @@ std::string Fixed(double v, int digits) {
 
 struct MotionResult {
   const PaperRow* paper;
-  std::vector<FrameMetrics> frames;
-  int failures = 0;  // triplets the solver refused
+  std::vector<FrameMetrics> frames;       // against the sensed surface
+  std::vector<FrameMetrics> grid_frames;  // against the pixel grid
+  int failures = 0;                       // triplets the solver refused
   int rows = 0, cols = 0;
   double simulate_s = 0.0, solve_s = 0.0, eval_s = 0.0;
 };
@@ -164,15 +178,28 @@ bool RunMotion(const PaperRow& paper, const std::string& folder,
             solution.elevation_rad, error)) {
       return false;
     }
+    SurfacePolylines surface;
+    bool has_surface = false;
+    if (!LoadGroundTruthSurface(sequence, triplet.target, &surface,
+                                &has_surface, error)) {
+      return false;
+    }
+    if (!has_surface) {
+      *error = sequence.SurfacePath(triplet.target) + ": missing";
+      return false;
+    }
     t0 = Now();
-    FrameMetrics metrics;
+    FrameMetrics metrics, grid;
     if (!EvaluateFrame(sonar, triplet.target, solution.elevation_rad,
-                       data.truth_elevation_rad, EvalOptions(), &metrics,
-                       error)) {
+                       data.truth_elevation_rad, &surface, EvalOptions(),
+                       &metrics, error) ||
+        !EvaluateFrame(sonar, triplet.target, solution.elevation_rad,
+                       data.truth_elevation_rad, EvalOptions(), &grid, error)) {
       return false;
     }
     result->eval_s += Now() - t0;
     result->frames.push_back(metrics);
+    result->grid_frames.push_back(grid);
   }
   const std::string eval_folder = JoinPath(folder, "eval");
   return MakeDirectories(eval_folder, error) &&
@@ -180,16 +207,25 @@ bool RunMotion(const PaperRow& paper, const std::string& folder,
                           EvalOptions(), result->frames, error);
 }
 
+std::string PaperOnlyRow(const PaperRow& p) {
+  return "| " + std::string(p.label) + " | – | " + Fixed(p.mae, 4) + " | – | " +
+         Fixed(p.cd, 3) + " | – | " + Fixed(p.f1, 2) + " | – | " +
+         Fixed(p.f3, 2) + " | – | – | – | – |\n";
+}
+
 std::string Table(const std::vector<MotionResult>& results, double wall_s,
                   int num_threads) {
   std::ostringstream md;
-  md << "| motion | MAE [rad] | paper | CD [m²] | paper | f-score < 1 mm [%] "
-        "| paper | f-score < 3 mm [%] | paper | triplets | solve [s/triplet] "
-        "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| motion | MAE [rad] | paper | CD | paper | f-score < 1 mm [%] "
+        "| paper | f-score < 3 mm [%] | paper | P / R < 3 mm [%] "
+        "| grid f-score < 3 mm [%] | triplets | solve [s/triplet] "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const PaperRow& p : kSupervised) md << PaperOnlyRow(p);
   double simulate = 0, solve = 0, eval = 0;
   int triplets = 0;
   for (const MotionResult& r : results) {
     const std::vector<MetricAggregate> a = AggregateMetrics(r.frames);
+    const std::vector<MetricAggregate> grid = AggregateMetrics(r.grid_frames);
     const PaperRow& p = *r.paper;
     const int n = static_cast<int>(r.frames.size());
     md << "| " << p.label << " | " << Fixed(Mean(a, "mae_rad"), 4) << " | "
@@ -197,7 +233,9 @@ std::string Table(const std::vector<MotionResult>& results, double wall_s,
        << Fixed(p.cd, 3) << " | " << Fixed(100 * Mean(a, "fscore_1mm"), 2)
        << " | " << Fixed(p.f1, 2) << " | "
        << Fixed(100 * Mean(a, "fscore_3mm"), 2) << " | " << Fixed(p.f3, 2)
-       << " | " << n;
+       << " | " << Fixed(100 * Mean(a, "precision_3mm"), 1) << " / "
+       << Fixed(100 * Mean(a, "recall_3mm"), 1) << " | "
+       << Fixed(100 * Mean(grid, "fscore_3mm"), 2) << " | " << n;
     if (r.failures > 0) md << " (" << r.failures << " refused)";
     md << " | " << Fixed(r.solve_s / std::max(n, 1), 2) << " |\n";
     simulate += r.simulate_s;
@@ -209,9 +247,14 @@ std::string Table(const std::vector<MotionResult>& results, double wall_s,
   md << "\nOurs: mean over the test triplets of each motion, " << any.rows
      << "x" << any.cols
      << " images, `fls3d solve` defaults (no learning); paper: "
-        "self-supervised EAE-Net trained on that motion. MAE in radians "
-        "(the paper's β = 1000 scaling not applied), CD = Eq. 19 with ν = "
-        "500 on distances in metres.\n\nWall time "
+        "self-supervised EAE-Net trained on that motion (the first two rows: "
+        "the paper's supervised networks, not reproduced). MAE in radians "
+        "(the paper's β = 1000 scaling not applied). CD = Eq. 19 with ν = "
+        "500 on distances in metres (so m²; the paper labels its column "
+        "\"[m]\"). Point-cloud metrics against the dense sensed surface "
+        "(surface/NAME.ply sampled every 0.2 mm); P / R: precision and "
+        "recall of the 3 mm f-score; grid: the same f-score against the "
+        "ground-truth map's pixel grid instead.\n\nWall time "
      << Fixed(wall_s, 1) << " s for " << triplets << " triplets: simulate "
      << Fixed(simulate, 1) << " s, solve " << Fixed(solve, 1) << " s, evaluate "
      << Fixed(eval, 2) << " s; " << num_threads << " threads on "
