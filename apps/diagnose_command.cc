@@ -105,7 +105,8 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
     if (context.calibration != nullptr) {
       std::cout << "; error within 2 sigma for "
                 << 100.0 * calibration.within_2_sigma << "% of "
-                << calibration.num_pixels << " pixels";
+                << calibration.num_pixels << " pixels, rms of error/sigma "
+                << calibration.rms_z;
     }
     std::cout << "; " << diagnosis.total_seconds << " s" << std::endl;
   }

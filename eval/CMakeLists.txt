@@ -6,6 +6,7 @@ add_library(fls3d_eval
   frame_metrics.cc
   point_cloud.cc
   surface_polylines.cc
+  sigma_calibration.cc
 )
 target_include_directories(fls3d_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_eval
@@ -20,5 +21,6 @@ if(BUILD_TESTING)
       frame_metrics_test.cc
       point_cloud_test.cc
       surface_metrics_test.cc
+      sigma_calibration_test.cc
     LIBS fls3d_eval)
 endif()

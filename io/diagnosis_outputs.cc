@@ -1,7 +1,9 @@
 #include "io/diagnosis_outputs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/npy_file.h"
@@ -30,7 +32,44 @@ nlohmann::ordered_json Summary(const ElevationDiagnosis& d) {
   j["num_residuals"] = d.num_residuals;
   j["residual_correlation"] = {d.residual_correlation[0],
                                d.residual_correlation[1]};
+  j["noise_scale"] = d.noise_scale;
+  j["score_inflation"] = d.score_inflation;
+  j["posterior_temperature"] = d.posterior_temperature;
   return j;
+}
+
+nlohmann::ordered_json CalibrationJson(const SigmaCalibrationStats& c) {
+  return {
+      {"num_pixels", c.num_pixels},
+      {"sigma_lo_rad", c.sigma_lo_rad},
+      {"sigma_hi_rad", c.sigma_hi_rad},
+      {"rms_sigma_rad", c.rms_sigma_rad},
+      {"rms_error_rad", c.rms_error_rad},
+      {"within_1_sigma", c.within_1_sigma},
+      {"within_2_sigma", c.within_2_sigma},
+      {"within_3_sigma", c.within_3_sigma},
+      {"rms_z", c.rms_z},
+      {"median_sigma_over_abs_error", Number(c.median_sigma_over_abs_error)}};
+}
+
+// The reliability diagram: per band of σ, log10 of its RMS error against
+// log10 of its RMS σ (both as aperture fractions); calibrated = the
+// diagonal.
+Picture ReliabilityPicture(const SigmaCalibration& c, double aperture) {
+  PlotSeries observed{"RMS error per sigma band", {}, {}, false};
+  PlotSeries ideal{"calibrated (error = sigma)", {}, {}, true};
+  for (const SigmaCalibrationStats& band : c.bands) {
+    if (!(band.rms_sigma_rad > 0.0)) continue;
+    const double x = std::log10(band.rms_sigma_rad / aperture);
+    observed.x.push_back(x);
+    observed.y.push_back(
+        std::log10(std::max(band.rms_error_rad, 1e-6 * aperture) / aperture));
+    ideal.x.push_back(x);
+    ideal.y.push_back(x);
+  }
+  return LinePlot("reliability: " + std::to_string(c.num_pixels) + " pixels",
+                  "log10 RMS sigma / aperture", "log10 RMS error / aperture",
+                  {observed, ideal}, {});
 }
 
 // log10 of σ as a fraction of the aperture, for heat maps: -3 (1/1000 of
@@ -46,27 +85,29 @@ Image LogSigmaFraction(const Image& sigma, double aperture) {
   return out;
 }
 
-}  // namespace
-
-SigmaCalibration CalibrateSigma(const Image& estimate, const Image& truth,
-                                const Image& sigma) {
-  SigmaCalibration c;
-  int within[3] = {0, 0, 0};
-  for (size_t p = 0; p < truth.size(); ++p) {
-    const double e = estimate.data()[p], t = truth.data()[p],
-                 s = sigma.data()[p];
-    if (!std::isfinite(e) || !std::isfinite(t) || !std::isfinite(s)) continue;
-    ++c.num_pixels;
-    const double err = std::abs(e - t);
-    for (int k = 0; k < 3; ++k) within[k] += err <= (k + 1) * s;
+// The colour range of a log map: its 1st to 99th percentile, at least
+// half a decade wide, within [-3, 0], so that σ's structure (a factor of
+// two between textured and flat seabed) is not one colour on the full
+// three-decade scale.
+void LogRange(const Image& log_map, double* lo, double* hi) {
+  std::vector<float> values;
+  for (size_t p = 0; p < log_map.size(); ++p) {
+    if (std::isfinite(log_map.data()[p])) values.push_back(log_map.data()[p]);
   }
-  if (c.num_pixels > 0) {
-    c.within_1_sigma = double(within[0]) / c.num_pixels;
-    c.within_2_sigma = double(within[1]) / c.num_pixels;
-    c.within_3_sigma = double(within[2]) / c.num_pixels;
+  *lo = -3.0, *hi = 0.0;
+  if (values.empty()) return;
+  std::sort(values.begin(), values.end());
+  *lo = std::max(-3.0, double(values[values.size() / 100]));
+  *hi = std::min(0.0, double(values[values.size() - 1 - values.size() / 100]));
+  if (*hi - *lo < 0.5) {
+    const double mid = 0.5 * (*lo + *hi);
+    *lo = std::max(-3.0, mid - 0.25);
+    *hi = std::min(0.0, *lo + 0.5);
+    *lo = *hi - 0.5;
   }
-  return c;
 }
+
+}  // namespace
 
 std::string DiagnosisJson(const std::string& name,
                           const DiagnosisOptions& options,
@@ -90,10 +131,12 @@ std::string DiagnosisJson(const std::string& name,
   if (context.at_truth != nullptr) j["at_truth"] = Summary(*context.at_truth);
   if (context.calibration != nullptr) {
     const SigmaCalibration& c = *context.calibration;
-    j["calibration"] = {{"num_pixels", c.num_pixels},
-                        {"within_1_sigma", c.within_1_sigma},
-                        {"within_2_sigma", c.within_2_sigma},
-                        {"within_3_sigma", c.within_3_sigma}};
+    j["calibration"] = CalibrationJson(c);
+    nlohmann::ordered_json bands = nlohmann::ordered_json::array();
+    for (const SigmaCalibrationStats& band : c.bands) {
+      bands.push_back(CalibrationJson(band));
+    }
+    j["calibration"]["bands"] = bands;
   }
   nlohmann::ordered_json motions = nlohmann::ordered_json::array();
   for (const MotionObservability& m : context.motions) {
@@ -121,13 +164,21 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
   const Image log_post = LogSigmaFraction(diagnosis.sigma_rad, aperture);
   const int fan_width = 2 * sonar.cols() + 64;
   const std::string unit = "log10 s/a";  // σ / aperture
+  double lo, hi;
+  LogRange(log_post, &lo, &hi);
   const std::vector<Picture> pictures = {
       ColourPicture(log_data, -3.0, 0.0, unit),
-      ColourPicture(log_post, -3.0, 0.0, unit),
+      ColourPicture(log_post, lo, hi, unit),
       ColourPicture(FanView(sonar, log_data, fan_width), -3.0, 0.0, unit),
-      ColourPicture(FanView(sonar, log_post, fan_width), -3.0, 0.0, unit)};
+      ColourPicture(FanView(sonar, log_post, fan_width), lo, hi, unit)};
   const std::vector<std::string> titles = {"sigma_data", "sigma",
                                            "sigma_data (fan)", "sigma (fan)"};
+  if (context.calibration != nullptr && !context.calibration->bands.empty() &&
+      !WritePicture(JoinPath(folder, name + ".reliability.png"),
+                    ReliabilityPicture(*context.calibration, aperture),
+                    error)) {
+    return false;
+  }
   return WriteNpyFloat32(JoinPath(folder, name + ".sigma.npy"),
                          diagnosis.sigma_rad, error) &&
          WriteNpyFloat32(JoinPath(folder, name + ".sigma_data.npy"),

@@ -8,27 +8,20 @@
 //   NAME.sigma_data.npy  <f4 (H, W) data-only σ(φ) [rad], +inf where the
 //                        data give no information, NaN unsolved
 //   NAME.diagnosis.png   σ_data and σ heat maps (log scale of the aperture
-//                        fraction), polar and fan view, for people
+//                        fraction; σ over its 1st-99th percentile), polar
+//                        and fan view, for people
+//   NAME.reliability.png with ground truth: the reliability diagram, each
+//                        band of σ's RMS error against its RMS σ
 #ifndef FLS3D_IO_DIAGNOSIS_OUTPUTS_H_
 #define FLS3D_IO_DIAGNOSIS_OUTPUTS_H_
 
 #include <string>
 
+#include "eval/sigma_calibration.h"
 #include "solver/elevation_diagnosis.h"
 #include "solver/motion_observability.h"
 
 namespace fls3d {
-
-// How often the actual error |φ̂ - φ| falls within k σ, over pixels with an
-// estimate, a truth and a finite σ.
-struct SigmaCalibration {
-  int num_pixels = 0;
-  double within_1_sigma = 0.0;  // share, 0..1 (Gaussian: 0.683)
-  double within_2_sigma = 0.0;  // (Gaussian: 0.954)
-  double within_3_sigma = 0.0;  // (Gaussian: 0.997)
-};
-SigmaCalibration CalibrateSigma(const Image& estimate, const Image& truth,
-                                const Image& sigma);
 
 // What the report holds besides the diagnosis at the solution; pointers may
 // be null.
@@ -45,7 +38,7 @@ std::string DiagnosisJson(const std::string& name,
                           const ElevationDiagnosis& diagnosis,
                           const DiagnosisContext& context);
 
-// Writes the four files into `folder`, each atomically, the JSON last.
+// Writes the files into `folder`, each atomically, the JSON last.
 bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
                            const SonarModel& sonar,
                            const DiagnosisOptions& options,
