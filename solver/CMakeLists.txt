@@ -12,6 +12,7 @@ add_library(fls3d_solver
   rigid_motion.cc
   sonar_model.cc
   warp_cache.cc
+  residual_noise.cc
   selected_inversion.cc
   motion_observability.cc
 )
@@ -23,6 +24,7 @@ if(BUILD_TESTING)
     SOURCES
       bilinear_sampler_test.cc
       elevation_diagnosis_test.cc
+      residual_noise_test.cc
       elevation_pyramid_test.cc
       elevation_solver_test.cc
       inverse_warp_test.cc

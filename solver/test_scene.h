@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "solver/elevation_problem.h"
 #include "solver/motion_field.h"
@@ -93,6 +94,21 @@ inline void MakePlaneTriplet(const SonarModel& sonar, const Twist& twist,
     scene.Render(sonar, source.source_from_target, &source.image, &unused);
     data->sources.push_back(source);
   }
+}
+
+// Adds independent N(0, sigma²) noise to the target and source images
+// (not clamped), the same for a given seed.
+inline void AddGaussianNoise(double sigma, unsigned seed,
+                             ElevationProblemData* data) {
+  std::mt19937 random(seed);
+  std::normal_distribution<double> normal(0.0, sigma);
+  auto add = [&](Image* image) {
+    for (size_t p = 0; p < image->size(); ++p) {
+      image->data()[p] += static_cast<float>(normal(random));
+    }
+  };
+  add(&data->target);
+  for (ElevationSource& source : data->sources) add(&source.image);
 }
 
 }  // namespace testing
