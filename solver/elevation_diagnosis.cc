@@ -10,6 +10,7 @@
 
 #include "solver/check_error.h"
 #include "solver/elevation_objective.h"
+#include "solver/residual_noise.h"
 #include "solver/selected_inversion.h"
 
 namespace fls3d {
@@ -37,37 +38,138 @@ double Median(std::vector<double> values) {
   return values[mid];
 }
 
-// The correlation of the photometric residuals e = I_t - Ĩ_s of
-// neighbouring solved pixels, along rows (axis 0) and columns (axis 1),
-// pooled over the sources, from the cache's current warps.
-double ResidualCorrelation(const ElevationProblemData& data,
-                           const std::vector<int>& index,
-                           const WarpCache& cache, int axis) {
-  const int rows = data.sonar->rows(), cols = data.sonar->cols();
-  const int di = axis == 0 ? 1 : 0, dj = axis == 0 ? 0 : 1;
-  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, count = 0;
-  for (int i = 0; i + di < rows; ++i) {
-    for (int j = 0; j + dj < cols; ++j) {
-      const int u = index[static_cast<size_t>(i) * cols + j];
-      const int v = index[static_cast<size_t>(i + di) * cols + j + dj];
-      if (u < 0 || v < 0) continue;
-      for (int s = 0; s < cache.num_sources(); ++s) {
-        const double a = data.target(i, j) - cache.intensity(cache.Slot(u, s));
-        const double b =
-            data.target(i + di, j + dj) - cache.intensity(cache.Slot(v, s));
-        sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
-        count += 1;
-      }
-    }
+// The Jacobian of the smoothness rows at φ = 0 (every difference zero),
+// with the objective's unknowns restored afterwards; no rows when there is
+// no smoothness term.
+bool SmoothnessAtZero(ElevationObjective* objective, int num_threads,
+                      ceres::CRSMatrix* jacobian) {
+  *jacobian = ceres::CRSMatrix();
+  jacobian->num_cols = static_cast<int>(objective->phi().size());
+  jacobian->rows.assign(1, 0);
+  if (objective->smoothness_blocks().empty()) return true;
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.apply_loss_function = true;
+  evaluate.num_threads = num_threads;
+  evaluate.residual_blocks = objective->smoothness_blocks();
+  for (double& v : objective->phi()) evaluate.parameter_blocks.push_back(&v);
+  const std::vector<double> phi = objective->phi();
+  std::fill(objective->phi().begin(), objective->phi().end(), 0.0);
+  const bool ok = objective->problem().Evaluate(evaluate, nullptr, nullptr,
+                                                nullptr, jacobian);
+  std::copy(phi.begin(), phi.end(), objective->phi().begin());
+  return ok;
+}
+
+// σ of every unknown: the Laplace approximation of the posterior whose
+// likelihood is the measured noise (residual_noise.h) and whose prior is the
+// solver's smoothness, corrected for correlated residuals and bounded by
+// the aperture (elevation_diagnosis.h says why each step).
+bool PosteriorSigma(const ceres::CRSMatrix& smoothness_at_zero,
+                    double smoothness_weight, double smoothness_scale,
+                    const std::vector<double>& cost_information,
+                    const std::vector<double>& sigma_data,
+                    const ResidualNoise& noise, const std::vector<double>& phi,
+                    double bound, ElevationDiagnosis* diagnosis,
+                    std::vector<double>* sigma, std::string* error) {
+  const int n = static_cast<int>(phi.size());
+  const ceres::CRSMatrix& j0 = smoothness_at_zero;
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>
+      smoothness(j0.num_rows, j0.num_cols,
+                 static_cast<Eigen::Index>(j0.values.size()), j0.rows.data(),
+                 j0.cols.data(), j0.values.data());
+  // The cost's temperature T: the cost / T is the log-posterior whose data
+  // curvature equals the noise's Fisher information, in total.
+  double cost_total = 0.0, fisher_total = 0.0;
+  for (int v = 0; v < n; ++v) {
+    cost_total += cost_information[v];
+    fisher_total += noise.information[v];
   }
-  if (count < 2) return 0.0;
-  const double va = saa / count - (sa / count) * (sa / count);
-  const double vb = sbb / count - (sb / count) * (sb / count);
-  if (!(va > 0.0 && vb > 0.0)) return 0.0;
-  return (sab / count - (sa / count) * (sb / count)) / std::sqrt(va * vb);
+  const double temperature =
+      cost_total > 0.0 && fisher_total > 0.0 ? cost_total / fisher_total : 1.0;
+  diagnosis->posterior_temperature = temperature;
+  // The smoothness λ_s |r| (r = k Δφ) is a Laplace prior exp(−λ_s k |Δφ| /
+  // T) on each neighbour difference. Its soft-L1 curvature at the mode,
+  // λ_s k² / a (a its scale), is an artefact of the smoothing (2T / (λ_s a)
+  // times that of the next choice, and unbounded as a → 0); the Gaussian of
+  // the prior's own variance 2 T² / (λ_s k)² stands for it. The rows taken
+  // at Δφ = 0 are k √(λ_s / a), hence the factor λ_s a / (2 T²).
+  Eigen::SparseMatrix<double> h(n, n);
+  if (j0.num_rows > 0) {
+    const Eigen::SparseMatrix<double> st = smoothness.transpose();
+    h = Eigen::SparseMatrix<double>(st * smoothness) *
+        (smoothness_weight * smoothness_scale /
+         (2.0 * temperature * temperature));
+  }
+  // The data's information, plus a vanishing share of the bounds'
+  // precision 12 / aperture² so that H factorizes where nothing constrains
+  // the mean elevation.
+  // Only an observable pixel (σ_data below the threshold: the verdict's
+  // own test) lends information: the Laplace approximation takes its cost
+  // as quadratic over ±2σ, which for a weakly informed pixel spans most of
+  // the aperture, where the warped texture no longer resembles its
+  // linearization. Pooled, such pixels (all of a degenerate motion's)
+  // claimed a certainty their cost profile does not have. In a frame the
+  // verdict calls degenerate no pixel lends any: its few "observable"
+  // pixels (under 2%, chance texture matches) would otherwise anchor the
+  // whole smooth field (measured: σ 0.016 rad against errors of 0.07 on a
+  // 512x128 t_x triplet with 9 such pixels).
+  const double aperture = 2.0 * bound;
+  const double regularization = kRegularization * 12.0 / (aperture * aperture);
+  const double min_information =
+      1.0 / (diagnosis->sigma_threshold_rad * diagnosis->sigma_threshold_rad);
+  std::vector<double> information(n, 0.0);
+  double informed_total = 0.0;
+  for (int v = 0; v < n; ++v) {
+    if (!diagnosis->degenerate &&
+        sigma_data[v] < diagnosis->sigma_threshold_rad) {
+      information[v] = noise.information[v];
+    }
+    informed_total += information[v];
+    h.coeffRef(v, v) += information[v] + regularization;
+  }
+  SelectedInversionOptions inversion;
+  SelectedInversionResult result;
+  if (!InverseDiagonal(h, inversion, &result)) {
+    return Fail(error, "posterior covariance: " + result.message);
+  }
+  diagnosis->factor_nonzeros = result.factor_nonzeros;
+  const double mean_information = informed_total / n;
+  for (int v = 0; v < n; ++v) {
+    // H⁻¹ pools the information of N pixels as if their scores were
+    // independent; correlated ones give F(N) times the variance, and
+    // pooling never leaves a pixel less certain than its own data would.
+    // A pixel without data of its own pools N typical pixels' worth.
+    const double pooled = result.diagonal[v];
+    const double own = information[v];
+    const double num_pooled =
+        own > 0.0
+            ? 1.0 / (own * pooled)
+            : 1.0 / (std::max(mean_information, min_information) * pooled);
+    double variance = PoolingInflation(noise, num_pooled) * pooled;
+    if (own > 0.0) variance = std::min(variance, 1.0 / own);
+    (*sigma)[v] = std::sqrt(BoundedMeanSquare(phi[v], variance, -bound, bound));
+  }
+  return true;
 }
 
 }  // namespace
+
+double BoundedMeanSquare(double estimate, double variance, double lo,
+                         double hi) {
+  const double width = hi - lo;
+  if (!(variance < 400.0 * width * width)) {
+    const double a = estimate - lo, b = hi - estimate;
+    return (a * a * a + b * b * b) / (3.0 * width);
+  }
+  const double sd = std::sqrt(variance);
+  const double alpha = (lo - estimate) / sd, beta = (hi - estimate) / sd;
+  auto density = [](double x) {
+    return std::exp(-0.5 * x * x) / std::sqrt(2.0 * M_PI);
+  };
+  auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  const double z = cdf(beta) - cdf(alpha);
+  return variance * (1.0 + (alpha * density(alpha) - beta * density(beta)) / z);
+}
 
 bool DiagnosisOptions::Check(std::string* error) const {
   if (!(observable_sigma_fraction > 0.0 && observable_sigma_fraction <= 1.0)) {
@@ -174,26 +276,19 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
       sum_squares += residuals[row] * residuals[row];
     }
   }
-  // Neighbouring residuals are correlated (the sonar's resolution cell and
-  // texture span pixels, bilinear warps and overlapping SSIM windows share
-  // samples), so the m rows carry fewer independent observations than m:
-  // the variance of a sum of AR(1)-correlated terms is (1 + ρ) / (1 - ρ)
-  // times that of independent ones, per image axis.
-  double inflation = 1.0;
-  for (int axis = 0; axis < 2; ++axis) {
-    const double rho = std::min(
-        0.95, std::max(0.0, ResidualCorrelation(data, objective.index(),
-                                                objective.cache(), axis)));
-    diagnosis->residual_correlation[axis] = rho;
-    inflation *= (1.0 + rho) / (1.0 - rho);
-  }
-  // σ_data (the observability) uses the plain residual variance; the
-  // posterior σ, which claims a calibrated error, the inflated one.
+  // σ_data (the observability) uses the cost's own residual variance.
   const double s2 = sum_squares / std::max(1, m - n);
-  const double s2_posterior = inflation * s2;
   diagnosis->num_residuals = m;
   diagnosis->residual_variance = s2;
-  diagnosis->variance_inflation = inflation;
+  // The posterior's likelihood: the photometric noise measured at the point.
+  ResidualNoise noise;
+  MeasureResidualNoise(data, objective.index(), objective.phi(),
+                       objective.cache(), &noise);
+  diagnosis->noise_scale = noise.scale;
+  for (int axis = 0; axis < 2; ++axis) {
+    diagnosis->residual_correlation[axis] = noise.correlation[axis];
+  }
+  diagnosis->score_inflation = noise.score_inflation;
   diagnosis->evaluate_seconds = Now() - start;
 
   // The data-only σ and the summaries.
@@ -220,38 +315,24 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   diagnosis->degenerate = diagnosis->verdict == "degenerate";
   diagnosis->median_sigma_data_rad = Median(sigma_data);
 
-  // The posterior σ: diag(H⁻¹) by selected inversion.
+  // The posterior σ (the header's Laplace approximation).
   std::vector<double> sigma(n, nan);
+  diagnosis->median_sigma_rad = nan;
   if (options.posterior) {
     const double inversion_start = Now();
-    const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> j(
-        jacobian.num_rows, jacobian.num_cols,
-        static_cast<Eigen::Index>(jacobian.values.size()), jacobian.rows.data(),
-        jacobian.cols.data(), jacobian.values.data());
-    // Precision JᵀJ / s² (the data and smoothness), regularized by a
-    // vanishing share of the bounds' precision 12 / aperture² so that it
-    // can be factorized where nothing constrains the mean elevation.
-    Eigen::SparseMatrix<double> identity(n, n);
-    identity.setIdentity();
-    const Eigen::SparseMatrix<double> jt = j.transpose();
-    const Eigen::SparseMatrix<double> h =
-        Eigen::SparseMatrix<double>(jt * j) / s2_posterior +
-        (kRegularization * 12.0 / (aperture * aperture)) * identity;
-    SelectedInversionOptions inversion;
-    SelectedInversionResult result;
-    if (!InverseDiagonal(h, inversion, &result)) {
-      return Fail(error, "posterior covariance: " + result.message);
+    ceres::CRSMatrix smoothness_at_zero;
+    if (!SmoothnessAtZero(&objective, solver_options.num_threads,
+                          &smoothness_at_zero)) {
+      return Fail(error, "the smoothness could not be evaluated");
     }
-    // The bounds cap σ: a uniform over ±aperture/2 has σ = aperture / √12.
-    for (int v = 0; v < n; ++v) {
-      sigma[v] = std::min(std::sqrt(result.diagonal[v]),
-                          diagnosis->rank_threshold_rad);
+    if (!PosteriorSigma(smoothness_at_zero, solver_options.lambda_s,
+                        solver_options.smoothness_l1_scale, data_information,
+                        sigma_data, noise, objective.phi(), bound, diagnosis,
+                        &sigma, error)) {
+      return false;
     }
-    diagnosis->factor_nonzeros = result.factor_nonzeros;
     diagnosis->inversion_seconds = Now() - inversion_start;
     diagnosis->median_sigma_rad = Median(sigma);
-  } else {
-    diagnosis->median_sigma_rad = nan;
   }
   for (size_t p = 0; p < n_pixels; ++p) {
     const int v = index[p];

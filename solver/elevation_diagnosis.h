@@ -6,39 +6,41 @@
 // objective (elevation_objective.h, the solver's cost) is linearized: J, the
 // Jacobian of every residual in φ, with the robust L1 folded in (at large
 // residuals the L1 gives less curvature than a square would).
-//   - Data information: H_data = J_dᵀ J_d over the photometric and SSIM rows
-//     only, no smoothness prior. With constant-elevation SSIM windows (the
-//     default) each data row depends on one pixel's φ, so H_data is diagonal
-//     and its entries are its eigenvalues; with 9-parameter windows its
-//     diagonal is used. σ_data = sqrt(s² / H_data,pp) [rad], +inf where the
-//     data give no information.
-//   - Posterior: the precision H = Jᵀ J / s² over all rows (data and the
-//     smoothness of Eq. 16), σ = sqrt([H⁻¹]_pp) by selected inversion
-//     (selected_inversion.h) of the diagonal, not a dense inverse and not
-//     ceres::Covariance (minutes at 65k parameters). The bounds cap σ at
-//     aperture / √12, the σ of a uniform over ±aperture/2; they are not a
-//     per-pixel Gaussian prior, which the smoothness would pool into a
-//     false certainty about the mean elevation of a degenerate frame (only
-//     a 1e-6 share of that precision regularizes H for its factorization).
-//   - Scale: s² = F Σ r² / (m - n) over the m non-empty data rows and n
-//     unknowns (the residual variance at the point: the cost is not a
-//     calibrated likelihood, and the Gauss-Newton covariance (JᵀJ)⁻¹ assumes
-//     unit-variance residuals; the smoothness rows are a prior, not
-//     observations). σ_data uses s² itself. The posterior σ, which claims
-//     to bound the actual error, uses F s²: F corrects for correlated
-//     residuals: neighbouring
-//     pixels share the sonar's resolution cell, the texture, bilinear
-//     samples and overlapping SSIM windows, so m rows hold fewer independent
-//     observations; with ρ_r, ρ_c the correlation of neighbouring
-//     photometric residuals along rows and columns (clamped to [0, 0.95]),
-//     F = Π (1 + ρ) / (1 - ρ), the variance inflation of a sum of AR(1)
-//     terms. Measured on two 512x128 noise-free ω_x triplets: without F
-//     (and with the smoothness rows in s²) 62% of pixels had their actual
-//     error within 2σ; with it 98.7% and 97.1%. Where the residuals are
-//     structured rather than noisy (t_z's brightness change between views),
-//     F makes σ conservative (80.7% and 99.9% on two t_z triplets), as on
-//     noise-free images, whose residuals are smooth model error (ρ at the
-//     0.95 clamp: F = 1521, 100% within 2σ).
+//   - Data information (the observability): H_data = J_dᵀ J_d over the
+//     photometric and SSIM rows only, no smoothness prior. With
+//     constant-elevation SSIM windows (the default) each data row depends on
+//     one pixel's φ, so H_data is diagonal and its entries are its eigenvalues;
+//     with 9-parameter windows its diagonal is used. σ_data = sqrt(s² /
+//     H_data,pp) [rad], +inf where the data give no information.
+//   - Scale of σ_data: s² = Σ r² / (m - n) over the m non-empty data rows
+//     and n unknowns (the cost's residual variance at the point).
+//   - Posterior σ: the predicted RMS error of the estimate, from a Laplace
+//     approximation whose likelihood is measured (docs/sigma.md has the
+//     validation). The noise (residual_noise.h): a robust σ_s per source
+//     from the photometric residuals, the Fisher information D_p = Σ_s
+//     g_s² / σ_s² of each pixel, and the pooled variance's inflation F(B)
+//     for blocks of B x B pixels. The prior is the solver's smoothness at
+//     the cost's temperature T = Σ_p c_p / Σ_p D_p (c_p the data cost's
+//     Gauss-Newton curvature), so that the solver's own balance of data
+//     and smoothness is kept and only its scale comes from the noise:
+//       H = diag(D) + J_sᵀ J_s / T (+ 1e-6 × 12 / aperture², so that it
+//       factorizes where nothing constrains the mean elevation);
+//     v_p = [H⁻¹]_pp by selected inversion (selected_inversion.h, not a
+//     dense inverse and not ceres::Covariance: minutes at 65k parameters).
+//     v_p pools N_p = 1 / (D_p v_p) pixels' information as if they were
+//     independent; with correlated scores it is worth F(√N_p) times less
+//     (and pooling never leaves a pixel less certain than its own data:
+//     v_p ≤ 1 / D_p).
+//     The bounds then enter as a uniform prior (BoundedMeanSquare): where
+//     the data cannot tell, σ is the RMS distance from φ̂ to a point
+//     uniform in the aperture, up to aperture / √3 at a bound.
+//     Why not the old s² F (JᵀJ)⁻¹ capped at aperture / √12: s² from the
+//     mean square of all rows counted model mismatch (shadows, occlusion
+//     edges) as noise everywhere, and the AR(1) F from one-pixel
+//     correlations (up to 1521 at its clamp) inflated each pixel's own
+//     data, whose error does not depend on neighbours, while the long-range
+//     correlation of a degenerate motion's model error went unseen (a
+//     false, pooled certainty: 18-26% of errors within 2σ on t_x).
 // Summaries:
 //   - effective_rank: the count of eigenvalues of H_data (pixels) above
 //     12 / aperture², i.e. pixels for which the data alone say more than
@@ -58,6 +60,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "solver/elevation_problem.h"
 #include "solver/elevation_solver.h"
@@ -95,10 +98,15 @@ struct ElevationDiagnosis {
   double rank_threshold_rad = 0.0;   // aperture / √12
   double residual_variance = 0.0;    // s²
   int num_residuals = 0;             // m
-  // Correlation of neighbouring photometric residuals along rows and
-  // columns, and the variance inflation F they give the posterior's s².
+  // The posterior's noise model (residual_noise.h): the robust σ of each
+  // source's photometric residuals [intensity], the correlation of
+  // neighbouring residuals along rows and columns, the pooled variance's
+  // inflation F for blocks of 1, 2, 4, ... pixels a side, and the cost's
+  // temperature T (cost / T = log-posterior).
+  std::vector<double> noise_scale;
   double residual_correlation[2] = {0.0, 0.0};
-  double variance_inflation = 1.0;
+  std::vector<double> score_inflation;
+  double posterior_temperature = 0.0;
   double median_sigma_data_rad = 0.0;  // over solved pixels (inf counts)
   double median_sigma_rad = 0.0;
   int64_t factor_nonzeros = 0;  // of the posterior's Cholesky factor
@@ -117,6 +125,16 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
                        const ElevationProblemData& data,
                        const Image& elevation_rad,
                        ElevationDiagnosis* diagnosis, std::string* error);
+
+// E[(φ − φ̂)²] for φ ~ N(φ̂, v) truncated to [lo, hi], the bounds taken as
+// a uniform prior: v (1 + (α ϕ(α) − β ϕ(β)) / Z), α = (lo − φ̂) / √v,
+// β = (hi − φ̂) / √v, Z = Φ(β) − Φ(α). It is v where the bounds are far,
+// and the uniform's mean square about φ̂, ((φ̂ − lo)³ + (hi − φ̂)³) /
+// (3 (hi − lo)), where √v dwarfs them: an estimate at a bound may then be
+// off by the whole aperture, and σ says so (up to aperture / √3).
+// lo <= estimate <= hi, variance > 0.
+double BoundedMeanSquare(double estimate, double variance, double lo,
+                         double hi);
 
 // "degenerate", "weak" or "effective" for an observable fraction.
 std::string DiagnosisVerdict(const DiagnosisOptions& options,

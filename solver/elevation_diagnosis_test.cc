@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "solver/elevation_objective.h"
+#include "solver/elevation_solver.h"
+#include "solver/residual_noise.h"
 #include "solver/test_scene.h"
 
 namespace fls3d {
@@ -18,9 +20,8 @@ SonarGeometry Geometry(int rows, int cols) {
   return g;
 }
 
-// The diagnosis's regularization as a residual: sqrt(1e-6 12 s²) /
-// aperture φ, so that a problem with it has JᵀJ = JᵀJ_objective +
-// 1e-6 12 s² / aperture².
+// A per-pixel Gaussian prior residual weight φ, so that a problem with it
+// has JᵀJ = JᵀJ_objective + weight² on that pixel's diagonal.
 struct PriorCost {
   explicit PriorCost(double weight) : weight(weight) {}
   template <typename T>
@@ -31,15 +32,19 @@ struct PriorCost {
   double weight;
 };
 
-// The posterior σ by selected inversion equals ceres::Covariance's of the
-// same problem (the objective plus the prior residuals) times s².
-TEST(ElevationDiagnosisTest, PosteriorSigmaEqualsCeresCovariance) {
+// The posterior σ by selected inversion is the Laplace approximation the
+// header states: ceres::Covariance of the smoothness terms plus the
+// measured noise's information (and the regularization) as per-pixel
+// priors, times the temperature T, inflated by F(N) for the pooled pixels,
+// no larger than the pixel's own data give, bounded by the aperture.
+TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   const SonarModel sonar(Geometry(24, 12));
   ElevationProblemData data;
   Image truth;
   Twist roll;
   roll.rotation_rad.x() = DegToRad(8.0);
   testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  testing::AddGaussianNoise(0.02, 3, &data);
   DiagnosisOptions options;
   ElevationSolverOptions solver_options;
   ElevationDiagnosis diagnosis;
@@ -58,34 +63,136 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaEqualsCeresCovariance) {
   }
   ElevationObjective objective(solver_options, data, index, phi);
   objective.cache().Update();
-  const double s2 = diagnosis.residual_variance * diagnosis.variance_inflation;
-  const double aperture = 2.0 * sonar.max_elevation_rad();
-  for (double& v : objective.phi()) {
+  ResidualNoise noise;
+  MeasureResidualNoise(data, index, phi, objective.cache(), &noise);
+  ASSERT_EQ(noise.scale.size(), 2u);
+  EXPECT_EQ(diagnosis.noise_scale, noise.scale);
+  for (ceres::ResidualBlockId block : objective.data_blocks()) {
+    objective.problem().RemoveResidualBlock(block);
+  }
+  // The information of observable pixels only (the verdict's test).
+  std::vector<double> information(phi.size(), 0.0);
+  double informed_total = 0.0;
+  for (size_t p = 0; p < truth.size(); ++p) {
+    const int v = index[p];
+    if (v < 0) continue;
+    if (diagnosis.sigma_data_rad.data()[p] < diagnosis.sigma_threshold_rad) {
+      information[v] = noise.information[v];
+    }
+    informed_total += information[v];
+  }
+  const double min_information =
+      1.0 / (diagnosis.sigma_threshold_rad * diagnosis.sigma_threshold_rad);
+  const double fallback =
+      std::max(informed_total / phi.size(), min_information);
+  const double t = diagnosis.posterior_temperature;
+  ASSERT_GT(t, 0.0);
+  // The smoothness's Laplace-matched precision: λ_s a / (2 T²) times its
+  // rows' JᵀJ at Δφ = 0; the covariance is taken there.
+  const double c = solver_options.lambda_s *
+                   solver_options.smoothness_l1_scale / (2.0 * t * t);
+  const double bound = sonar.max_elevation_rad();
+  const double regularization = 1e-6 * 12.0 / (4.0 * bound * bound);
+  for (size_t v = 0; v < phi.size(); ++v) {
     objective.problem().AddResidualBlock(
         new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
-            new PriorCost(std::sqrt(1e-6 * 12.0 * s2) / aperture)),
-        nullptr, &v);
+            new PriorCost(std::sqrt((information[v] + regularization) / c))),
+        nullptr, &objective.phi()[v]);
   }
+  for (double& v : objective.phi()) v = 0.0;
   ceres::Covariance::Options covariance_options;
   covariance_options.algorithm_type = ceres::DENSE_SVD;
   ceres::Covariance covariance(covariance_options);
   std::vector<std::pair<const double*, const double*>> blocks;
   for (const double& v : objective.phi()) blocks.emplace_back(&v, &v);
   ASSERT_TRUE(covariance.Compute(blocks, &objective.problem()));
-  int checked = 0;
+  int checked = 0, informed = 0;
   for (size_t p = 0; p < truth.size(); ++p) {
-    if (index[p] < 0) continue;
-    double c;
-    const double* v = &objective.phi()[index[p]];
-    ASSERT_TRUE(covariance.GetCovarianceBlock(v, v, &c));
+    const int v = index[p];
+    if (v < 0) continue;
+    double covariance_pp;
+    ASSERT_TRUE(covariance.GetCovarianceBlock(
+        &objective.phi()[v], &objective.phi()[v], &covariance_pp));
+    const double pooled = covariance_pp / c, own = information[v];
+    double variance =
+        PoolingInflation(noise, 1.0 / ((own > 0.0 ? own : fallback) * pooled)) *
+        pooled;
+    if (own > 0.0) variance = std::min(variance, 1.0 / own), ++informed;
     const double expected =
-        std::min(std::sqrt(s2 * c), diagnosis.rank_threshold_rad);
-    EXPECT_NEAR(diagnosis.sigma_rad.data()[p], expected, 1e-5 * expected) << p;
+        std::sqrt(BoundedMeanSquare(phi[v], variance, -bound, bound));
+    EXPECT_NEAR(diagnosis.sigma_rad.data()[p], expected, 1e-4 * expected) << p;
     ++checked;
   }
   EXPECT_EQ(checked, diagnosis.num_solved_pixels);
-  // The bounds cap σ at aperture / √12; the data shrink it.
-  EXPECT_LT(diagnosis.median_sigma_rad, 0.5 * diagnosis.rank_threshold_rad);
+  // Both kinds of pixel were checked (24x12 with this noise: 33 of 288
+  // observable).
+  EXPECT_GT(informed, 10);
+  EXPECT_LT(informed, checked);
+}
+
+// The bounds as a uniform prior: a narrow posterior keeps its variance, a
+// flat one becomes the uniform's mean square about the estimate.
+TEST(ElevationDiagnosisTest, BoundedMeanSquareLimits) {
+  EXPECT_NEAR(BoundedMeanSquare(0.0, 1e-6, -0.1, 0.1), 1e-6, 1e-12);
+  // Centre: the uniform's variance w² / 12; at a bound: w² / 3.
+  EXPECT_NEAR(BoundedMeanSquare(0.0, 1e6, -0.1, 0.1), 0.04 / 12.0, 1e-9);
+  EXPECT_NEAR(BoundedMeanSquare(0.1, 1e6, -0.1, 0.1), 0.04 / 3.0, 1e-9);
+  // Just below the switch to the closed uniform form (σ = 20 widths):
+  // continuous.
+  EXPECT_NEAR(BoundedMeanSquare(0.05, 15.9, -0.1, 0.1),
+              BoundedMeanSquare(0.05, 1e6, -0.1, 0.1), 1e-3 * 0.04 / 3.0);
+  // At a bound with a moderate σ: half a Gaussian, E[x²] = v.
+  EXPECT_NEAR(BoundedMeanSquare(-0.1, 1e-4, -0.1, 0.1), 1e-4, 1e-7);
+  // Grows with the variance.
+  EXPECT_LT(BoundedMeanSquare(0.0, 1e-3, -0.1, 0.1),
+            BoundedMeanSquare(0.0, 1e-2, -0.1, 0.1));
+}
+
+// σ against the actual error of a solve on noisy images: calibrated where
+// the roll reveals elevation, and large where a sway cannot (the old σ
+// claimed a pooled certainty there and covered a fifth of the errors).
+TEST(ElevationDiagnosisTest, PosteriorSigmaPredictsTheSolveError) {
+  const SonarModel sonar(Geometry(96, 48));
+  Twist roll, sway;
+  roll.rotation_rad.x() = DegToRad(8.0);
+  sway.translation_m.y() = 0.1;
+  for (const Twist& twist : {roll, sway}) {
+    ElevationProblemData data;
+    Image truth;
+    testing::MakePlaneTriplet(sonar, twist, &data, &truth);
+    testing::AddGaussianNoise(0.03, 11, &data);
+    ElevationSolverOptions solver_options;
+    ElevationSolution solution;
+    SolveSummary summary;
+    std::string error;
+    ASSERT_TRUE(
+        SolveElevation(solver_options, data, &solution, &summary, &error))
+        << error;
+    ElevationDiagnosis diagnosis;
+    ASSERT_TRUE(DiagnoseElevation(DiagnosisOptions(), solver_options, data,
+                                  solution.elevation_rad, &diagnosis, &error))
+        << error;
+    int n = 0, within_2 = 0;
+    double z2 = 0.0;
+    for (size_t p = 0; p < truth.size(); ++p) {
+      const double e = solution.elevation_rad.data()[p] - truth.data()[p];
+      const double s = diagnosis.sigma_rad.data()[p];
+      if (!std::isfinite(e) || !std::isfinite(s)) continue;
+      ++n, within_2 += std::abs(e) <= 2.0 * s, z2 += e * e / (s * s);
+    }
+    ASSERT_GT(n, 1000);
+    const double rms_z = std::sqrt(z2 / n);
+    const double share = static_cast<double>(within_2) / n;
+    if (&twist == &roll) {
+      EXPECT_GT(share, 0.8);
+      EXPECT_LT(share, 0.995);
+      EXPECT_GT(rms_z, 0.5);
+      EXPECT_LT(rms_z, 2.0);
+    } else {
+      EXPECT_GT(share, 0.85);
+      EXPECT_GT(diagnosis.median_sigma_rad, 0.2 * diagnosis.rank_threshold_rad);
+    }
+  }
 }
 
 // A roll reveals elevation; a sway (t_y) does not (Eq. 11): the data give
