@@ -42,6 +42,11 @@ bool LabelFrameOptions::Check(std::string* error) const {
                        "diagnosis.posterior = false: the labels need the "
                        "posterior sigma");
   }
+  if (!(max_sigma_fraction > 0.0 && max_sigma_fraction <= 1.0)) {
+    return check::Fail(
+        error, "max_sigma_fraction = " + check::Num(max_sigma_fraction) +
+                   " must be in (0, 1]");
+  }
   return true;
 }
 
@@ -85,15 +90,17 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   }
   record->observable_fraction = diagnosis.observable_fraction;
 
-  // Training mask: solved ∧ observable ∧ converged; empty when degenerate.
+  // Training mask: solved ∧ confident ∧ converged; empty when degenerate.
   std::vector<uint8_t> training(solution.solved.size(), 0);
   record->status = !summary.usable        ? kLabelNotConverged
                    : diagnosis.degenerate ? kLabelDegenerate
                                           : kLabelOk;
+  const double max_sigma_rad =
+      options.max_sigma_fraction * 2.0 * sonar.max_elevation_rad();
   if (record->status == kLabelOk) {
     for (size_t p = 0; p < training.size(); ++p) {
-      training[p] = solution.solved[p] && diagnosis.sigma_data_rad.data()[p] <
-                                              diagnosis.sigma_threshold_rad;
+      training[p] =
+          solution.solved[p] && diagnosis.sigma_rad.data()[p] < max_sigma_rad;
       record->num_training_pixels += training[p];
     }
   }

@@ -5,11 +5,12 @@
 // shared by `fls3d label` and library users.
 //
 // Training mask (NAME.mask.png / .mask.npy): the pixels a network should be
-// trained on, solved ∧ observable ∧ converged:
+// trained on, solved ∧ confident ∧ converged:
 //   solved      a finite elevation (a source sees the pixel)
-//   observable  σ_data < the diagnosis's threshold (observable_sigma_fraction
-//               × aperture): the pixel's own data carry elevation
-//               information, not only the smoothness prior
+//   confident   the posterior σ (the label's predicted RMS error, validated
+//               against simulated truth: docs/sigma.md) < max_sigma_fraction
+//               × aperture; the pixels a source does not see, shadows and
+//               featureless seabed have a large σ and are left out
 //   converged   the solve is usable (Ceres's IsSolutionUsable: converged, or
 //               stopped at the iteration cap with a finite, lower cost; at
 //               512x128 the default 10 iterations end that way on most
@@ -37,6 +38,8 @@ struct LabelFrameOptions {
   ElevationSolverOptions solver;
   // The diagnosis of each solution; `posterior` must stay on (σ is a label).
   DiagnosisOptions diagnosis;
+  // A pixel is trained on when its posterior σ < this × aperture; in (0, 1].
+  double max_sigma_fraction = 0.1;
 
   bool Check(std::string* error) const;
 };

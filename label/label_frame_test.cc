@@ -51,8 +51,9 @@ TEST_F(LabelFrameTest, LabelsAFrameAndRecordsItLast) {
   EXPECT_TRUE(IsFinished(out_, done));
   EXPECT_EQ(done.num_training_pixels, record.num_training_pixels);
 
-  // The training mask: solved ∧ observable pixels of a usable, non-degenerate
-  // solve, the same in the PNG and the .npy; σ finite and positive on it.
+  // The training mask: solved ∧ confident pixels (posterior σ below a tenth
+  // of the aperture) of a usable, non-degenerate solve, the same in the PNG
+  // and the .npy; σ finite and positive on it.
   Image elevation, mask_values, sigma;
   std::vector<uint8_t> mask;
   ASSERT_TRUE(ReadNpyFloat32(Path("out/" + record.elevation), 128, 32,
@@ -66,9 +67,13 @@ TEST_F(LabelFrameTest, LabelsAFrameAndRecordsItLast) {
   int on = 0;
   for (size_t p = 0; p < mask.size(); ++p) {
     EXPECT_EQ(mask_values.data()[p], mask[p] ? 1.0f : 0.0f);
+    const double max_sigma = 0.1 * 2.0 * sonar_->max_elevation_rad();
     if (mask[p]) {
       EXPECT_TRUE(std::isfinite(elevation.data()[p])) << p;
       EXPECT_GT(sigma.data()[p], 0.0f) << p;
+      EXPECT_LT(sigma.data()[p], max_sigma) << p;
+    } else if (std::isfinite(elevation.data()[p])) {
+      EXPECT_GE(sigma.data()[p], max_sigma) << p;
     }
     on += mask[p];
   }
@@ -76,16 +81,11 @@ TEST_F(LabelFrameTest, LabelsAFrameAndRecordsItLast) {
   const nlohmann::json report =
       nlohmann::json::parse(ReadText(Path("out/" + record.report)));
   const int solved = report["pixels"]["solved"].get<int>();
-  // The w_x triplet is observable, but not at every solved pixel: the
-  // training pixels are the diagnosis's observable ones (its fraction counts
-  // them over all mask pixels). Measured at 128x32: 512 of 3353 solved
-  // (verdict "weak").
+  // The w_x triplet is observable, but not at every solved pixel.
   EXPECT_GT(on, solved / 20);
   EXPECT_LT(on, solved);
   const nlohmann::json diagnosis =
       nlohmann::json::parse(ReadText(Path("out/c0_000000.diagnosis.json")));
-  EXPECT_NEAR(
-      on, record.observable_fraction * diagnosis["num_pixels"].get<int>(), 0.5);
   EXPECT_EQ(report["label"]["status"], "ok");
   EXPECT_EQ(report["label"]["observable_fraction"].get<double>(),
             record.observable_fraction);
