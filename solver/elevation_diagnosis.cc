@@ -281,9 +281,13 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   diagnosis->num_residuals = m;
   diagnosis->residual_variance = s2;
   // The posterior's likelihood: the photometric noise measured at the point.
+  // (Only the posterior needs it: `filter` and the diagnosis at the truth
+  // skip its cost.)
   ResidualNoise noise;
-  MeasureResidualNoise(data, objective.index(), objective.phi(),
-                       objective.cache(), &noise);
+  if (options.posterior) {
+    MeasureResidualNoise(data, objective.index(), objective.phi(),
+                         objective.cache(), &noise);
+  }
   diagnosis->noise_scale = noise.scale;
   for (int axis = 0; axis < 2; ++axis) {
     diagnosis->residual_correlation[axis] = noise.correlation[axis];
