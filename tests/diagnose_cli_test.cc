@@ -18,9 +18,9 @@ TEST(DiagnoseCliTest, TellsTheRollTripletFromTheSurgeOne) {
   const CliResult r =
       RunFls3d("diagnose --dataset " + kSample + " --output " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* file :
-       {"000000.diagnosis.json", "000000.sigma.npy", "000000.sigma_data.npy",
-        "000000.diagnosis.png", "000001.diagnosis.json"}) {
+  for (const char* file : {"000000.diagnosis.json", "000000.sigma.npy",
+                           "000000.sigma_data.npy", "000000.diagnosis.png",
+                           "000000.reliability.png", "000001.diagnosis.json"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
   const nlohmann::json wx =
@@ -45,6 +45,12 @@ TEST(DiagnoseCliTest, TellsTheRollTripletFromTheSurgeOne) {
   // With ground truth: the truth's diagnosis and the σ calibration.
   EXPECT_EQ(wx["at_truth"]["degenerate"], false);
   EXPECT_GT(wx["calibration"]["within_2_sigma"].get<double>(), 0.5);
+  EXPECT_GT(wx["calibration"]["rms_z"].get<double>(), 0.0);
+  EXPECT_EQ(wx["calibration"]["bands"].size(), 8u);
+  // Where the data cannot tell (the sway), σ says so: errors within 2σ.
+  EXPECT_GT(tx["calibration"]["within_2_sigma"].get<double>(), 0.85);
+  EXPECT_GT(tx["at_solution"]["median_sigma_rad"].get<double>(),
+            3.0 * wx["at_solution"]["median_sigma_rad"].get<double>());
   EXPECT_NE(ReadWholeFile(out + "/000000.sigma.npy").find("(128, 32)"),
             std::string::npos);
 }
