@@ -54,13 +54,9 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
       << error;
   ASSERT_GT(diagnosis.num_solved_pixels, 100);
 
-  std::vector<int> index(truth.size(), -1);
+  std::vector<int> index;
   std::vector<double> phi;
-  for (size_t p = 0; p < truth.size(); ++p) {
-    if (!data.mask[p] || !std::isfinite(truth.data()[p])) continue;
-    index[p] = static_cast<int>(phi.size());
-    phi.push_back(truth.data()[p]);
-  }
+  testing::UnknownsAtTruth(data, truth, &index, &phi);
   ElevationObjective objective(solver_options, data, index, phi);
   objective.cache().Update();
   ResidualNoise noise;

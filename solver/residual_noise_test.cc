@@ -38,13 +38,9 @@ class ResidualNoiseTest : public ::testing::Test {
         }
       }
     }
-    std::vector<int> index(truth.size(), -1);
+    std::vector<int> index;
     std::vector<double> phi;
-    for (size_t p = 0; p < truth.size(); ++p) {
-      if (!data_.mask[p] || !std::isfinite(truth.data()[p])) continue;
-      index[p] = static_cast<int>(phi.size());
-      phi.push_back(truth.data()[p]);
-    }
+    testing::UnknownsAtTruth(data_, truth, &index, &phi);
     ElevationObjective objective(ElevationSolverOptions(), data_, index, phi);
     objective.cache().Update();
     ResidualNoise noise;

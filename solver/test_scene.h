@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "solver/elevation_problem.h"
 #include "solver/motion_field.h"
@@ -93,6 +94,20 @@ inline void MakePlaneTriplet(const SonarModel& sonar, const Twist& twist,
     source.source_from_target = SourceFromTargetOfTwist(t);
     scene.Render(sonar, source.source_from_target, &source.image, &unused);
     data->sources.push_back(source);
+  }
+}
+
+// The unknowns of a diagnosis at the truth: `index` (row-major, -1 = not
+// solved) over the mask pixels with a finite truth, `phi` their truth.
+inline void UnknownsAtTruth(const ElevationProblemData& data,
+                            const Image& truth, std::vector<int>* index,
+                            std::vector<double>* phi) {
+  index->assign(truth.size(), -1);
+  phi->clear();
+  for (size_t p = 0; p < truth.size(); ++p) {
+    if (!data.mask[p] || !std::isfinite(truth.data()[p])) continue;
+    (*index)[p] = static_cast<int>(phi->size());
+    phi->push_back(truth.data()[p]);
   }
 }
 
