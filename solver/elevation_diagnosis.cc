@@ -39,32 +39,64 @@ double Median(std::vector<double> values) {
 }
 
 // The Jacobian of the smoothness rows at φ = 0 (every difference zero),
-// with the objective's unknowns restored afterwards; no rows when there is
+// each block's cost function evaluated directly (Problem::Evaluate would
+// also refresh the warp cache, a full warp of the frame, for nothing) with
+// its loss's ρ'(0) applied as Ceres's corrector does; no rows when there is
 // no smoothness term.
-bool SmoothnessAtZero(ElevationObjective* objective, int num_threads,
-                      ceres::CRSMatrix* jacobian) {
-  *jacobian = ceres::CRSMatrix();
-  jacobian->num_cols = static_cast<int>(objective->phi().size());
-  jacobian->rows.assign(1, 0);
-  if (objective->smoothness_blocks().empty()) return true;
-  ceres::Problem::EvaluateOptions evaluate;
-  evaluate.apply_loss_function = true;
-  evaluate.num_threads = num_threads;
-  evaluate.residual_blocks = objective->smoothness_blocks();
-  for (double& v : objective->phi()) evaluate.parameter_blocks.push_back(&v);
-  const std::vector<double> phi = objective->phi();
-  std::fill(objective->phi().begin(), objective->phi().end(), 0.0);
-  const bool ok = objective->problem().Evaluate(evaluate, nullptr, nullptr,
-                                                nullptr, jacobian);
-  std::copy(phi.begin(), phi.end(), objective->phi().begin());
-  return ok;
+bool SmoothnessAtZero(ElevationObjective* objective,
+                      Eigen::SparseMatrix<double>* jacobian) {
+  ceres::Problem& problem = objective->problem();
+  const double* base = objective->phi().data();
+  std::vector<Eigen::Triplet<double>> entries;
+  int rows = 0;
+  for (ceres::ResidualBlockId block : objective->smoothness_blocks()) {
+    const ceres::CostFunction* cost =
+        problem.GetCostFunctionForResidualBlock(block);
+    const ceres::LossFunction* loss =
+        problem.GetLossFunctionForResidualBlock(block);
+    std::vector<double*> blocks;
+    problem.GetParameterBlocksForResidualBlock(block, &blocks);
+    const int k = static_cast<int>(blocks.size());
+    const int m = cost->num_residuals();
+    const std::vector<double> zero(k, 0.0);
+    std::vector<const double*> parameters(k);
+    std::vector<double> residuals(m), values(static_cast<size_t>(m) * k);
+    std::vector<double*> jacobians(k);
+    for (int i = 0; i < k; ++i) {
+      parameters[i] = &zero[i];
+      jacobians[i] = values.data() + static_cast<size_t>(i) * m;
+    }
+    if (!cost->Evaluate(parameters.data(), residuals.data(),
+                        jacobians.data())) {
+      return false;
+    }
+    double corrector = 1.0;
+    if (loss != nullptr) {
+      double rho[3];
+      loss->Evaluate(0.0, rho);
+      corrector = std::sqrt(rho[1]);
+    }
+    for (int r = 0; r < m; ++r) {
+      for (int i = 0; i < k; ++i) {
+        const double v = jacobians[i][r] * corrector;
+        if (v != 0.0) {
+          entries.emplace_back(rows + r, static_cast<int>(blocks[i] - base), v);
+        }
+      }
+    }
+    rows += m;
+  }
+  *jacobian = Eigen::SparseMatrix<double>(
+      rows, static_cast<int>(objective->phi().size()));
+  jacobian->setFromTriplets(entries.begin(), entries.end());
+  return true;
 }
 
 // σ of every unknown: the Laplace approximation of the posterior whose
 // likelihood is the measured noise (residual_noise.h) and whose prior is the
 // solver's smoothness, corrected for correlated residuals and bounded by
 // the aperture (elevation_diagnosis.h says why each step).
-bool PosteriorSigma(const ceres::CRSMatrix& smoothness_at_zero,
+bool PosteriorSigma(const Eigen::SparseMatrix<double>& smoothness,
                     double smoothness_weight, double smoothness_scale,
                     const std::vector<double>& cost_information,
                     const std::vector<double>& sigma_data,
@@ -72,11 +104,6 @@ bool PosteriorSigma(const ceres::CRSMatrix& smoothness_at_zero,
                     double bound, ElevationDiagnosis* diagnosis,
                     std::vector<double>* sigma, std::string* error) {
   const int n = static_cast<int>(phi.size());
-  const ceres::CRSMatrix& j0 = smoothness_at_zero;
-  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>
-      smoothness(j0.num_rows, j0.num_cols,
-                 static_cast<Eigen::Index>(j0.values.size()), j0.rows.data(),
-                 j0.cols.data(), j0.values.data());
   // The cost's temperature T: the cost / T is the log-posterior whose data
   // curvature equals the noise's Fisher information, in total.
   double cost_total = 0.0, fisher_total = 0.0;
@@ -94,7 +121,7 @@ bool PosteriorSigma(const ceres::CRSMatrix& smoothness_at_zero,
   // the prior's own variance 2 T² / (λ_s k)² stands for it. The rows taken
   // at Δφ = 0 are k √(λ_s / a), hence the factor λ_s a / (2 T²).
   Eigen::SparseMatrix<double> h(n, n);
-  if (j0.num_rows > 0) {
+  if (smoothness.rows() > 0) {
     const Eigen::SparseMatrix<double> st = smoothness.transpose();
     h = Eigen::SparseMatrix<double>(st * smoothness) *
         (smoothness_weight * smoothness_scale /
@@ -324,9 +351,8 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   diagnosis->median_sigma_rad = nan;
   if (options.posterior) {
     const double inversion_start = Now();
-    ceres::CRSMatrix smoothness_at_zero;
-    if (!SmoothnessAtZero(&objective, solver_options.num_threads,
-                          &smoothness_at_zero)) {
+    Eigen::SparseMatrix<double> smoothness_at_zero;
+    if (!SmoothnessAtZero(&objective, &smoothness_at_zero)) {
       return Fail(error, "the smoothness could not be evaluated");
     }
     if (!PosteriorSigma(smoothness_at_zero, solver_options.lambda_s,
