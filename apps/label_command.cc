@@ -122,6 +122,12 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
             << " failed, " << summary.num_resumed
             << " finished by an earlier run; manifest " << FLAGS_output
             << "/manifest.csv" << std::endl;
+  if (summary.num_changed > 0) {
+    std::cerr << "fls3d label: " << summary.num_changed
+              << " frames recorded by an earlier run were labelled again: "
+                 "their images, poses, sonar.json or options changed"
+              << std::endl;
+  }
   for (const LabelRecord& r : summary.records) {
     if (r.status == kLabelFailed) {
       std::cerr << "fls3d label: frame " << r.frame << " failed: " << r.error

@@ -45,6 +45,10 @@ struct LabelRecord {
   double final_cost = -1.0;           // solver's final cost; < 0 = unknown
   int num_training_pixels = 0;        // non-zero pixels of the training mask
   std::string error;                  // why the frame failed
+  // Not a manifest column: kept in the completion record (NAME.done) only,
+  // the fingerprint of the frame's inputs and options
+  // (label/label_fingerprint.h); empty = unknown (an older record).
+  std::string inputs;
 };
 
 // The column names, in order.

@@ -72,6 +72,7 @@ bool WriteFrameLabels(const std::string& folder, const std::string& name,
   record->mask = name + ".mask.png";
   record->mask_npy = name + ".mask.npy";
   record->report = name + ".report.json";
+  AtomicFileGroup group;  // the frame's files together, then the record
   if (!WriteNpyFloat32(JoinPath(folder, record->elevation), elevation, error)) {
     return false;
   }
@@ -93,7 +94,7 @@ bool WriteFrameLabels(const std::string& folder, const std::string& name,
                          error) &&
          WriteFileAtomically(JoinPath(folder, record->report),
                              files.report_json, error) &&
-         SyncFolder(folder, error);
+         group.Commit(error) && SyncFolder(folder, error);
 }
 
 bool WriteCompletionRecord(const std::string& folder, const LabelRecord& record,
@@ -112,6 +113,7 @@ bool WriteCompletionRecord(const std::string& folder, const LabelRecord& record,
   j["final_cost"] = NumberOrNull(record.final_cost);
   j["num_training_pixels"] = record.num_training_pixels;
   j["error"] = record.error;
+  j["inputs"] = record.inputs;
   return WriteFileAtomically(CompletionRecordPath(folder, record.frame),
                              j.dump(2) + "\n", error);
 }
@@ -142,6 +144,8 @@ bool ReadCompletionRecord(const std::string& folder, const std::string& name,
     r.final_cost = cost.is_null() ? -1.0 : cost.get<double>();
     r.num_training_pixels = j.at("num_training_pixels").get<int>();
     r.error = j.at("error").get<std::string>();
+    // Records of older runs have no fingerprint: their frames are redone.
+    if (j.contains("inputs")) r.inputs = j.at("inputs").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     return Fail(error, path + ": " + e.what());
   }

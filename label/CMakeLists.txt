@@ -1,6 +1,7 @@
 # label/: pseudo-labels at dataset scale (issue 7): label one frame, a pool of
 # workers over a sequence, shards and their merge, progress.
 add_library(fls3d_label
+  label_fingerprint.cc
   label_frame.cc
   label_merge.cc
   label_progress.cc

@@ -6,6 +6,7 @@
 #include "io/label_outputs.h"
 #include "io/solve_outputs.h"
 #include "io/triplet_problem.h"
+#include "label/label_fingerprint.h"
 #include "solver/check_error.h"
 #include "solver/motion_field.h"
 #include "solver/motion_observability.h"
@@ -55,6 +56,7 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   record->image = PathRelativeTo(sequence.ImagePath(triplet.target), output);
   auto fail = [&](const std::string& error) {
     LabelRecord failed;
+    failed.inputs = record->inputs;
     failed.index = index;
     failed.frame = triplet.target;
     failed.status = kLabelFailed;
@@ -72,6 +74,9 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   ElevationSolution solution;
   SolveSummary summary;
   std::string error;
+  if (!LabelFingerprint(options, sequence, triplet, &record->inputs, &error)) {
+    return fail(error);
+  }
   if (!LoadTripletData(sequence, triplet, sonar, &data, &error) ||
       !SolveElevation(solver_options, data.problem, &solution, &summary,
                       &error)) {

@@ -1,6 +1,7 @@
 #include "label/label_merge.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 
 #include "io/atomic_file.h"
@@ -11,10 +12,31 @@ namespace fls3d {
 
 using check::Fail;
 
+namespace {
+
+bool SameFolder(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path pa = fs::weakly_canonical(fs::absolute(a, ec), ec);
+  const fs::path pb = fs::weakly_canonical(fs::absolute(b, ec), ec);
+  return !ec && pa == pb;
+}
+
+}  // namespace
+
 bool MergeLabelShards(const std::vector<std::string>& shard_folders,
                       const std::string& output,
                       std::vector<LabelRecord>* merged, std::string* error) {
   if (shard_folders.empty()) return Fail(error, "no shard folder to merge");
+  // Writing into a shard would replace that shard's own manifest with the
+  // merged one (and break the next merge).
+  for (const std::string& folder : shard_folders) {
+    if (SameFolder(folder, output)) {
+      return Fail(error, "the output folder " + output + " is shard folder " +
+                             folder +
+                             "; merge into a folder of its own");
+    }
+  }
   std::vector<LabelRecord> rows;
   std::map<int, std::string> shard_of;       // shard index -> folder
   std::map<std::string, std::string> owner;  // frame -> folder

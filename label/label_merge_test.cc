@@ -55,6 +55,21 @@ TEST_F(LabelMergeTest, MergesInTripletOrderWithPathsIntoTheShards) {
   EXPECT_EQ(read.size(), 5u);
 }
 
+// Issue 21, case 3: merging into one of the shards would overwrite that
+// shard's own manifest.
+TEST_F(LabelMergeTest, RefusesAnOutputThatIsOneOfTheShards) {
+  const std::string a = Shard("a", 0, 2, {0}, 1);
+  const std::string b = Shard("b", 1, 2, {1}, 1);
+  const std::string manifest = ReadText(a + "/" + kLabelManifestName);
+  std::string error;
+  EXPECT_FALSE(MergeLabelShards({a, b}, a, nullptr, &error));
+  EXPECT_TRUE(Contains(error, "is shard folder")) << error;
+  // Spelled differently, still the same folder.
+  EXPECT_FALSE(MergeLabelShards({a, b}, Path("b/../a/"), nullptr, &error));
+  EXPECT_EQ(ReadText(a + "/" + kLabelManifestName), manifest);
+  EXPECT_TRUE(MergeLabelShards({a, b}, Path("m"), nullptr, &error)) << error;
+}
+
 TEST_F(LabelMergeTest, RefusesIncompleteDuplicateOrForeignShards) {
   const std::string a = Shard("a", 0, 2, {0, 2}, 2);
   std::string error;

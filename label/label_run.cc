@@ -15,6 +15,7 @@
 
 #include "io/atomic_file.h"
 #include "io/label_outputs.h"
+#include "label/label_fingerprint.h"
 #include "label/label_progress.h"
 #include "solver/check_error.h"
 
@@ -169,8 +170,26 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     const bool recorded =
         ReadCompletionRecord(output, name, &records[k], &ignored);
     records[k].index = shard[k];
-    const bool finished = recorded && IsFinished(output, records[k]);
-    listed[k] = finished || (recorded && records[k].status == kLabelFailed);
+    // A record is only as good as its inputs: a frame whose images, poses,
+    // sonar.json or options changed since is relabelled (and, outside
+    // --frame, no longer listed), never reused.
+    bool same_inputs = false;
+    if (recorded) {
+      std::string now;
+      same_inputs = LabelFingerprint(options.frame, sequence, all[shard[k]],
+                                     &now, &ignored) &&
+                    now == records[k].inputs;
+      summary->num_changed += wanted[k] && !same_inputs &&
+                              records[k].status != kLabelFailed;
+      // The image path is relative to the output folder: taken from the
+      // sequence as it is now, not from the record's run.
+      records[k].image =
+          PathRelativeTo(sequence.ImagePath(all[shard[k]].target), output);
+    }
+    const bool finished =
+        recorded && same_inputs && IsFinished(output, records[k]);
+    listed[k] = finished || (recorded && same_inputs &&
+                             records[k].status == kLabelFailed);
     total += wanted[k];
     if (finished) {
       summary->num_resumed += wanted[k];

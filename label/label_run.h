@@ -5,8 +5,8 @@
 // solve them with one thread and their own Ceres context (label_frame.h). A
 // frame's labels depend only on the frame, so the outputs are identical for
 // any worker count.
-// Resuming: frames whose completion record says they are finished are
-// skipped; everything else is (re)labelled, and temporary files a killed run
+// Resuming: frames whose completion record says they are finished, on the
+// same inputs and options (label/label_fingerprint.h), are skipped; everything else is (re)labelled, and temporary files a killed run
 // left are removed first. A lock (OUT/.label.lock, flock) keeps two runs out
 // of one folder at the same time.
 // manifest.csv is rebuilt from the records, atomically, every
@@ -44,6 +44,8 @@ struct LabelRunOptions {
 struct LabelRunSummary {
   int num_frames = 0;    // selected triplets
   int num_resumed = 0;   // found finished and skipped
+  // recorded by an earlier run on other inputs or options: labelled again
+  int num_changed = 0;
   int num_labelled = 0;  // labelled by this run (any status but failed)
   int num_failed = 0;
   int num_degenerate = 0;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "io/frames_csv.h"
 #include "io/label_outputs.h"
 #include "io/test_temp_dir.h"
 #include "label/label_merge.h"
@@ -106,6 +107,77 @@ TEST_F(LabelRunTest, ResumingRedoesOnlyWhatIsNotFinished) {
   ASSERT_TRUE(ReadLabelRunInfo(out, &info, &error)) << error;
   EXPECT_EQ(info.num_frames, 4);
   EXPECT_EQ(info.num_finished, 4);
+}
+
+// Issue 21, case 1: a resume on a copy of the dataset with other source
+// poses must not keep the labels of the first dataset.
+TEST_F(LabelRunTest, ResumingOnChangedInputsLabelsAgain) {
+  const std::string out = Path("out");
+  Run(out, 2);
+  const std::string before = ReadText(out + "/c1_000000.elevation.npy");
+  // The same frames, but c1's source poses moved by 5 cm.
+  const std::string changed = MakeSampleCopies(Path("changed"), 2);
+  std::vector<FramePose> frames;
+  std::string error;
+  ASSERT_TRUE(ReadFramesCsv(changed + "/frames.csv", &frames, &error));
+  for (FramePose& f : frames) {
+    if (f.name.rfind("c1_", 0) == 0 && f.name.find("_prev") != f.name.npos) {
+      f.world_from_sonar.translation.x() += 0.05;
+    }
+  }
+  ASSERT_TRUE(WriteFramesCsv(changed + "/frames.csv", frames, &error));
+  LabelRunOptions options;
+  LabelRunSummary summary;
+  ASSERT_TRUE(RunLabelling(options, changed, out, &summary, &error)) << error;
+  EXPECT_EQ(summary.num_resumed, 2);  // c0's frames: same inputs
+  EXPECT_EQ(summary.num_changed, 2);
+  EXPECT_EQ(summary.num_labelled, 2);
+  // Every label is the one a fresh run on the changed dataset writes.
+  ASSERT_TRUE(RunLabelling(options, changed, Path("fresh"), &summary, &error));
+  for (const char* name : {"c1_000000", "c1_000001", "c0_000000"}) {
+    for (const char* suffix : {".elevation.npy", ".sigma.npy", ".mask.npy"}) {
+      const std::string file = std::string(name) + suffix;
+      EXPECT_EQ(ReadText(out + "/" + file), ReadText(Path("fresh/" + file)))
+          << file;
+    }
+  }
+  EXPECT_NE(ReadText(out + "/c1_000000.elevation.npy"), before);
+  // Other options relabel everything.
+  options.frame.solver.lambda_s = 2.0;
+  ASSERT_TRUE(RunLabelling(options, changed, out, &summary, &error)) << error;
+  EXPECT_EQ(summary.num_resumed, 0);
+  EXPECT_EQ(summary.num_changed, 4);
+  // A record without a fingerprint (an older run) is not trusted either.
+  std::string record = ReadText(out + "/c0_000000.done");
+  const size_t at = record.find("\"inputs\"");
+  ASSERT_NE(at, std::string::npos);
+  record = record.substr(0, record.rfind(',', at)) + "\n}\n";
+  WriteText("out/c0_000000.done", record);
+  ASSERT_TRUE(RunLabelling(options, changed, out, &summary, &error)) << error;
+  EXPECT_EQ(summary.num_resumed, 3);
+  EXPECT_EQ(summary.num_changed, 1);
+}
+
+// Issue 21, case 2: the manifest's image paths follow the dataset's place
+// now, not the one of the run that labelled the frame.
+TEST_F(LabelRunTest, ResumedRowsPointAtTheDatasetOfThisRun) {
+  const std::string out = Path("out");
+  Run(out, 2, "0/2");
+  fs::create_directories(Path("deeper"));
+  fs::rename(seq_, Path("deeper/seq"));
+  LabelRunOptions options;
+  LabelRunSummary summary;
+  std::string error;
+  ASSERT_TRUE(RunLabelling(options, Path("deeper/seq"), out, &summary, &error))
+      << error;
+  EXPECT_EQ(summary.num_resumed, 2);  // same bytes: nothing to redo
+  EXPECT_EQ(summary.num_changed, 0);
+  std::vector<LabelRecord> rows;
+  ASSERT_TRUE(ReadLabelManifest(out + "/manifest.csv", &rows, &error));
+  ASSERT_EQ(rows.size(), 4u);
+  for (const LabelRecord& r : rows) {
+    EXPECT_EQ(r.image, "../deeper/seq/images/" + r.frame + ".png");
+  }
 }
 
 TEST_F(LabelRunTest, ShardsMergeIntoTheManifestOfOneRun) {

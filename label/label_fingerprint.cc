@@ -1,0 +1,128 @@
+#include "label/label_fingerprint.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "io/atomic_file.h"
+#include "io/csv_table.h"
+#include "solver/check_error.h"
+
+namespace fls3d {
+namespace {
+
+using csv_internal::FormatDouble;
+
+// 64-bit FNV-1a.
+class Fnv1a {
+ public:
+  void Add(const std::string& bytes) {
+    for (unsigned char c : bytes) {
+      hash_ ^= c;
+      hash_ *= 0x100000001b3ULL;
+    }
+  }
+  // A tag and the length first, so that fields cannot run into each other.
+  void AddField(const std::string& tag, const std::string& bytes) {
+    Add(tag + ":" + std::to_string(bytes.size()) + ":");
+    Add(bytes);
+  }
+  std::string Hex() const {
+    char text[17];
+    std::snprintf(text, sizeof(text), "%016llx",
+                  static_cast<unsigned long long>(hash_));
+    return text;
+  }
+
+ private:
+  uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+std::string PoseText(const FramePose& frame) {
+  const Rigid3d& pose = frame.world_from_sonar;
+  std::ostringstream s;
+  s << frame.name;
+  for (double v : {pose.translation.x(), pose.translation.y(),
+                   pose.translation.z(), pose.rotation.x(), pose.rotation.y(),
+                   pose.rotation.z(), pose.rotation.w()}) {
+    s << "," << FormatDouble(v);
+  }
+  return s.str();
+}
+
+// The file's bytes under `tag`; a missing optional file adds "absent".
+bool AddFile(const std::string& tag, const std::string& path, bool optional,
+             Fnv1a* hash, std::string* error) {
+  std::error_code ec;
+  if (optional && !std::filesystem::exists(path, ec)) {
+    hash->AddField(tag, "absent");
+    return true;
+  }
+  std::string bytes;
+  if (!ReadFileToString(path, &bytes, error)) return false;
+  hash->AddField(tag, bytes);
+  return true;
+}
+
+}  // namespace
+
+std::string LabelOptionsText(const LabelFrameOptions& options) {
+  const ElevationSolverOptions& s = options.solver;
+  const DiagnosisOptions& d = options.diagnosis;
+  std::ostringstream t;
+  t << "beta=" << FormatDouble(s.beta)
+    << " lambda_r=" << FormatDouble(s.lambda_r)
+    << " lambda_s=" << FormatDouble(s.lambda_s)
+    << " photometric_l1_scale=" << FormatDouble(s.photometric_l1_scale)
+    << " smoothness_l1_scale=" << FormatDouble(s.smoothness_l1_scale)
+    << " use_ssim=" << s.use_ssim << " use_warp_cache=" << s.use_warp_cache
+    << " ssim_constant_window=" << s.ssim_constant_elevation_window
+    << " compensation=" << s.photometric_compensation
+    << " compensation_bands=" << s.compensation_bands
+    << " pyramid_levels=" << s.pyramid_levels << " use_sweep=" << s.use_sweep
+    << " sweep_hypotheses=" << s.sweep.num_hypotheses
+    << " sweep_window_radius=" << s.sweep.window_radius
+    << " initial_elevation_rad=" << FormatDouble(s.initial_elevation_rad)
+    << " use_refinement=" << s.use_refinement
+    << " linear_solver=" << s.linear_solver
+    << " max_iterations=" << s.max_iterations
+    << " function_tolerance=" << FormatDouble(s.function_tolerance)
+    << " observable_sigma_fraction="
+    << FormatDouble(d.observable_sigma_fraction)
+    << " degenerate_below=" << FormatDouble(d.degenerate_below)
+    << " effective_from=" << FormatDouble(d.effective_from)
+    << " posterior=" << d.posterior;
+  return t.str();
+}
+
+bool LabelFingerprint(const LabelFrameOptions& options,
+                      const Sequence& sequence, const Triplet& triplet,
+                      std::string* fingerprint, std::string* error) {
+  Fnv1a hash;
+  hash.AddField("options", LabelOptionsText(options));
+  if (!AddFile("sonar.json", JoinPath(sequence.root, "sonar.json"), false,
+               &hash, error)) {
+    return false;
+  }
+  for (const std::string* name :
+       {&triplet.target, &triplet.prev, &triplet.next}) {
+    const int index = sequence.FrameIndex(*name);
+    if (index < 0) {
+      return check::Fail(error, "frame '" + *name + "' is not in frames.csv");
+    }
+    hash.AddField("pose", PoseText(sequence.frames[index]));
+    if (!AddFile("image", sequence.ImagePath(*name), false, &hash, error) ||
+        !AddFile("mask", sequence.MaskPath(*name), true, &hash, error)) {
+      return false;
+    }
+  }
+  if (!AddFile("truth", sequence.ElevationPath(triplet.target), true, &hash,
+               error)) {
+    return false;
+  }
+  *fingerprint = hash.Hex();
+  return true;
+}
+
+}  // namespace fls3d
