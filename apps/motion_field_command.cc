@@ -63,9 +63,25 @@ bool CheckFlags(std::string* error) {
       !finite("azimuth_step_deg", FLAGS_azimuth_step_deg)) {
     return false;
   }
+  // Finite is not enough: --wx 1e308 overflowed the field to -inf (issue
+  // 21, case 14). A per-frame motion turns by at most half a turn and moves
+  // by at most 1 km; a sonar sees at most 1 km.
+  auto within = [&](const char* name, double v, double bound) {
+    if (std::abs(v) <= bound) return true;
+    std::ostringstream s;
+    s << "--" << name << " = " << v << " must be in [-" << bound << ", "
+      << bound << "]";
+    *error = s.str();
+    return false;
+  };
+  if (!within("tx", FLAGS_tx, 1000.0) || !within("ty", FLAGS_ty, 1000.0) ||
+      !within("tz", FLAGS_tz, 1000.0) || !within("wx", FLAGS_wx, 180.0) ||
+      !within("wy", FLAGS_wy, 180.0) || !within("wz", FLAGS_wz, 180.0)) {
+    return false;
+  }
   std::ostringstream s;
-  if (FLAGS_range_m <= 0.0) {
-    s << "--range_m = " << FLAGS_range_m << " must be > 0";
+  if (FLAGS_range_m <= 0.0 || FLAGS_range_m > 1000.0) {
+    s << "--range_m = " << FLAGS_range_m << " must be in (0, 1000]";
   } else if (std::abs(FLAGS_elevation_deg) >= 90.0) {
     s << "--elevation_deg = " << FLAGS_elevation_deg << " must be in (-90, 90)";
   } else if (FLAGS_azimuth_max_deg < FLAGS_azimuth_min_deg ||
@@ -176,8 +192,9 @@ int RunMotionField(int /*argc*/, char** /*argv*/) {
                   {"-rho", -rho},
                   {"+gamma (tangential)", gamma},
                   {"-gamma", -gamma}});
+    AtomicFileGroup group;  // the CSV and its plot, or neither
     if (!WriteFileAtomically(csv_path, csv.str(), &error) ||
-        !WritePicture(png_path, plot, &error)) {
+        !WritePicture(png_path, plot, &error) || !group.Commit(&error)) {
       return ReportError(kName, error);
     }
     std::cerr << "fls3d motion-field: wrote " << csv_path << " and " << png_path

@@ -50,7 +50,43 @@ bool WriteAll(int fd, const std::string& bytes, int* errnum) {
   return true;
 }
 
+thread_local AtomicFileGroup* active_group = nullptr;
+
 }  // namespace
+
+AtomicFileGroup::AtomicFileGroup() : outer_(active_group) {
+  active_group = this;
+}
+
+AtomicFileGroup::~AtomicFileGroup() {
+  for (const auto& [temp, path] : staged_) ::unlink(temp.c_str());
+  active_group = outer_;
+}
+
+AtomicFileGroup* AtomicFileGroup::Active() {
+  AtomicFileGroup* group = active_group;
+  while (group != nullptr && group->outer_ != nullptr) group = group->outer_;
+  return group;
+}
+
+void AtomicFileGroup::Stage(const std::string& temp_path,
+                            const std::string& path) {
+  staged_.emplace_back(temp_path, path);
+}
+
+bool AtomicFileGroup::Commit(std::string* error) {
+  if (outer_ != nullptr) return true;  // the outermost group renames
+  for (size_t i = 0; i < staged_.size(); ++i) {
+    const auto& [temp, path] = staged_[i];
+    if (::rename(temp.c_str(), path.c_str()) != 0) {
+      const int errnum = errno;
+      staged_.erase(staged_.begin(), staged_.begin() + i);
+      return Fail(error, path + ": rename failed: " + ErrnoText(errnum));
+    }
+  }
+  staged_.clear();
+  return true;
+}
 
 bool WriteFileAtomically(const std::string& path, const std::string& bytes,
                          std::string* error) {
@@ -78,6 +114,10 @@ bool WriteFileAtomically(const std::string& path, const std::string& bytes,
     errnum = errno;
     stage = "close";
   }
+  if (stage.empty() && AtomicFileGroup::Active() != nullptr) {
+    AtomicFileGroup::Active()->Stage(temp_path, path);
+    return true;
+  }
   if (stage.empty() && ::rename(temp_path.c_str(), path.c_str()) != 0) {
     errnum = errno;
     stage = "rename";
@@ -91,12 +131,18 @@ bool WriteFileAtomically(const std::string& path, const std::string& bytes,
 
 bool ReadFileToString(const std::string& path, std::string* bytes,
                       std::string* error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // A FIFO (or a device) in place of the file would block open() forever
+  // (issue 21, case 8): refuse anything but a regular file before opening,
+  // and open without blocking in case it was swapped in between.
+  struct stat info;
+  if (::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode)) {
+    return Fail(error, path + ": not a regular file");
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     const int errnum = errno;
     return Fail(error, path + ": cannot open: " + ErrnoText(errnum));
   }
-  struct stat info;
   if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
     ::close(fd);
     return Fail(error, path + ": not a regular file");

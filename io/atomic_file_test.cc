@@ -1,11 +1,14 @@
 #include "io/atomic_file.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <future>
 
 #include "io/test_temp_dir.h"
 
@@ -133,6 +136,65 @@ TEST(JoinPathTest, JoinsWithOneSeparator) {
   EXPECT_EQ(JoinPath("a/", "/b"), "a/b");
   EXPECT_EQ(JoinPath("", "b"), "b");
   EXPECT_EQ(JoinPath("a", ""), "a");
+}
+
+// Issue 21, case 4: the files of one group appear together or not at all.
+TEST_F(AtomicFileTest, AGroupRenamesOnlyOnCommit) {
+  const std::string a = WriteText("a", "old a");
+  std::string error;
+  {
+    AtomicFileGroup group;
+    ASSERT_TRUE(WriteFileAtomically(a, "new a", &error)) << error;
+    ASSERT_TRUE(WriteFileAtomically(Path("b"), "new b", &error)) << error;
+    EXPECT_EQ(ReadText(a), "old a");  // staged, not yet in place
+    EXPECT_FALSE(std::filesystem::exists(Path("b")));
+    {
+      AtomicFileGroup inner;  // adds to the outer group
+      ASSERT_TRUE(WriteFileAtomically(Path("c"), "new c", &error));
+      ASSERT_TRUE(inner.Commit(&error));
+      EXPECT_FALSE(std::filesystem::exists(Path("c")));
+    }
+    ASSERT_TRUE(group.Commit(&error)) << error;
+  }
+  EXPECT_EQ(ReadText(a), "new a");
+  EXPECT_EQ(ReadText(Path("b")), "new b");
+  EXPECT_EQ(ReadText(Path("c")), "new c");
+  EXPECT_EQ(Entries(dir_).size(), 3u);
+}
+
+TEST_F(AtomicFileTest, AGroupThatFailsOnAFullDiskChangesNothing) {
+  const std::string a = WriteText("a", "old a");
+  std::string error;
+  {
+    FileSizeLimit full(100);
+    AtomicFileGroup group;
+    ASSERT_TRUE(WriteFileAtomically(a, "new a", &error)) << error;
+    EXPECT_FALSE(WriteFileAtomically(Path("b"), std::string(1000, 'b'),
+                                     &error));
+    EXPECT_TRUE(Contains(error, "write failed")) << error;
+  }  // no Commit: a's temporary goes too
+  EXPECT_EQ(ReadText(a), "old a");
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"a"});
+}
+
+// Issue 21, case 8: a FIFO in place of frames.csv, sonar.json or an image
+// hung every command in open(). Now it is refused at once.
+TEST_F(AtomicFileTest, ReadingAFifoIsAnErrorNotAHang) {
+  const std::string path = Path("frames.csv");
+  ASSERT_EQ(::mkfifo(path.c_str(), 0644), 0);
+  std::string bytes, error;
+  auto read = std::async(std::launch::async, [&]() {
+    return ReadFileToString(path, &bytes, &error);
+  });
+  if (read.wait_for(std::chrono::seconds(10)) != std::future_status::ready) {
+    // Unblock the reader so that the test ends, then fail.
+    const int fd = ::open(path.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) ::close(fd);
+    read.wait();
+    FAIL() << "ReadFileToString blocked on a FIFO";
+  }
+  EXPECT_FALSE(read.get());
+  EXPECT_TRUE(Contains(error, "frames.csv: not a regular file")) << error;
 }
 
 }  // namespace

@@ -128,6 +128,7 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
       ColourPicture(FanView(sonar, log_post, fan_width), -3.0, 0.0, unit)};
   const std::vector<std::string> titles = {"sigma_data", "sigma",
                                            "sigma_data (fan)", "sigma (fan)"};
+  AtomicFileGroup group;  // all files of the frame, or none
   return WriteNpyFloat32(JoinPath(folder, name + ".sigma.npy"),
                          diagnosis.sigma_rad, error) &&
          WriteNpyFloat32(JoinPath(folder, name + ".sigma_data.npy"),
@@ -136,7 +137,8 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
                       Montage(pictures, titles), error) &&
          WriteFileAtomically(JoinPath(folder, name + ".diagnosis.json"),
                              DiagnosisJson(name, options, diagnosis, context),
-                             error);
+                             error) &&
+         group.Commit(error);
 }
 
 }  // namespace fls3d

@@ -196,6 +196,7 @@ bool WriteEvalOutputs(const std::string& folder,
                       const std::vector<FrameMetrics>& frames,
                       std::string* error) {
   const std::vector<MetricAggregate> aggregate = AggregateMetrics(frames);
+  AtomicFileGroup group;  // all four, or none (an old set stays whole)
   return WriteFileAtomically(JoinPath(folder, "eval_frames.csv"),
                              EvalFramesCsv(frames), error) &&
          WriteFileAtomically(JoinPath(folder, "eval_summary.csv"),
@@ -204,7 +205,8 @@ bool WriteEvalOutputs(const std::string& folder,
                              EvalJson(provenance, options, frames, aggregate),
                              error) &&
          WriteFileAtomically(JoinPath(folder, "eval.md"),
-                             EvalMarkdown(frames, aggregate), error);
+                             EvalMarkdown(frames, aggregate), error) &&
+         group.Commit(error);
 }
 
 }  // namespace fls3d

@@ -87,5 +87,29 @@ TEST_F(EvalOutputsTest, WritesTheFourFiles) {
   EXPECT_NE(error.find("eval_frames.csv"), std::string::npos) << error;
 }
 
+// Issue 21, case 4: a full disk left a new eval_frames.csv beside the old
+// eval.json; now the old set stays whole.
+TEST_F(EvalOutputsTest, AFullDiskLeavesTheOldSetWhole) {
+  const std::vector<FrameMetrics> frames = Frames();
+  std::string error;
+  ASSERT_TRUE(WriteEvalOutputs(dir_, {"seq", "pred"}, EvalOptions(),
+                               {frames[0]}, &error));
+  const std::string old_frames = ReadText(Path("eval_frames.csv"));
+  const std::string new_frames = EvalFramesCsv(frames);
+  const std::string new_json = EvalJson({"seq", "pred"}, EvalOptions(), frames,
+                                        AggregateMetrics(frames));
+  ASSERT_NE(old_frames, new_frames);
+  ASSERT_GT(new_json.size(), new_frames.size() + 16);
+  {
+    // Room for the new eval_frames.csv, not for the new eval.json.
+    FileSizeLimit full(new_frames.size() + 8);
+    EXPECT_FALSE(WriteEvalOutputs(dir_, {"seq", "pred"}, EvalOptions(),
+                                  frames, &error));
+  }
+  EXPECT_TRUE(Contains(error, "write failed")) << error;
+  EXPECT_EQ(ReadText(Path("eval_frames.csv")), old_frames);
+  EXPECT_EQ(Entries(dir_).size(), 4u);  // the old four, no temporaries
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -104,11 +104,13 @@ bool WriteMotionVerdict(const std::string& folder, const SonarModel& sonar,
       Montage({ColourPicture(map, 0.0, top, "px"),
                ColourPicture(FanView(sonar, map, fan_width), 0.0, top, "px")},
               {"D [px] (polar)", "D [px] (fan)"});
+  AtomicFileGroup group;  // both files, or none
   return WritePicture(JoinPath(folder, "motion_sensitivity.png"), picture,
                       error) &&
          WriteFileAtomically(JoinPath(folder, "verdict.json"),
                              MotionVerdictJson(sonar, twist, options, result),
-                             error);
+                             error) &&
+         group.Commit(error);
 }
 
 }  // namespace fls3d

@@ -26,10 +26,12 @@ std::string NetworkReportJson(const NetworkReport& r) {
 bool WriteNetworkOutputs(const std::string& folder, const std::string& name,
                          const Image& elevation_rad,
                          const NetworkReport& report, std::string* error) {
+  AtomicFileGroup group;  // both files, or neither
   return WriteNpyFloat32(JoinPath(folder, name + ".elevation.npy"),
                          elevation_rad, error) &&
          WriteFileAtomically(JoinPath(folder, name + ".report.json"),
-                             NetworkReportJson(report), error);
+                             NetworkReportJson(report), error) &&
+         group.Commit(error);
 }
 
 }  // namespace fls3d

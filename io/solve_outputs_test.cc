@@ -68,5 +68,30 @@ TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
   EXPECT_GT(std::filesystem::file_size(dir + "/f1.solve.png"), 100u);
 }
 
+// Issue 21, case 4: a full disk left an .elevation.npy without its report.
+TEST_F(SolveOutputsTest, AFullDiskWritesNoneOfTheFiles) {
+  SonarGeometry geometry;
+  geometry.num_range_bins = 8;
+  geometry.num_beams = 4;
+  const SonarModel sonar(geometry);
+  ElevationSolution solution;
+  solution.elevation_rad = Image(8, 4, 0.01f);
+  SolveSummary summary;
+  summary.termination = "CONVERGENCE";
+  std::string error;
+  {
+    // The .npy (128 + 8 * 4 * 4 bytes) fits, the picture does not.
+    FileSizeLimit full(512);
+    EXPECT_FALSE(WriteSolveOutputs(dir_, "f1", sonar, Image(8, 4, 0.5f),
+                                   solution, summary, nullptr, &error));
+  }
+  EXPECT_TRUE(Contains(error, "write failed")) << error;
+  EXPECT_TRUE(Entries(dir_).empty());
+  ASSERT_TRUE(WriteSolveOutputs(dir_, "f1", sonar, Image(8, 4, 0.5f), solution,
+                                summary, nullptr, &error))
+      << error;
+  EXPECT_EQ(Entries(dir_).size(), 4u);
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -4,8 +4,10 @@
 #define FLS3D_IO_TEST_TEMP_DIR_H_
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -32,6 +34,28 @@ inline ::testing::AssertionResult IsOneLine(const std::string& text) {
   return ::testing::AssertionFailure()
          << "'" << text << "' is empty or not a single line";
 }
+
+// A full disk, as far as this process can tell: files cannot grow past
+// `bytes` (RLIMIT_FSIZE; write() then fails with EFBIG instead of raising
+// SIGXFSZ). The old limit and signal disposition come back on destruction.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    ::getrlimit(RLIMIT_FSIZE, &old_);
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+    struct rlimit limit = old_;
+    limit.rlim_cur = bytes;
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &old_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+
+ private:
+  struct rlimit old_;
+  void (*old_handler_)(int);
+};
 
 class TempDirTest : public ::testing::Test {
  protected:

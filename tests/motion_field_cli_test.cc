@@ -80,13 +80,40 @@ TEST(MotionFieldCliTest, BadInputIsAOneLineErrorWithoutOutput) {
   for (const std::string& args :
        {std::string("--range_m -1"), std::string("--azimuth_step_deg 0"),
         std::string("--sonar ") + dir + "/missing.json",
-        std::string("--dataset somewhere"), std::string("--wx nan")}) {
+        std::string("--dataset somewhere"), std::string("--wx nan"),
+        // Issue 21, case 14: finite, but the field overflowed to -inf.
+        std::string("--wx 1e308"), std::string("--tz -1e300"),
+        std::string("--range_m 1e300")}) {
     const CliResult r = RunFls3d("motion-field " + args + " --output " + out);
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out + "/motion_field.csv")) << args;
   }
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 21, case 4: on a full disk the CSV was left without its plot. Files
+// cannot grow past the CSV's size here (ulimit -f, SIGXFSZ ignored), so the
+// plot fails, and the CSV must not appear either.
+TEST(MotionFieldCliTest, AFullDiskWritesNeitherFile) {
+  const std::string dir = MakeTempDir("mf_full");
+  const std::string args = "motion-field --range_m 3.5 --wx 10 --output ";
+  ASSERT_EQ(RunFls3d(args + dir + "/ok").exit_code, 0);
+  const auto csv_bytes =
+      std::filesystem::file_size(dir + "/ok/motion_field.csv");
+  const auto png_bytes =
+      std::filesystem::file_size(dir + "/ok/motion_field.png");
+  const auto blocks = csv_bytes / 1024 + 1;  // ulimit -f counts 1024 bytes
+  ASSERT_GT(png_bytes, blocks * 1024);
+  const std::string command = "bash -c 'trap \"\" XFSZ; ulimit -f " +
+                              std::to_string(blocks) + "; exec " +
+                              Fls3dBinary() + " " + args + dir +
+                              "/full' >/dev/null 2>" + dir + "/err";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  EXPECT_NE(ReadWholeFile(dir + "/err").find("motion_field.png"),
+            std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_empty(dir + "/full"));
   std::filesystem::remove_all(dir);
 }
 
