@@ -3,10 +3,16 @@
 #include <gflags/gflags.h>
 
 #include <algorithm>
+#include <charconv>
 #include <iostream>
+#include <thread>
+
+#include "io/excerpt.h"
+#include "solver/sonar_model.h"
 
 namespace fls3d {
 namespace {
+
 
 std::string Basename(const std::string& path) {
   const size_t slash = path.find_last_of('/');
@@ -37,7 +43,47 @@ void PrintHelp(const Command& command) {
   }
 }
 
+// False (with the message) when a flag the command takes is out of bounds.
+bool CheckFlagBounds(const Command& command, std::string* error) {
+  for (const FlagBound& bound : FlagBounds()) {
+    gflags::CommandLineFlagInfo flag;
+    if (!gflags::GetCommandLineFlagInfo(bound.name, &flag) ||
+        !Owned(command, flag)) {
+      continue;
+    }
+    int64_t value = 0;
+    const std::string& text = flag.current_value;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(),
+                                   value);
+    if (r.ec == std::errc() && r.ptr == text.data() + text.size() &&
+        value >= bound.min && value <= bound.max) {
+      continue;
+    }
+    *error = "flag --" + std::string(bound.name) + " = " + Excerpt(text) +
+             " must be in [" + std::to_string(bound.min) + ", " +
+             std::to_string(bound.max) + "] " + bound.meaning;
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+int MaxThreads() {
+  return 8 * std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+const std::vector<FlagBound>& FlagBounds() {
+  static const std::vector<FlagBound> bounds = {
+      {"threads", 0, MaxThreads(), "(0 = one per core; at most 8 per core)"},
+      // The sweep holds a cost per hypothesis and pixel; 1000 steps across
+      // the aperture are far finer than any range resolution needs.
+      {"sweep_hypotheses", 2, 1000, "(elevation hypotheses of the sweep)"},
+      {"triplets", 0, 100000, "(triplets per split; 0 = the recipe's)"},
+      {"range_bins", 0, kMaxRangeBins, "(0 = one bin per ARIS sample)"},
+  };
+  return bounds;
+}
 
 bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
                        int* exit_code) {
@@ -54,7 +100,7 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
   gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
   if (*argc > 1) {
     *exit_code = ReportError(
-        command.name, std::string("unexpected argument '") + (*argv)[1] + "'");
+        command.name, std::string("unexpected argument '") + Excerpt((*argv)[1]) + "'");
     return false;
   }
   std::vector<gflags::CommandLineFlagInfo> flags;
@@ -70,6 +116,11 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
                                                " does not apply to this command"
                                                " (see fls3d " +
                                                command.name + " --help)");
+    return false;
+  }
+  std::string error;
+  if (!CheckFlagBounds(command, &error)) {
+    *exit_code = ReportError(command.name, error);
     return false;
   }
   return true;

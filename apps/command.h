@@ -4,6 +4,7 @@
 #ifndef FLS3D_APPS_COMMAND_H_
 #define FLS3D_APPS_COMMAND_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,22 @@ const std::vector<Command>& AllCommands();
 // return `*exit_code` at once (help shown, or a bad flag reported).
 bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
                        int* exit_code);
+
+// The most --threads any command accepts: 8 per core (so 16 on 2 cores).
+// One rule for every command (issue 21, cases 5 and 16): 0 = one per core,
+// 1 .. MaxThreads() as given, anything else (also -1) an error.
+int MaxThreads();
+
+// Upper bounds of the flags that size allocations, checked before anything
+// is allocated (issue 21, cases 5-7; docs/hostile_input.md): a flag a command takes
+// outside its bounds is an error naming the flag, its value and the bounds.
+struct FlagBound {
+  const char* name;
+  int64_t min;
+  int64_t max;
+  const char* meaning;  // appended to the message, e.g. "(0 = keep)"
+};
+const std::vector<FlagBound>& FlagBounds();
 
 // Prints "fls3d <command>: error: <message>" on one line to stderr; returns
 // the exit code for bad input (2).

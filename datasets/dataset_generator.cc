@@ -147,8 +147,9 @@ bool GenerateOptions::Check(std::string* error) const {
     *error = "split = \"" + split + "\" must be train, val or test";
     return false;
   }
-  if (triplets < 0) {
-    *error = "triplets = " + std::to_string(triplets) + " must be >= 0";
+  if (triplets < 0 || triplets > kMaxTriplets) {
+    *error = "triplets = " + std::to_string(triplets) + " must be in [0, " +
+             std::to_string(kMaxTriplets) + "]";
     return false;
   }
   if (num_threads < 0) {

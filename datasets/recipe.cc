@@ -292,13 +292,14 @@ bool ParseSplits(const Json* j, ObjectReader& parent,
       return sr.Fail("terrain_seeds", "is missing");
     }
     if (!sr.Finish()) return false;
-    if (split.triplets < 1) {
-      return sr.Fail("triplets", "= " + Num(split.triplets) + " must be >= 1");
+    if (split.triplets < 1 || split.triplets > kMaxTriplets) {
+      return sr.Fail("triplets", "= " + Num(split.triplets) +
+                                     " must be in [1, 100000]");
     }
     if (split.table1_triplets == 0) split.table1_triplets = split.triplets;
-    if (split.table1_triplets < 1) {
-      return sr.Fail("table1_triplets",
-                     "= " + Num(split.table1_triplets) + " must be >= 1");
+    if (split.table1_triplets < 1 || split.table1_triplets > kMaxTriplets) {
+      return sr.Fail("table1_triplets", "= " + Num(split.table1_triplets) +
+                                            " must be in [1, 100000]");
     }
     splits->push_back(split);
   }

@@ -20,6 +20,10 @@
 
 namespace fls3d {
 
+// The most triplets one split may have (in the recipe or from --triplets):
+// 100000 triplets are 300000 frames, 100 times Table I (issue 21, case 7).
+constexpr int kMaxTriplets = 100000;
+
 // Objects scattered over each terrain (static: every frame sees the same).
 struct ObjectOptions {
   double per_100m2 = 0.0;  // mean number of objects per 100 m² of terrain

@@ -91,7 +91,16 @@ TEST(RecipeTest, BadRecipesGiveErrorsNamingFileAndKey) {
       {[](nlohmann::json* j) { (*j)["splits"]["test"].erase("terrain_seeds"); },
        "bad.json: splits.test.terrain_seeds is missing"},
       {[](nlohmann::json* j) { (*j)["splits"]["test"]["triplets"] = 0; },
-       "bad.json: splits.test.triplets = 0 must be >= 1"},
+       "bad.json: splits.test.triplets = 0 must be in [1, 100000]"},
+      // Issue 21, case 7: sizes that drive allocations are bounded.
+      {[](nlohmann::json* j) {
+         (*j)["splits"]["test"]["triplets"] = 2000000000;
+       },
+       "bad.json: splits.test.triplets = 2e+09 must be in [1, 100000]"},
+      {[](nlohmann::json* j) { (*j)["sonar"]["num_range_bins"] = 1e9; },
+       "bad.json: sonar.num_range_bins = 1000000000 must be in [2, 16384]"},
+      {[](nlohmann::json* j) { (*j)["terrain"]["cell_m"] = 0.001; },
+       "bad.json: terrain.extent_m / cell_m = 24000 must be <= 5000"},
       {[](nlohmann::json* j) {
          (*j)["mount"] = {{"height_m", 1.0}};
        },

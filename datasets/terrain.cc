@@ -29,9 +29,10 @@ bool TerrainOptions::Check(std::string* error) const {
     return Fail(error, "extent_m = " + Num(extent_m) +
                            " must be in [10 * cell_m, 200]");
   }
-  if (extent_m / cell_m > 20000.0) {
+  // 5000^2 nodes of float heights plus the double noise field: 300 MB.
+  if (extent_m / cell_m > 5000.0) {
     return Fail(error, "extent_m / cell_m = " + Num(extent_m / cell_m) +
-                           " must be <= 20000 (grid too large)");
+                           " must be <= 5000 (grid too large)");
   }
   if (!(feature_size_m > 0.0)) {
     return Fail(error,

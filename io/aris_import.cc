@@ -175,9 +175,10 @@ void RemoveOutputs(const std::vector<std::string>& files,
 }  // namespace
 
 bool ArisImportOptions::Check(std::string* error) const {
-  if (range_bins != 0 && range_bins < 2) {
+  if (range_bins != 0 && (range_bins < 2 || range_bins > kMaxRangeBins)) {
     *error = "--range-bins " + std::to_string(range_bins) +
-             ": must be 0 (keep the samples) or >= 2";
+             ": must be 0 (keep the samples) or in [2, " +
+             std::to_string(kMaxRangeBins) + "]";
     return false;
   }
   if (begin_frame < 0 || (end_frame >= 0 && end_frame <= begin_frame)) {

@@ -122,6 +122,9 @@ TEST(ArisImport, BadOptionsAreErrorsNamingTheFlag) {
   options.range_bins = 1;
   EXPECT_FALSE(PlanArisImport(kSamplePath, options, &plan, &error));
   EXPECT_NE(error.find("--range-bins"), std::string::npos) << error;
+  options.range_bins = 1000000000;  // issue 21, case 7: bounded up front
+  EXPECT_FALSE(PlanArisImport(kSamplePath, options, &plan, &error));
+  EXPECT_NE(error.find("in [2, 16384]"), std::string::npos) << error;
   options = ArisImportOptions();
   options.model = "3000";
   EXPECT_FALSE(PlanArisImport(kSamplePath, options, &plan, &error));

@@ -12,6 +12,8 @@
 #include <system_error>
 #include <vector>
 
+#include "io/excerpt.h"
+
 namespace fls3d {
 namespace csv_internal {
 
@@ -96,7 +98,8 @@ inline bool ParseCsvTable(const std::string& text, const std::string& path,
         if (found < 0) {
           *error = path + ":" + std::to_string(line_number) +
                    ": header is missing column '" + name + "' (expected " +
-                   JoinNames(required) + ", got '" + Trim(line) + "')";
+                   JoinNames(required) + ", got '" + Excerpt(Trim(line)) +
+                   "')";
           return false;
         }
         table->column.push_back(found);
@@ -107,7 +110,7 @@ inline bool ParseCsvTable(const std::string& text, const std::string& path,
       *error = path + ":" + std::to_string(line_number) + ": expected " +
                std::to_string(table->header.size()) + " fields (" +
                JoinNames(table->header) + "), got " +
-               std::to_string(fields.size()) + ": '" + line + "'";
+               std::to_string(fields.size()) + ": '" + Excerpt(line) + "'";
       return false;
     }
     table->rows.push_back(CsvRow{line_number, std::move(fields)});
@@ -125,7 +128,7 @@ inline bool ParseFiniteDouble(const std::string& field, const std::string& path,
                               int line, const std::string& column,
                               double* value, std::string* error) {
   const std::string prefix = path + ":" + std::to_string(line) + ": column '" +
-                             column + "': '" + field + "'";
+                             column + "': '" + Excerpt(field) + "'";
   // from_chars rejects a leading '+', which some writers emit.
   const char* first = field.data();
   const char* last = field.data() + field.size();

@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 
+#include "io/excerpt.h"
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
 
@@ -50,7 +51,7 @@ bool CheckFrameName(const std::string& name, std::string* error) {
     }
   }
   if (reason.empty()) return true;
-  if (error != nullptr) *error = "frame name '" + name + "' " + reason;
+  if (error != nullptr) *error = "frame name '" + Excerpt(name) + "' " + reason;
   return false;
 }
 
@@ -74,7 +75,7 @@ bool ReadFramesCsv(const std::string& path, std::vector<FramePose>* frames,
     }
     const auto inserted = line_of_name.emplace(frame.name, row.line);
     if (!inserted.second) {
-      *error = where + "column 'name': duplicate frame name '" + frame.name +
+      *error = where + "column 'name': duplicate frame name '" + Excerpt(frame.name) +
                "' (first on line " + std::to_string(inserted.first->second) +
                ")";
       return false;

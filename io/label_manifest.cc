@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "io/excerpt.h"
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
 #include "solver/check_error.h"
@@ -96,7 +97,7 @@ bool ParseNumber(const std::string& field, const std::string& where,
   const std::from_chars_result r = std::from_chars(field.data(), last, *value);
   if (r.ec != std::errc() || r.ptr != last || !std::isfinite(*value) ||
       *value < 0.0) {
-    return Fail(error, where + ": '" + field + "' is not a number >= 0");
+    return Fail(error, where + ": '" + Excerpt(field) + "' is not a number >= 0");
   }
   return true;
 }
@@ -106,7 +107,7 @@ bool ParseCount(const std::string& field, const std::string& where, int* value,
   const char* last = field.data() + field.size();
   const std::from_chars_result r = std::from_chars(field.data(), last, *value);
   if (field.empty() || r.ec != std::errc() || r.ptr != last || *value < 0) {
-    return Fail(error, where + ": '" + field + "' is not an integer >= 0");
+    return Fail(error, where + ": '" + Excerpt(field) + "' is not an integer >= 0");
   }
   return true;
 }
@@ -179,7 +180,8 @@ bool ParseLabelManifest(const std::string& text, const std::string& path,
     record.status = field(2);
     if (record.status != kLabelOk && record.status != kLabelDegenerate &&
         record.status != kLabelNotConverged && record.status != kLabelFailed) {
-      return Fail(error, where + ": column 'status': '" + record.status +
+      return Fail(error, where + ": column 'status': '" +
+                             Excerpt(record.status) +
                              "' is not ok, degenerate, not_converged or "
                              "failed");
     }

@@ -3,8 +3,11 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <set>
+#include <vector>
 #include <nlohmann/json.hpp>
 
+#include "io/excerpt.h"
 #include "io/atomic_file.h"
 
 namespace fls3d {
@@ -14,7 +17,7 @@ using Json = nlohmann::json;
 
 // The value as it appeared, for messages (e.g. "abc" with its quotes).
 std::string Quote(const Json& value) {
-  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+  return Excerpt(value.dump(-1, ' ', false, Json::error_handler_t::replace));
 }
 
 std::string TypeName(const Json& value) { return value.type_name(); }
@@ -109,13 +112,34 @@ std::string CheckErrorToKeyError(const std::string& source,
 bool ParseSonarJson(const std::string& text, const std::string& source_name,
                     SonarGeometry* geometry, std::string* error) {
   Json root;
+  // nlohmann keeps the last of duplicated keys; a sonar.json that says
+  // num_beams twice is ambiguous, so it is refused (issue 21, case 18).
+  std::vector<std::set<std::string>> keys;  // of each open object
+  std::string duplicate;
+  const Json::parser_callback_t note_keys =
+      [&](int /*depth*/, Json::parse_event_t event, Json& parsed) {
+        if (event == Json::parse_event_t::object_start) {
+          keys.emplace_back();
+        } else if (event == Json::parse_event_t::object_end) {
+          if (!keys.empty()) keys.pop_back();
+        } else if (event == Json::parse_event_t::key && !keys.empty() &&
+                   !keys.back().insert(parsed.get<std::string>()).second &&
+                   duplicate.empty()) {
+          duplicate = parsed.get<std::string>();
+        }
+        return true;
+      };
   try {
-    root = Json::parse(text);
+    root = Json::parse(text, note_keys);
   } catch (const Json::exception& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line L,
     // column C: ...", one line.
     *error = source_name + ": invalid JSON: " + e.what();
     return false;
+  }
+  if (!duplicate.empty()) {
+    return KeyError(source_name, Excerpt(duplicate),
+                    "appears twice (which one is meant?)", error);
   }
   if (!root.is_object()) {
     *error = source_name + ": expected a JSON object, got a " + TypeName(root);

@@ -208,7 +208,7 @@ TEST_F(SonarJsonTest, BoolForNumber) {
 
 TEST_F(SonarJsonTest, OutOfRangeValueNamesKeyAndValue) {
   EXPECT_TRUE(Contains(ParseError(WithKey("num_beams", "1")),
-                       ": key 'num_beams': value 1 must be >= 2"));
+                       ": key 'num_beams': value 1 must be in [2, 4096]"));
   EXPECT_TRUE(Contains(ParseError(WithKey("range_min_m", "0")),
                        "key 'range_min_m': value 0 must be > 0"));
   EXPECT_TRUE(Contains(ParseError(WithKey("range_max_m", "1")),
@@ -217,6 +217,40 @@ TEST_F(SonarJsonTest, OutOfRangeValueNamesKeyAndValue) {
                        "key 'azimuth_fov_deg': value 180"));
   EXPECT_TRUE(Contains(ParseError(WithKey("elevation_aperture_deg", "-2")),
                        "key 'elevation_aperture_deg': value -2"));
+}
+
+// Issue 21, cases 7 and 18.
+TEST_F(SonarJsonTest, SizesAreBoundedBeforeAnythingIsAllocated) {
+  EXPECT_TRUE(Contains(ParseError(WithKey("num_range_bins", "1000000000")),
+                       "key 'num_range_bins': value 1000000000 must be in "
+                       "[2, 16384]"));
+}
+
+TEST_F(SonarJsonTest, ADuplicatedKeyIsRefused) {
+  const std::string error =
+      ParseError(WithKey("num_beams", "96, \"num_beams\": 48"));
+  EXPECT_TRUE(Contains(error, "key 'num_beams': appears twice")) << error;
+  // In a nested object too (nothing nested is read, but it is still JSON
+  // that says two things).
+  EXPECT_TRUE(Contains(
+      ParseError(WithKey("num_beams", "96, \"x\": {\"a\": 1, \"a\": 2}")),
+      "key 'a': appears twice"));
+  // The same key in sibling objects is fine.
+  EXPECT_EQ(ParseError(WithKey("num_beams",
+                               "96, \"x\": {\"a\": 1}, \"y\": {\"a\": 2}")),
+            "");
+}
+
+TEST_F(SonarJsonTest, BeamAnglesOutsideTheFieldOfViewAreRefused) {
+  // azimuth_fov_deg 28.8: beam centres within +-14.4.
+  const std::string error = ParseError(
+      WithKey("num_beams", "3, \"beam_angles_deg\": [-1, 2, 20]"));
+  EXPECT_TRUE(Contains(error, "key 'beam_angles_deg[2]': value 20 must be "
+                              "within +-azimuth_fov_deg/2 = 14.4"))
+      << error;
+  EXPECT_EQ(ParseError(WithKey("num_beams",
+                               "3, \"beam_angles_deg\": [-14.4, 2, 14.4]")),
+            "");
 }
 
 TEST_F(SonarJsonTest, BeamAnglesWrongCount) {

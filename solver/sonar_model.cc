@@ -22,12 +22,18 @@ bool SonarGeometry::Check(std::string* error) const {
     return Fail(error, "range_max_m = " + Num(range_max_m) +
                            " must be > range_min_m = " + Num(range_min_m));
   }
-  if (num_range_bins < 2) {
-    return Fail(error,
-                "num_range_bins = " + Num(num_range_bins) + " must be >= 2");
+  if (num_range_bins < 2 || num_range_bins > kMaxRangeBins) {
+    return Fail(error, "num_range_bins = " + std::to_string(num_range_bins) +
+                           " must be in [2, " + std::to_string(kMaxRangeBins) + "]");
   }
-  if (num_beams < 2) {
-    return Fail(error, "num_beams = " + Num(num_beams) + " must be >= 2");
+  if (num_beams < 2 || num_beams > kMaxBeams) {
+    return Fail(error, "num_beams = " + std::to_string(num_beams) + " must be in [2, " +
+                           std::to_string(kMaxBeams) + "]");
+  }
+  if (int64_t{num_range_bins} * num_beams > kMaxSonarPixels) {
+    return Fail(error, "num_range_bins = " + std::to_string(num_range_bins) +
+                           " times num_beams = " + std::to_string(num_beams) +
+                           " must be <= " + std::to_string(kMaxSonarPixels) + " pixels");
   }
   if (!std::isfinite(azimuth_fov_deg) || azimuth_fov_deg <= 0.0 ||
       azimuth_fov_deg >= 180.0) {
@@ -42,13 +48,17 @@ bool SonarGeometry::Check(std::string* error) const {
   if (!beam_angles_deg.empty()) {
     if (static_cast<int>(beam_angles_deg.size()) != num_beams) {
       return Fail(error, "beam_angles_deg has " + Num(beam_angles_deg.size()) +
-                             " values, num_beams = " + Num(num_beams));
+                             " values, num_beams = " + std::to_string(num_beams));
     }
     for (size_t j = 0; j < beam_angles_deg.size(); ++j) {
       const double a = beam_angles_deg[j];
-      if (!std::isfinite(a) || a <= -90.0 || a >= 90.0) {
+      // A beam centre outside the field of view is a table for another
+      // sonar (or a typo); the tolerance absorbs rounding of the edges.
+      const double half_fov = azimuth_fov_deg / 2.0;
+      if (!std::isfinite(a) || std::abs(a) > half_fov + 1e-6) {
         return Fail(error, "beam_angles_deg[" + Num(j) + "] = " + Num(a) +
-                               " must be in (-90, 90)");
+                               " must be within +-azimuth_fov_deg/2 = " +
+                               Num(half_fov));
       }
       if (j > 0 && a <= beam_angles_deg[j - 1]) {
         return Fail(error, "beam_angles_deg[" + Num(j) + "] = " + Num(a) +

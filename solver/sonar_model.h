@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -30,14 +31,22 @@ inline double RadToDeg(double rad) { return rad * 180.0 / kPi; }
 // The fields of sonar.json (FORMAT.md). Defaults describe an ARIS Explorer
 // 3000-like sensor: 128 beams over 30°, 14° elevation aperture, 512 bins of
 // about 3 mm starting at 2 m.
+// Upper bounds on the image size, checked before anything is allocated
+// (issue 21): 16384 range bins, 4096 beams, 2^22 pixels (16 MB per float
+// image). ARIS recordings reach about 4000 x 128; Table I is 512 x 128.
+constexpr int kMaxRangeBins = 16384;
+constexpr int kMaxBeams = 4096;
+constexpr int64_t kMaxSonarPixels = int64_t{1} << 22;
+
 struct SonarGeometry {
   double range_min_m = 2.0;       // near edge of the imaged range [m]
   double range_max_m = 3.536;     // far edge of the imaged range [m]
   int num_range_bins = 512;       // image rows H
   int num_beams = 128;            // image columns W
   double azimuth_fov_deg = 30.0;  // total azimuth aperture [deg]
-  // Optional beam-centre azimuths [deg], W strictly increasing values; when
-  // non-empty they override uniform spacing (ARIS beam tables).
+  // Optional beam-centre azimuths [deg], W strictly increasing values within
+  // ±azimuth_fov_deg/2; when non-empty they override uniform spacing (ARIS
+  // beam tables).
   std::vector<double> beam_angles_deg;
   double elevation_aperture_deg = 14.0;  // total elevation aperture [deg]
 

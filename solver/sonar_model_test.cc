@@ -54,6 +54,21 @@ TEST(SonarGeometryTest, CheckNamesTheBadField) {
        },
        "strictly increasing"},
       {[](SonarGeometry* g) { g->range_min_m = std::nan(""); }, "range_min_m"},
+      // Issue 21, cases 7 and 18: sizes bounded before anything is
+      // allocated; beam centres inside the field of view.
+      {[](SonarGeometry* g) { g->num_range_bins = 1000000000; },
+       "num_range_bins = 1000000000 must be in [2, 16384]"},
+      {[](SonarGeometry* g) { g->num_beams = 5000; }, "num_beams"},
+      {[](SonarGeometry* g) {
+         g->num_range_bins = 16384;
+         g->num_beams = 4096;
+       },
+       "must be <= 4194304 pixels"},
+      {[](SonarGeometry* g) {
+         g->num_beams = 2;
+         g->beam_angles_deg = {-10.0, 15.5};  // fov 30: at most 15
+       },
+       "beam_angles_deg[1] = 15.5 must be within +-azimuth_fov_deg/2 = 15"},
   };
   for (const Case& c : cases) {
     SonarGeometry geometry;

@@ -104,6 +104,8 @@ TEST(ImportArisCliTest, BadInputFailsWithOneLineAndNoOutput) {
       "--input " + dir + "/missing.aris",
       "--input " + kSample + " --frames 4:9",
       "--input " + kSample + " --range-bins 1",
+      // Issue 21, case 7: aborted, leaving empty folders behind.
+      "--input " + kSample + " --range-bins 1000000000",
       "--input " + kSample + " --model 3000",
       "--input " + kSample + " --poses " + dir + "/missing.tum",
   };
