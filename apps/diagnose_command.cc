@@ -9,6 +9,7 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/frame_solution.h"
+#include "io/elevation_map.h"
 #include "io/atomic_file.h"
 #include "io/diagnosis_outputs.h"
 #include "io/sequence.h"
@@ -73,7 +74,12 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
                             data, &elevation, &error) &&
               DiagnoseElevation(options, solver_options, data.problem,
                                 elevation, &diagnosis, &error);
-    if (ok && data.has_truth) {
+    // A truth map without a finite pixel has nothing to diagnose at or to
+    // calibrate against; like filter and label, it is accepted (issue 21,
+    // case 11), and the calibration is said to be undefined.
+    const bool truth_pixels =
+        data.has_truth && CountFinitePixels(data.truth_elevation_rad) > 0;
+    if (ok && truth_pixels) {
       DiagnosisOptions truth_options = options;
       truth_options.posterior = false;
       ok = DiagnoseElevation(truth_options, solver_options, data.problem,
@@ -106,6 +112,9 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
       std::cout << "; error within 2 sigma for "
                 << 100.0 * calibration.within_2_sigma << "% of "
                 << calibration.num_pixels << " pixels";
+    } else if (data.has_truth && !truth_pixels) {
+      std::cout << "; calibration undefined: the ground truth has no finite "
+                   "pixel";
     }
     std::cout << "; " << diagnosis.total_seconds << " s" << std::endl;
   }

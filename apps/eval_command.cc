@@ -14,7 +14,7 @@
 #include "eval/frame_metrics.h"
 #include "io/atomic_file.h"
 #include "io/eval_outputs.h"
-#include "io/npy_file.h"
+#include "io/elevation_map.h"
 #include "io/sequence.h"
 
 DEFINE_string(predictions, "",
@@ -26,25 +26,12 @@ namespace {
 
 constexpr char kName[] = "eval";
 
-// PRED/NAME.elevation.npy: the sonar's size; NaN (unsolved) is allowed,
-// ±inf is not a FORMAT.md elevation.
+// PRED/NAME.elevation.npy: the sonar's size, values under the rule of
+// io/elevation_map.h (NaN = no estimate, else within the aperture).
 bool LoadPrediction(const Sequence& sequence, const std::string& name,
                     Image* predicted, std::string* error) {
-  const std::string path = JoinPath(FLAGS_predictions, name + ".elevation.npy");
-  if (!ReadNpyFloat32(path, sequence.sonar.num_range_bins,
-                      sequence.sonar.num_beams, predicted, error)) {
-    return false;
-  }
-  for (int i = 0; i < predicted->rows(); ++i) {
-    for (int j = 0; j < predicted->cols(); ++j) {
-      if (std::isinf((*predicted)(i, j))) {
-        *error = path + ": value at (" + std::to_string(i) + ", " +
-                 std::to_string(j) + ") is infinite (NaN marks no estimate)";
-        return false;
-      }
-    }
-  }
-  return true;
+  return ReadElevationMap(JoinPath(FLAGS_predictions, name + ".elevation.npy"),
+                          sequence.sonar, predicted, error);
 }
 
 }  // namespace

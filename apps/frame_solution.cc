@@ -4,7 +4,7 @@
 #include <thread>
 
 #include "io/atomic_file.h"
-#include "io/npy_file.h"
+#include "io/elevation_map.h"
 
 namespace fls3d {
 
@@ -20,9 +20,9 @@ bool FrameSolution(const ElevationSolverOptions& options,
                    const TripletData& data, Image* elevation_rad,
                    std::string* error) {
   if (!solution_folder.empty()) {
-    return ReadNpyFloat32(JoinPath(solution_folder, name + ".elevation.npy"),
-                          data.problem.sonar->rows(),
-                          data.problem.sonar->cols(), elevation_rad, error);
+    return ReadElevationMap(JoinPath(solution_folder, name + ".elevation.npy"),
+                            data.problem.sonar->geometry(), elevation_rad,
+                            error);
   }
   ElevationSolution solution;
   SolveSummary summary;

@@ -2,6 +2,7 @@
 // sequence folder (FORMAT.md plus the extensions in datasets/README.md).
 #include <gflags/gflags.h>
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -53,12 +54,15 @@ bool CheckFlags(std::string* error) {
     s << "--seed = " << FLAGS_seed << " must be >= 0 (or -1 = the recipe's)";
   } else if (FLAGS_triplets < 0) {
     s << "--triplets = " << FLAGS_triplets << " must be >= 0";
-  } else if (FLAGS_speckle_sigma < 0.0 && FLAGS_speckle_sigma != -1.0) {
+  } else if (!(FLAGS_speckle_sigma >= 0.0 || FLAGS_speckle_sigma == -1.0) ||
+             !std::isfinite(FLAGS_speckle_sigma)) {
+    // NaN fails every comparison: it used to mean "keep" silently.
     s << "--speckle_sigma = " << FLAGS_speckle_sigma
-      << " must be >= 0 (or -1 = the recipe's)";
-  } else if (FLAGS_gaussian_sigma < 0.0 && FLAGS_gaussian_sigma != -1.0) {
+      << " must be a finite number >= 0 (or -1 = the recipe's)";
+  } else if (!(FLAGS_gaussian_sigma >= 0.0 || FLAGS_gaussian_sigma == -1.0) ||
+             !std::isfinite(FLAGS_gaussian_sigma)) {
     s << "--gaussian_sigma = " << FLAGS_gaussian_sigma
-      << " must be >= 0 (or -1 = the recipe's)";
+      << " must be a finite number >= 0 (or -1 = the recipe's)";
   } else if (FLAGS_threads < 0) {
     s << "--threads = " << FLAGS_threads << " must be >= 0";
   } else {

@@ -97,8 +97,13 @@ int RunSolve(int /*argc*/, char** /*argv*/) {
     if (data.has_truth) {
       const ElevationErrorStats stats =
           CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
-      std::cout << "; MAE " << stats.mae_rad << " rad over " << stats.num_pixels
-                << " pixels with ground truth";
+      if (stats.num_pixels > 0) {
+        std::cout << "; MAE " << stats.mae_rad << " rad over "
+                  << stats.num_pixels << " pixels with ground truth";
+      } else {
+        std::cout << "; MAE undefined: none of the " << stats.num_truth_pixels
+                  << " pixels with finite ground truth has an estimate";
+      }
     }
     std::cout << std::endl;
   }

@@ -7,6 +7,7 @@
 #ifndef FLS3D_EVAL_ELEVATION_ERROR_H_
 #define FLS3D_EVAL_ELEVATION_ERROR_H_
 
+#include <limits>
 #include <vector>
 
 #include "solver/image.h"
@@ -16,8 +17,10 @@ namespace fls3d {
 struct ElevationErrorStats {
   int num_pixels = 0;        // pixels with a finite estimate and truth
   int num_truth_pixels = 0;  // pixels with a finite truth
-  double mae_rad = 0.0;      // Eq. 18 with β = 1 [rad]; 0 when num_pixels = 0
-  double median_abs_error_rad = 0.0;  // [rad]; 0 when num_pixels = 0
+  // Undefined (NaN; null in JSON) when num_pixels = 0: no error is not a
+  // zero error (issue 21, case 10).
+  double mae_rad = std::numeric_limits<double>::quiet_NaN();  // Eq. 18, β = 1
+  double median_abs_error_rad = std::numeric_limits<double>::quiet_NaN();
   // num_pixels / num_truth_pixels, in [0, 1]; 0 without truth.
   double coverage() const {
     return num_truth_pixels > 0 ? double(num_pixels) / num_truth_pixels : 0.0;

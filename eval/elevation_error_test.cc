@@ -45,6 +45,11 @@ TEST(ElevationErrorTest, NoComparablePixelsGivesZeroCounts) {
   EXPECT_EQ(unsolved.num_pixels, 0);
   EXPECT_EQ(unsolved.num_truth_pixels, 4);
   EXPECT_EQ(unsolved.coverage(), 0.0);
+  // Issue 21, case 10: no pixel compared is an undefined error, not zero.
+  for (const ElevationErrorStats& s : {none, unsolved}) {
+    EXPECT_TRUE(std::isnan(s.mae_rad));
+    EXPECT_TRUE(std::isnan(s.median_abs_error_rad));
+  }
   EXPECT_EQ(CompareElevation(Image(2, 3), Image(3, 2)).num_truth_pixels, 0);
 }
 

@@ -3,6 +3,7 @@ add_library(fls3d_io
   atomic_file.cc
   surface_ply.cc
   distill_state.cc
+  elevation_map.cc
   diagnosis_outputs.cc
   eval_outputs.cc
   frames_csv.cc
@@ -20,9 +21,12 @@ add_library(fls3d_io
   motion_verdict.cc
 )
 target_include_directories(fls3d_io PUBLIC ${PROJECT_SOURCE_DIR})
+# libpng directly for decoding: OpenCV's decoder lets libpng print its own
+# messages to stderr before ours (issue 21, case 17).
+find_package(PNG REQUIRED)
 target_link_libraries(fls3d_io
   PUBLIC fls3d_solver fls3d_eval
-  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json PNG::PNG)
 target_include_directories(fls3d_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(BUILD_TESTING)

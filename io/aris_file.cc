@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace fls3d {
@@ -126,9 +127,18 @@ bool DecodeFrameHeader(const unsigned char* bytes, const std::string& path,
              " is too large for " + std::to_string(h.num_beams) + " beams";
     return false;
   }
-  if (!std::isfinite(h.sound_speed_mps) || h.sound_speed_mps <= 0.0f) {
-    *error = prefix + "SoundSpeed " + std::to_string(h.sound_speed_mps) +
-             " m/s is not a positive finite speed";
+  // Sound in water travels at 1400-1600 m/s (fresh water near 0 C to warm
+  // sea water); anything outside [kMinSoundSpeedMps, kMaxSoundSpeedMps] is a
+  // corrupt header, whose ranges would be nonsense (1e-33 m, 1e36 m).
+  if (!std::isfinite(h.sound_speed_mps) ||
+      h.sound_speed_mps < kMinSoundSpeedMps ||
+      h.sound_speed_mps > kMaxSoundSpeedMps) {
+    std::ostringstream value;
+    value << h.sound_speed_mps;
+    *error = prefix + "SoundSpeed " + value.str() +
+             " m/s is outside the speed of sound in water [" +
+             std::to_string(static_cast<int>(kMinSoundSpeedMps)) + ", " +
+             std::to_string(static_cast<int>(kMaxSoundSpeedMps)) + "] m/s";
     return false;
   }
   if (h.sample_period_us == 0) {

@@ -78,11 +78,16 @@ struct ArisFile {
 // Checks the file header signature, reads and validates frame 0's header and
 // derives the frame count. Errors are one line naming the file, the frame and
 // the field: a missing or short file, a bad signature, an unknown PingMode,
-// zero samples, a zero/negative/non-finite SoundSpeed, a zero SamplePeriod,
+// zero samples, a SoundSpeed outside [1300, 1800] m/s (water's physical
+// range, with margin), a zero SamplePeriod,
 // ReorderedSamples 0 (raw hardware order is not supported), or no complete
 // frame. Nothing is allocated from declared sizes before they are checked
 // against the file size.
 bool OpenArisFile(const std::string& path, ArisFile* file, std::string* error);
+
+// The SoundSpeed a frame header may declare [m/s].
+constexpr float kMinSoundSpeedMps = 1300.0f;
+constexpr float kMaxSoundSpeedMps = 1800.0f;
 
 // Reads and validates the header of frame `position` (0 <= position <
 // num_frames): signature, PingMode and the geometry fields as above, and the

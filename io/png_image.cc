@@ -1,7 +1,11 @@
 #include "io/png_image.h"
 
+#include <png.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -12,53 +16,155 @@ namespace {
 
 constexpr char kPngSignature[] = "\x89PNG\r\n\x1a\n";
 constexpr size_t kPngSignatureSize = 8;
+// The most pixels a PNG may decode to (64 MB at 16 bits), checked from its
+// header before the pixels are allocated.
+constexpr uint64_t kMaxDecodedPixels = uint64_t{1} << 25;
 
 std::string SizeText(int rows, int cols) {
   return std::to_string(rows) + " x " + std::to_string(cols) + " (rows x cols)";
 }
 
-// Reads and decodes a single-channel 8- or 16-bit PNG into `mat`, as stored
-// (IMREAD_UNCHANGED, so that colour and depth can be reported, not
-// converted).
-bool DecodeGreyPng(const std::string& path, int expected_rows,
-                   int expected_cols, cv::Mat* mat, std::string* error) {
-  std::string bytes;
-  if (!ReadFileToString(path, &bytes, error)) return false;
+// libpng's own handlers print "libpng error: ..." to stderr before we can
+// say which file it was (issue 21, case 17). Ours keep the message for the
+// one-line error that names the file, and drop warnings.
+struct PngSource {
+  const unsigned char* data = nullptr;
+  size_t size = 0;
+  size_t offset = 0;
+  char message[128] = "";
+};
+
+void PngError(png_structp png, png_const_charp message) {
+  auto* source = static_cast<PngSource*>(png_get_error_ptr(png));
+  std::snprintf(source->message, sizeof(source->message), "%s", message);
+  png_longjmp(png, 1);
+}
+
+void PngWarning(png_structp, png_const_charp) {}
+
+void PngRead(png_structp png, png_bytep out, size_t n) {
+  auto* source = static_cast<PngSource*>(png_get_io_ptr(png));
+  if (source->size - source->offset < n) {
+    png_error(png, "the file ends early (truncated)");
+  }
+  std::memcpy(out, source->data + source->offset, n);
+  source->offset += n;
+}
+
+struct PngHeader {
+  png_uint_32 rows = 0, cols = 0;
+  int bit_depth = 0, colour_type = 0, channels = 0;
+};
+
+// The two steps that can fail inside libpng, each with its own setjmp and
+// only plain locals (a longjmp skips destructors): the header (with the
+// transforms to 8 or 16 bits, native byte order), then the rows.
+bool ReadPngHeader(png_structp png, png_infop info, PngHeader* header) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_info(png, info);
+  header->rows = png_get_image_height(png, info);
+  header->cols = png_get_image_width(png, info);
+  header->colour_type = png_get_color_type(png, info);
+  if (header->colour_type == PNG_COLOR_TYPE_GRAY &&
+      png_get_bit_depth(png, info) < 8) {
+    png_set_expand_gray_1_2_4_to_8(png);
+  }
+  if (png_get_bit_depth(png, info) == 16) png_set_swap(png);
+  png_read_update_info(png, info);
+  header->bit_depth = png_get_bit_depth(png, info);
+  header->channels = png_get_channels(png, info);
+  if (header->colour_type == PNG_COLOR_TYPE_PALETTE) header->channels = 3;
+  return true;
+}
+
+bool ReadPngRows(png_structp png, png_infop info, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_image(png, rows);
+  png_read_end(png, nullptr);
+  return true;
+}
+
+// Decodes a single-channel 8- or 16-bit PNG (bytes read from `path`) into
+// `mat`, as stored, so that colour and depth can be reported, not converted.
+// The size is checked (expected, and at most kMaxDecodedPixels) before the
+// pixels are allocated.
+bool DecodeGreyPngBytes(const std::string& bytes, const std::string& path,
+                        int expected_rows, int expected_cols, cv::Mat* mat,
+                        std::string* error) {
+  PngSource source;
+  source.data = reinterpret_cast<const unsigned char*>(bytes.data());
+  source.size = bytes.size();
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &source,
+                                           &PngError, &PngWarning);
+  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
+  if (info == nullptr) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    *error = path + ": cannot start the PNG decoder";
+    return false;
+  }
+  png_set_read_fn(png, &source, &PngRead);
+  PngHeader header;
+  std::string problem;
+  cv::Mat decoded;
+  std::vector<png_bytep> row_pointers;
+  if (!ReadPngHeader(png, info, &header)) {
+    problem = "corrupt PNG (" + std::string(source.message) + ")";
+  } else if (header.colour_type != PNG_COLOR_TYPE_GRAY) {
+    problem = "colour PNG with " + std::to_string(header.channels) +
+              " channels, expected a single-channel grey image";
+  } else if (header.bit_depth != 8 && header.bit_depth != 16) {
+    problem = "unsupported PNG bit depth, expected 8 or 16 bits";
+  } else if (expected_rows > 0 && expected_cols > 0 &&
+             (header.rows != static_cast<png_uint_32>(expected_rows) ||
+              header.cols != static_cast<png_uint_32>(expected_cols))) {
+    problem = "image is " +
+              SizeText(static_cast<int>(header.rows),
+                       static_cast<int>(header.cols)) +
+              ", expected " + SizeText(expected_rows, expected_cols);
+  } else if (static_cast<uint64_t>(header.rows) * header.cols >
+             kMaxDecodedPixels) {
+    problem = "image is " + std::to_string(header.rows) + " x " +
+              std::to_string(header.cols) + ", more than " +
+              std::to_string(kMaxDecodedPixels) + " pixels";
+  } else {
+    decoded.create(static_cast<int>(header.rows), static_cast<int>(header.cols),
+                   header.bit_depth == 8 ? CV_8UC1 : CV_16UC1);
+    row_pointers.resize(header.rows);
+    for (png_uint_32 r = 0; r < header.rows; ++r) {
+      row_pointers[r] = decoded.ptr<png_byte>(static_cast<int>(r));
+    }
+    if (!ReadPngRows(png, info, row_pointers.data())) {
+      problem = "corrupt PNG (" + std::string(source.message) + ")";
+    }
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  if (!problem.empty()) {
+    *error = path + ": " + problem;
+    return false;
+  }
+  *mat = decoded;
+  return true;
+}
+
+bool CheckSignatureAndDecode(const std::string& bytes, const std::string& path,
+                             int expected_rows, int expected_cols,
+                             cv::Mat* mat, std::string* error) {
   if (bytes.size() < kPngSignatureSize ||
       bytes.compare(0, kPngSignatureSize, kPngSignature, kPngSignatureSize) !=
           0) {
     *error = path + ": not a PNG file (bad signature)";
     return false;
   }
-  cv::Mat decoded;
-  try {
-    const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
-                         bytes.data());
-    decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    decoded = cv::Mat();
-  }
-  if (decoded.empty()) {
-    *error = path + ": corrupt PNG (cannot be decoded)";
-    return false;
-  }
-  if (decoded.channels() != 1) {
-    *error = path + ": colour PNG with " + std::to_string(decoded.channels()) +
-             " channels, expected a single-channel grey image";
-    return false;
-  }
-  if (decoded.depth() != CV_8U && decoded.depth() != CV_16U) {
-    *error = path + ": unsupported PNG bit depth, expected 8 or 16 bits";
-    return false;
-  }
-  if (expected_rows > 0 && expected_cols > 0 &&
-      (decoded.rows != expected_rows || decoded.cols != expected_cols)) {
-    *error = path + ": image is " + SizeText(decoded.rows, decoded.cols) +
-             ", expected " + SizeText(expected_rows, expected_cols);
-    return false;
-  }
-  *mat = decoded;
-  return true;
+  return DecodeGreyPngBytes(bytes, path, expected_rows, expected_cols, mat,
+                            error);
+}
+
+bool DecodeGreyPng(const std::string& path, int expected_rows,
+                   int expected_cols, cv::Mat* mat, std::string* error) {
+  std::string bytes;
+  return ReadFileToString(path, &bytes, error) &&
+         CheckSignatureAndDecode(bytes, path, expected_rows, expected_cols,
+                                 mat, error);
 }
 
 bool EncodeAndWrite(const std::string& path, const cv::Mat& mat,
@@ -98,8 +204,17 @@ bool CheckWriteSize(const std::string& path, int rows, int cols, size_t size,
 
 bool ReadPngImage(const std::string& path, int expected_rows, int expected_cols,
                   Image* image, std::string* error) {
+  std::string bytes;
+  return ReadFileToString(path, &bytes, error) &&
+         ParsePngImage(bytes, path, expected_rows, expected_cols, image, error);
+}
+
+bool ParsePngImage(const std::string& bytes, const std::string& path,
+                   int expected_rows, int expected_cols, Image* image,
+                   std::string* error) {
   cv::Mat mat;
-  if (!DecodeGreyPng(path, expected_rows, expected_cols, &mat, error)) {
+  if (!CheckSignatureAndDecode(bytes, path, expected_rows, expected_cols, &mat,
+                               error)) {
     return false;
   }
   Image result(mat.rows, mat.cols);

@@ -1,5 +1,7 @@
-// Single-channel 8- and 16-bit PNG images and masks (FORMAT.md), through
-// OpenCV's imgcodecs. Intensity = pixel value / type maximum, in [0, 1].
+// Single-channel 8- and 16-bit PNG images and masks (FORMAT.md): decoded
+// with libpng directly (its own stderr messages silenced, every error one
+// line naming the file; at most 2^25 pixels), encoded with OpenCV's
+// imgcodecs. Intensity = pixel value / type maximum, in [0, 1].
 #ifndef FLS3D_IO_PNG_IMAGE_H_
 #define FLS3D_IO_PNG_IMAGE_H_
 
@@ -16,6 +18,10 @@ namespace fls3d {
 // files, colour images and other depths are errors naming the file.
 bool ReadPngImage(const std::string& path, int expected_rows, int expected_cols,
                   Image* image, std::string* error);
+// The same for the bytes of a PNG file; `path` is for messages.
+bool ParsePngImage(const std::string& bytes, const std::string& path,
+                   int expected_rows, int expected_cols, Image* image,
+                   std::string* error);
 // Writes intensities clamped to [0, 1] as a 16-bit PNG (or 8-bit when
 // bits == 8), atomically. Non-finite values are written as 0.
 bool WritePngImage(const std::string& path, const Image& image, int bits,

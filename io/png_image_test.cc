@@ -242,5 +242,32 @@ TEST_F(PngImageTest, SizeDiffersFromExpected) {
   EXPECT_TRUE(Contains(error, "expected 4 x 6"));
 }
 
+// Issue 21, case 17: a truncated PNG printed libpng's "PNG input buffer is
+// incomplete" (no file name) before our line. Now stderr stays silent and
+// the one error line names the file and the reason.
+TEST_F(PngImageTest, ATruncatedPngIsOneLineNamingTheFile) {
+  Image image(16, 16, 0.5f);
+  image(3, 4) = 0.25f;
+  const std::string path = Path("good.png");
+  std::string error;
+  ASSERT_TRUE(WritePngImage(path, image, 16, &error)) << error;
+  const std::string bytes = ReadText(path);
+  for (size_t keep : {size_t{20}, size_t{40}, bytes.size() - 20,
+                      bytes.size() - 1}) {
+    const std::string cut = WriteText("cut.png", bytes.substr(0, keep));
+    ::testing::internal::CaptureStderr();
+    const std::string message = ReadImageError(cut);
+    const std::string printed = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(printed, "") << keep;
+    EXPECT_TRUE(Contains(message, "cut.png: corrupt PNG (")) << message;
+    EXPECT_TRUE(IsOneLine(message)) << message;
+  }
+  // An intact file still decodes to the same levels.
+  Image back;
+  ASSERT_TRUE(ReadPngImage(path, 16, 16, &back, &error)) << error;
+  EXPECT_NEAR(back(3, 4), 0.25f, 1e-4);  // 16-bit levels
+  EXPECT_NEAR(back(0, 0), 0.5f, 1e-4);
+}
+
 }  // namespace
 }  // namespace fls3d

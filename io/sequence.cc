@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "io/atomic_file.h"
+#include "io/elevation_map.h"
 #include "io/npy_file.h"
 #include "io/png_image.h"
 #include "io/sonar_json.h"
@@ -156,10 +157,7 @@ bool LoadGroundTruthElevation(const Sequence& sequence, const std::string& name,
   *present = false;
   *elevation = Image();
   if (!FileExists(path)) return true;
-  if (!ReadNpyFloat32(path, sequence.sonar.num_range_bins,
-                      sequence.sonar.num_beams, elevation, error)) {
-    return false;
-  }
+  if (!ReadElevationMap(path, sequence.sonar, elevation, error)) return false;
   *present = true;
   return true;
 }
@@ -186,13 +184,17 @@ bool WriteSequenceMetadata(const std::string& root, const SonarGeometry& sonar,
   for (const char* folder : {"", "images", "masks", "elevation"}) {
     if (!MakeDirectories(JoinPath(root, folder), error)) return false;
   }
+  AtomicFileGroup group;  // sonar.json, frames.csv, triplets.csv together
   if (!WriteSonarJson(JoinPath(root, "sonar.json"), sonar, error) ||
       !WriteFramesCsv(JoinPath(root, "frames.csv"), frames, error)) {
     return false;
   }
   const std::string triplets_path = JoinPath(root, "triplets.csv");
-  if (!triplets.empty())
-    return WriteTripletsCsv(triplets_path, triplets, error);
+  if (!triplets.empty()) {
+    return WriteTripletsCsv(triplets_path, triplets, error) &&
+           group.Commit(error);
+  }
+  if (!group.Commit(error)) return false;
   // No triplets means FORMAT.md's default ones: a triplets.csv left by an
   // earlier write would silently override them, so it goes.
   std::error_code ec;
@@ -214,6 +216,7 @@ bool WriteFrame(const std::string& root, const std::string& name,
   }
   Sequence layout;
   layout.root = root;
+  AtomicFileGroup group;  // image, mask and truth of the frame together
   if (!MakeDirectories(JoinPath(root, "images"), error) ||
       !WritePngImage(layout.ImagePath(name), image, 16, error)) {
     return false;
@@ -238,7 +241,7 @@ bool WriteFrame(const std::string& root, const std::string& name,
       return false;
     }
   }
-  return true;
+  return group.Commit(error);
 }
 
 }  // namespace fls3d

@@ -39,9 +39,16 @@ std::string SolveReportJson(const std::string& name,
                  {"solved", solution.num_solved_pixels},
                  {"unseen", solution.num_unseen_pixels}};
   if (truth != nullptr) {
-    j["ground_truth"] = {{"num_pixels", truth->num_pixels},
-                         {"mae_rad", truth->mae_rad},
-                         {"median_abs_error_rad", truth->median_abs_error_rad}};
+    // An error over no pixel is undefined: null, never 0 (issue 21, case 10).
+    auto defined = [&](double v) {
+      return truth->num_pixels > 0 ? nlohmann::ordered_json(v)
+                                   : nlohmann::ordered_json();
+    };
+    j["ground_truth"] = {
+        {"num_pixels", truth->num_pixels},
+        {"num_truth_pixels", truth->num_truth_pixels},
+        {"mae_rad", defined(truth->mae_rad)},
+        {"median_abs_error_rad", defined(truth->median_abs_error_rad)}};
   }
   return j.dump(2) + "\n";
 }
@@ -110,6 +117,8 @@ bool WriteSolveOutputs(const std::string& folder, const std::string& name,
         ColourPicture(FanView(sonar, abs_error, fan_width), 0.0, top, "rad"));
     titles.push_back("|error| (fan)");
   }
+  // The report, written last, is the file that says the set is complete.
+  AtomicFileGroup group;
   return WriteNpyFloat32(JoinPath(folder, name + ".elevation.npy"),
                          solution.elevation_rad, error) &&
          WriteFileAtomically(JoinPath(folder, name + ".ply"),
@@ -121,7 +130,8 @@ bool WriteSolveOutputs(const std::string& folder, const std::string& name,
              JoinPath(folder, name + ".report.json"),
              SolveReportJson(name, summary, solution,
                              truth != nullptr ? &stats : nullptr),
-             error);
+             error) &&
+         group.Commit(error);
 }
 
 }  // namespace fls3d

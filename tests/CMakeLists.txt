@@ -57,3 +57,10 @@ add_test(NAME label_slurm_test
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/label_slurm_test.sh
           $<TARGET_FILE:fls3d> ${CMAKE_CURRENT_BINARY_DIR}/label_slurm_test)
 set_tests_properties(label_slurm_test PROPERTIES LABELS slurm TIMEOUT 420)
+
+# Issue 21's hostile inputs, end to end.
+fls3d_add_test(NAME hostile_cli_test
+  SOURCES hostile_cli_test.cc
+  LIBS fls3d_io nlohmann_json::nlohmann_json)
+target_include_directories(hostile_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(hostile_cli_test fls3d)
