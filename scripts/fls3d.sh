@@ -4,6 +4,8 @@
 #   bash scripts/fls3d.sh test      install what is missing, build, run all tests
 #   bash scripts/fls3d.sh sanitize  ASan + UBSan build (build-asan/), unit tests
 #   bash scripts/fls3d.sh format    check clang-format on every C++ file
+#   bash scripts/fls3d.sh fuzz      libFuzzer on every parser (build-fuzz/),
+#                                   FLS3D_FUZZ_SECONDS (20) each; fails on a find
 #   bash scripts/fls3d.sh build     install what is missing and build
 #   bash scripts/fls3d.sh torch-test  the optional LibTorch build (build-torch/):
 #                                   also installs libtorch-dev, python3-torch
@@ -22,6 +24,8 @@ PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev)
 # The k-d tree of the evaluation metrics (eval/cloud_metrics.cc).
 PACKAGES+=(libnanoflann-dev)
+# PNG decoding with our own error handlers (io/png_image.cc).
+PACKAGES+=(libpng-dev)
 # The test of the README's Python snippet (tests/label_readme_test.cc).
 PACKAGES+=(python3-numpy)
 # Only for the optional network (distill/, -DFLS3D_WITH_TORCH=ON): LibTorch,
@@ -30,6 +34,8 @@ TORCH_PACKAGES=(libtorch-dev python3-torch)
 # Only for the real-Slurm test of `fls3d label` (tests/label_slurm_test.sh);
 # scripts/slurm_local.sh also uses ss (iproute2) and pgrep (procps).
 SLURM_PACKAGES=(slurm-wlm munge iproute2 procps)
+# Only for the fuzzers (fuzz/, `fls3d.sh fuzz`): clang and its libFuzzer.
+FUZZ_PACKAGES=(clang libfuzzer-14-dev libclang-rt-14-dev)
 
 log() { printf '[fls3d] %s\n' "$*" >&2; }
 
@@ -83,7 +89,58 @@ demo() {
     "$out/motion_field_*/motion_field.png"
 }
 
+# Each harness of fuzz/ for FLS3D_FUZZ_SECONDS under ASan + UBSan: first the
+# kept regressions, then from the seeds (fuzz/corpus/NAME and the
+# repository's own files). A crash, leak or UB report fails the step and
+# leaves the input in build-fuzz/findings/NAME/ (keep it in
+# fuzz/regressions/NAME/ with the fix).
+fuzz() {
+  local dir=$ROOT/build-fuzz seconds=${FLS3D_FUZZ_SECONDS:-20}
+  cmake -S "$ROOT/fuzz" -B "$dir" -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+  cmake --build "$dir" -j"$JOBS"
+  declare -A seeds=(
+    [sonar_json]="datasets/sample/sonar.json"
+    [frames_csv]="datasets/sample/frames.csv"
+    [triplets_csv]="datasets/sample/triplets.csv"
+    [recipe]="datasets/recipes/sample.json datasets/recipes/wx.json"
+    [npy]="datasets/sample/elevation/000000.npy"
+    [png]="datasets/sample/masks/000000.png datasets/sample/images/000000.png"
+    [aris]="" [tum_poses]="" [label_record]="")
+  local failed=0
+  for name in aris frames_csv label_record npy png recipe sonar_json \
+    triplets_csv tum_poses; do
+    local corpus=$dir/corpus/$name findings=$dir/findings/$name
+    mkdir -p "$corpus" "$findings"
+    for f in ${seeds[$name]}; do cp "$ROOT/$f" "$corpus/"; done
+    [ -d "$ROOT/fuzz/corpus/$name" ] && cp "$ROOT/fuzz/corpus/$name/"* "$corpus/"
+    local regressions=()
+    [ -d "$ROOT/fuzz/regressions/$name" ] &&
+      regressions=("$ROOT/fuzz/regressions/$name"/*)
+    log "fuzz $name: ${seconds} s"
+    if [ ${#regressions[@]} -gt 0 ] &&
+      ! "$dir/${name}_fuzzer" "${regressions[@]}" >"$findings/log" 2>&1; then
+      log "fuzz $name: a kept regression fails again (see $findings/log)"
+      failed=1
+      continue
+    fi
+    if ! "$dir/${name}_fuzzer" -max_total_time="$seconds" -timeout=10 \
+      -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$findings/" \
+      -print_final_stats=1 "$corpus" >"$findings/log" 2>&1; then
+      log "fuzz $name: FOUND a problem, input in $findings/ (log: $findings/log)"
+      tail -n 30 "$findings/log" >&2
+      failed=1
+    else
+      grep -h "stat::number_of_executed_units" "$findings/log" >&2 || true
+    fi
+  done
+  return $failed
+}
+
 case "${1:-}" in
+  fuzz)
+    ensure_packages "${PACKAGES[@]}" "${FUZZ_PACKAGES[@]}"
+    fuzz
+    ;;
   build)
     ensure_packages "${PACKAGES[@]}"
     configure_and_build "$BUILD"
@@ -127,7 +184,7 @@ case "${1:-}" in
     log "clang-format: clean"
     ;;
   *)
-    sed -n '2,12p' "$0"
+    sed -n '2,14p' "$0"
     exit 2
     ;;
 esac

@@ -1,0 +1,15 @@
+// TUM trajectories (io/tum_poses.h), then the nearest-pose lookup.
+#include "fuzz/fuzz_file.h"
+#include "io/tum_poses.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace fls3d;
+  std::vector<TimedPose> poses;
+  std::string error;
+  if (!ReadTumPoses(WriteFuzzFile("poses.tum", data, size), &poses, &error)) {
+    CheckOneLine(error);
+    return 0;
+  }
+  NearestPose(poses, 0.0, 1.0);
+  return 0;
+}
