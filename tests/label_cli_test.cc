@@ -12,10 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "io/frames_csv.h"
 #include "io/label_manifest.h"
 #include "io/label_outputs.h"
 #include "io/npy_file.h"
@@ -140,6 +142,125 @@ TEST(LabelCliTest, KilledPartWayAndResumedLosesAndRedoesNothing) {
   fs::remove_all(dir);
 }
 
+// The soak (issue 21): `label` over 100 frames at 128x32, SIGKILLed at 20
+// random moments (seeded, so that a failure repeats) and restarted each
+// time, must end byte-identical to one uninterrupted run: every label
+// (.npy, .png), every completion record and the manifest. The reports and
+// diagnoses hold timings, so only their presence is compared.
+class LabelSoakTest : public ::testing::Test {
+ protected:
+  static constexpr int kCopies = 50;  // 100 triplets
+  static constexpr int kKills = 20;
+
+  void SetUp() override { dir_ = MakeTempDir("label_soak"); }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // An uninterrupted run; returns its duration [s].
+  double Reference(const std::string& seq, const std::string& out) {
+    const auto start = std::chrono::steady_clock::now();
+    const CliResult r = RunFls3d("label --dataset " + seq + " --output " +
+                                 out + " --threads 2");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                         start)
+        .count();
+  }
+
+  // One run on `seq`, killed after a random delay in [0, 2 * mean_s].
+  // False when it finished before the kill.
+  bool KilledRun(const std::string& seq, const std::string& out,
+                 double mean_s, std::mt19937* random) {
+    const pid_t pid = Spawn(
+        {"label", "--dataset", seq, "--output", out, "--threads", "2"});
+    EXPECT_GT(pid, 0);
+    std::uniform_real_distribution<double> delay_s(0.0, 2.0 * mean_s);
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(delay_s(*random)));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+    return WIFSIGNALED(status);
+  }
+
+  // Everything but timings equal, and no temporaries left.
+  void ExpectSameLabels(const std::string& reference, const std::string& out) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(out)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+      names.insert(name);
+    }
+    int compared = 0;
+    for (const auto& e : fs::directory_iterator(reference)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_TRUE(names.count(name)) << name << " is missing";
+      const std::string ext = e.path().extension().string();
+      if (ext == ".npy" || ext == ".png" || ext == ".done" ||
+          name == "manifest.csv") {
+        EXPECT_EQ(ReadWholeFile(out + "/" + name),
+                  ReadWholeFile(reference + "/" + name))
+            << name;
+        ++compared;
+      }
+    }
+    EXPECT_EQ(compared, 2 * kCopies * 5 + 1);  // 4 labels + record, manifest
+  }
+
+  std::string dir_;
+};
+
+TEST_F(LabelSoakTest, TwentyKillsEndByteIdenticalToOneRun) {
+  const std::string seq = MakeSampleCopies(dir_ + "/seq", kCopies);
+  const double seconds = Reference(seq, dir_ + "/reference");
+  const std::string out = dir_ + "/out";
+  std::mt19937 random(21);
+  int kills = 0;
+  while (kills < kKills && KilledRun(seq, out, seconds / kKills, &random)) {
+    ++kills;
+  }
+  EXPECT_EQ(kills, kKills) << "the runs finished before all kills";
+  const CliResult last = RunFls3d("label --dataset " + seq + " --output " +
+                                  out + " --threads 2");
+  ASSERT_EQ(last.exit_code, 0) << last.err;
+  ExpectSameLabels(dir_ + "/reference", out);
+}
+
+// Case 1 under kills: the first half of the killed runs label dataset A,
+// the rest a copy B whose source poses moved; the end must be B's labels,
+// as one uninterrupted run on B writes them.
+TEST_F(LabelSoakTest, KillsAcrossAChangedDatasetEndWithTheNewLabels) {
+  const std::string a = MakeSampleCopies(dir_ + "/a", kCopies);
+  const std::string b = MakeSampleCopies(dir_ + "/b", kCopies);
+  std::vector<FramePose> frames;
+  std::string error;
+  ASSERT_TRUE(ReadFramesCsv(b + "/frames.csv", &frames, &error)) << error;
+  for (FramePose& f : frames) {
+    if (f.name.find("_prev") != std::string::npos) {
+      f.world_from_sonar.translation.x() += 0.02;
+    }
+  }
+  ASSERT_TRUE(WriteFramesCsv(b + "/frames.csv", frames, &error)) << error;
+  // Both datasets are reached through one path, as a user who replaced the
+  // folder's contents would.
+  const std::string seq = dir_ + "/seq";
+  const double seconds = Reference(b, dir_ + "/reference_b");
+  fs::create_directory_symlink(a, seq);
+  const std::string out = dir_ + "/out";
+  std::mt19937 random(1021);
+  for (int kill = 0; kill < kKills; ++kill) {
+    if (kill == kKills / 2) {
+      fs::remove(seq);
+      fs::create_directory_symlink(b, seq);
+    }
+    if (!KilledRun(seq, out, seconds / kKills, &random)) break;
+  }
+  const CliResult last = RunFls3d("label --dataset " + seq + " --output " +
+                                  out + " --threads 2");
+  ASSERT_EQ(last.exit_code, 0) << last.err;
+  // Paths are resolved (seq -> b), so the records name b in both folders.
+  ExpectSameLabels(dir_ + "/reference_b", out);
+}
+
 TEST(LabelCliTest, BadFlagsAreOneLineErrorsWithoutOutput) {
   const std::string dir = MakeTempDir("label_bad");
   const std::string sample = std::string(FLS3D_SOURCE_DIR) + "/datasets/sample";
@@ -147,7 +268,7 @@ TEST(LabelCliTest, BadFlagsAreOneLineErrorsWithoutOutput) {
   const std::pair<std::string, std::string> cases[] = {
       {"--shard 3/2", "flag --shard = '3/2': shard index 3 must be in [0, 2)"},
       {"--shard 1", "flag --shard = '1' is not of the form i/N"},
-      {"--threads -1", "flag --threads = -1 must be >= 0"},
+      {"--threads -1", "flag --threads = -1 must be in [0, "},
       {"--beta 2", "flag --beta"},
       {"--frame nope", "no triplet has target frame 'nope'"},
       {"--sweep_hypotheses 0", "sweep"},
@@ -247,6 +368,15 @@ TEST(LabelCliTest, ShardsAndTheirMerge) {
       RunFls3d("label --merge " + dir + "/shard_0 --output " + dir + "/merged");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("shard 1/2 is missing"), std::string::npos) << bad.err;
+  // Issue 21, case 3: the output may not be one of the shards.
+  const std::string manifest_0 = ReadWholeFile(dir + "/shard_0/manifest.csv");
+  const CliResult into_shard = RunFls3d("label --merge " + dir + "/shard_0," +
+                                        dir + "/shard_1 --output " + dir +
+                                        "/shard_0");
+  EXPECT_EQ(into_shard.exit_code, 2);
+  EXPECT_NE(into_shard.err.find("is shard folder"), std::string::npos)
+      << into_shard.err;
+  EXPECT_EQ(ReadWholeFile(dir + "/shard_0/manifest.csv"), manifest_0);
   const CliResult r = RunFls3d("label --merge " + dir + "/shard_0," + dir +
                                "/shard_1 --output " + dir + "/merged");
   ASSERT_EQ(r.exit_code, 0) << r.err;
