@@ -13,7 +13,6 @@
 namespace fls3d {
 namespace {
 
-
 std::string Basename(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
@@ -53,8 +52,8 @@ bool CheckFlagBounds(const Command& command, std::string* error) {
     }
     int64_t value = 0;
     const std::string& text = flag.current_value;
-    const auto r = std::from_chars(text.data(), text.data() + text.size(),
-                                   value);
+    const auto r =
+        std::from_chars(text.data(), text.data() + text.size(), value);
     if (r.ec == std::errc() && r.ptr == text.data() + text.size() &&
         value >= bound.min && value <= bound.max) {
       continue;
@@ -99,8 +98,9 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
   gflags::SetUsageMessage(command.usage);
   gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
   if (*argc > 1) {
-    *exit_code = ReportError(
-        command.name, std::string("unexpected argument '") + Excerpt((*argv)[1]) + "'");
+    *exit_code =
+        ReportError(command.name, std::string("unexpected argument '") +
+                                      Excerpt((*argv)[1]) + "'");
     return false;
   }
   std::vector<gflags::CommandLineFlagInfo> flags;

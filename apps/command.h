@@ -39,8 +39,9 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
 int MaxThreads();
 
 // Upper bounds of the flags that size allocations, checked before anything
-// is allocated (issue 21, cases 5-7; docs/hostile_input.md): a flag a command takes
-// outside its bounds is an error naming the flag, its value and the bounds.
+// is allocated (issue 21, cases 5-7; docs/hostile_input.md): a flag a command
+// takes outside its bounds is an error naming the flag, its value and the
+// bounds.
 struct FlagBound {
   const char* name;
   int64_t min;

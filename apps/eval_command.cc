@@ -13,8 +13,8 @@
 #include "apps/common_flags.h"
 #include "eval/frame_metrics.h"
 #include "io/atomic_file.h"
-#include "io/eval_outputs.h"
 #include "io/elevation_map.h"
+#include "io/eval_outputs.h"
 #include "io/sequence.h"
 
 DEFINE_string(predictions, "",

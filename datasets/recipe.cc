@@ -293,8 +293,8 @@ bool ParseSplits(const Json* j, ObjectReader& parent,
     }
     if (!sr.Finish()) return false;
     if (split.triplets < 1 || split.triplets > kMaxTriplets) {
-      return sr.Fail("triplets", "= " + Num(split.triplets) +
-                                     " must be in [1, 100000]");
+      return sr.Fail("triplets",
+                     "= " + Num(split.triplets) + " must be in [1, 100000]");
     }
     if (split.table1_triplets == 0) split.table1_triplets = split.triplets;
     if (split.table1_triplets < 1 || split.table1_triplets > kMaxTriplets) {

@@ -33,6 +33,7 @@ add_library(fuzz_parsers STATIC
   ${ROOT}/io/sonar_json.cc
   ${ROOT}/io/triplets_csv.cc
   ${ROOT}/io/tum_poses.cc
+  ${ROOT}/solver/rigid_motion.cc
   ${ROOT}/solver/sonar_model.cc
   ${ROOT}/datasets/recipe.cc
   ${ROOT}/datasets/albedo.cc

@@ -19,8 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (ParseLabelManifest(text, "manifest.csv", &rows, &error)) {
     // What was read writes back and reads again to the same rows.
     std::vector<LabelRecord> again;
-    if (!ParseLabelManifest(LabelManifestCsv(rows), "again", &again,
-                            &error) ||
+    if (!ParseLabelManifest(LabelManifestCsv(rows), "again", &again, &error) ||
         again.size() != rows.size()) {
       std::abort();
     }

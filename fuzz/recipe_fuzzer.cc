@@ -6,8 +6,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace fls3d;
   Recipe recipe;
   std::string error;
-  if (!ReadRecipe(WriteFuzzFile("recipe.json", data, size), &recipe,
-                  &error)) {
+  if (!ReadRecipe(WriteFuzzFile("recipe.json", data, size), &recipe, &error)) {
     CheckOneLine(error);
     return 0;
   }

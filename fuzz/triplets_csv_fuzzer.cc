@@ -7,8 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace fls3d;
   static const std::vector<FramePose> frames = [] {
     std::vector<FramePose> f;
-    for (const char* name : {"a", "b", "c", "000000_prev", "000000",
-                             "000000_next"}) {
+    for (const char* name :
+         {"a", "b", "c", "000000_prev", "000000", "000000_next"}) {
       FramePose pose;
       pose.name = name;
       f.push_back(pose);

@@ -243,8 +243,8 @@ TEST_F(ArisFileTest, BadSoundSpeedIsAnError) {
   ArisFile file;
   std::string error;
   // Issue 21, case 13: 1e-30 and 3e38 m/s gave ranges of 1e-33 m and 1e36 m.
-  for (float speed : {0.0f, -1500.0f, NAN, INFINITY, 1e-30f, 3e38f, 1299.0f,
-                      1801.0f}) {
+  for (float speed :
+       {0.0f, -1500.0f, NAN, INFINITY, 1e-30f, 3e38f, 1299.0f, 1801.0f}) {
     std::string bytes = bytes_;
     PatchF32(&bytes, FrameOffset(0) + 464, speed);
     const std::string path = Write("speed.aris", bytes);

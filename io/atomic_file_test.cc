@@ -169,8 +169,8 @@ TEST_F(AtomicFileTest, AGroupThatFailsOnAFullDiskChangesNothing) {
     FileSizeLimit full(100);
     AtomicFileGroup group;
     ASSERT_TRUE(WriteFileAtomically(a, "new a", &error)) << error;
-    EXPECT_FALSE(WriteFileAtomically(Path("b"), std::string(1000, 'b'),
-                                     &error));
+    EXPECT_FALSE(
+        WriteFileAtomically(Path("b"), std::string(1000, 'b'), &error));
     EXPECT_TRUE(Contains(error, "write failed")) << error;
   }  // no Commit: a's temporary goes too
   EXPECT_EQ(ReadText(a), "old a");

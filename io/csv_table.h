@@ -98,8 +98,7 @@ inline bool ParseCsvTable(const std::string& text, const std::string& path,
         if (found < 0) {
           *error = path + ":" + std::to_string(line_number) +
                    ": header is missing column '" + name + "' (expected " +
-                   JoinNames(required) + ", got '" + Excerpt(Trim(line)) +
-                   "')";
+                   JoinNames(required) + ", got '" + Excerpt(Trim(line)) + "')";
           return false;
         }
         table->column.push_back(found);

@@ -103,8 +103,8 @@ TEST_F(EvalOutputsTest, AFullDiskLeavesTheOldSetWhole) {
   {
     // Room for the new eval_frames.csv, not for the new eval.json.
     FileSizeLimit full(new_frames.size() + 8);
-    EXPECT_FALSE(WriteEvalOutputs(dir_, {"seq", "pred"}, EvalOptions(),
-                                  frames, &error));
+    EXPECT_FALSE(
+        WriteEvalOutputs(dir_, {"seq", "pred"}, EvalOptions(), frames, &error));
   }
   EXPECT_TRUE(Contains(error, "write failed")) << error;
   EXPECT_EQ(ReadText(Path("eval_frames.csv")), old_frames);

@@ -4,9 +4,9 @@
 #include <limits>
 #include <map>
 
-#include "io/excerpt.h"
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
+#include "io/excerpt.h"
 
 namespace fls3d {
 namespace {
@@ -75,9 +75,9 @@ bool ReadFramesCsv(const std::string& path, std::vector<FramePose>* frames,
     }
     const auto inserted = line_of_name.emplace(frame.name, row.line);
     if (!inserted.second) {
-      *error = where + "column 'name': duplicate frame name '" + Excerpt(frame.name) +
-               "' (first on line " + std::to_string(inserted.first->second) +
-               ")";
+      *error = where + "column 'name': duplicate frame name '" +
+               Excerpt(frame.name) + "' (first on line " +
+               std::to_string(inserted.first->second) + ")";
       return false;
     }
     double v[7];  // tx, ty, tz, qx, qy, qz, qw

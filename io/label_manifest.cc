@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <sstream>
 
-#include "io/excerpt.h"
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
+#include "io/excerpt.h"
 #include "solver/check_error.h"
 
 namespace fls3d {
@@ -97,7 +97,8 @@ bool ParseNumber(const std::string& field, const std::string& where,
   const std::from_chars_result r = std::from_chars(field.data(), last, *value);
   if (r.ec != std::errc() || r.ptr != last || !std::isfinite(*value) ||
       *value < 0.0) {
-    return Fail(error, where + ": '" + Excerpt(field) + "' is not a number >= 0");
+    return Fail(error,
+                where + ": '" + Excerpt(field) + "' is not a number >= 0");
   }
   return true;
 }
@@ -107,7 +108,8 @@ bool ParseCount(const std::string& field, const std::string& where, int* value,
   const char* last = field.data() + field.size();
   const std::from_chars_result r = std::from_chars(field.data(), last, *value);
   if (field.empty() || r.ec != std::errc() || r.ptr != last || *value < 0) {
-    return Fail(error, where + ": '" + Excerpt(field) + "' is not an integer >= 0");
+    return Fail(error,
+                where + ": '" + Excerpt(field) + "' is not an integer >= 0");
   }
   return true;
 }

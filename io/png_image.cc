@@ -117,10 +117,10 @@ bool DecodeGreyPngBytes(const std::string& bytes, const std::string& path,
   } else if (expected_rows > 0 && expected_cols > 0 &&
              (header.rows != static_cast<png_uint_32>(expected_rows) ||
               header.cols != static_cast<png_uint_32>(expected_cols))) {
-    problem = "image is " +
-              SizeText(static_cast<int>(header.rows),
-                       static_cast<int>(header.cols)) +
-              ", expected " + SizeText(expected_rows, expected_cols);
+    problem =
+        "image is " +
+        SizeText(static_cast<int>(header.rows), static_cast<int>(header.cols)) +
+        ", expected " + SizeText(expected_rows, expected_cols);
   } else if (static_cast<uint64_t>(header.rows) * header.cols >
              kMaxDecodedPixels) {
     problem = "image is " + std::to_string(header.rows) + " x " +
@@ -147,8 +147,8 @@ bool DecodeGreyPngBytes(const std::string& bytes, const std::string& path,
 }
 
 bool CheckSignatureAndDecode(const std::string& bytes, const std::string& path,
-                             int expected_rows, int expected_cols,
-                             cv::Mat* mat, std::string* error) {
+                             int expected_rows, int expected_cols, cv::Mat* mat,
+                             std::string* error) {
   if (bytes.size() < kPngSignatureSize ||
       bytes.compare(0, kPngSignatureSize, kPngSignature, kPngSignatureSize) !=
           0) {
@@ -163,8 +163,8 @@ bool DecodeGreyPng(const std::string& path, int expected_rows,
                    int expected_cols, cv::Mat* mat, std::string* error) {
   std::string bytes;
   return ReadFileToString(path, &bytes, error) &&
-         CheckSignatureAndDecode(bytes, path, expected_rows, expected_cols,
-                                 mat, error);
+         CheckSignatureAndDecode(bytes, path, expected_rows, expected_cols, mat,
+                                 error);
 }
 
 bool EncodeAndWrite(const std::string& path, const cv::Mat& mat,

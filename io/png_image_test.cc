@@ -252,8 +252,8 @@ TEST_F(PngImageTest, ATruncatedPngIsOneLineNamingTheFile) {
   std::string error;
   ASSERT_TRUE(WritePngImage(path, image, 16, &error)) << error;
   const std::string bytes = ReadText(path);
-  for (size_t keep : {size_t{20}, size_t{40}, bytes.size() - 20,
-                      bytes.size() - 1}) {
+  for (size_t keep :
+       {size_t{20}, size_t{40}, bytes.size() - 20, bytes.size() - 1}) {
     const std::string cut = WriteText("cut.png", bytes.substr(0, keep));
     ::testing::internal::CaptureStderr();
     const std::string message = ReadImageError(cut);

@@ -3,12 +3,12 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
-#include <nlohmann/json.hpp>
 
-#include "io/excerpt.h"
 #include "io/atomic_file.h"
+#include "io/excerpt.h"
 
 namespace fls3d {
 namespace {

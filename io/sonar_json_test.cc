@@ -143,6 +143,9 @@ TEST_F(SonarJsonTest, RoundTripsArisBeamTable) {
   }
   ASSERT_EQ(geometry.beam_angles_deg.size(), 128u);
   geometry.num_beams = 128;
+  // The table's centres reach 15.0068 deg: its field of view is wider than
+  // the default 30 (import-aris takes it from the table's edges).
+  geometry.azimuth_fov_deg = 30.1;
   std::string error;
   ASSERT_TRUE(geometry.Check(&error)) << error;
 
@@ -243,10 +246,11 @@ TEST_F(SonarJsonTest, ADuplicatedKeyIsRefused) {
 
 TEST_F(SonarJsonTest, BeamAnglesOutsideTheFieldOfViewAreRefused) {
   // azimuth_fov_deg 28.8: beam centres within +-14.4.
-  const std::string error = ParseError(
-      WithKey("num_beams", "3, \"beam_angles_deg\": [-1, 2, 20]"));
-  EXPECT_TRUE(Contains(error, "key 'beam_angles_deg[2]': value 20 must be "
-                              "within +-azimuth_fov_deg/2 = 14.4"))
+  const std::string error =
+      ParseError(WithKey("num_beams", "3, \"beam_angles_deg\": [-1, 2, 20]"));
+  EXPECT_TRUE(Contains(error,
+                       "key 'beam_angles_deg[2]': value 20 must be "
+                       "within +-azimuth_fov_deg/2 = 14.4"))
       << error;
   EXPECT_EQ(ParseError(WithKey("num_beams",
                                "3, \"beam_angles_deg\": [-14.4, 2, 14.4]")),

@@ -3,9 +3,9 @@
 #include <map>
 #include <set>
 
-#include "io/excerpt.h"
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
+#include "io/excerpt.h"
 
 namespace fls3d {
 namespace {
@@ -39,7 +39,8 @@ bool ReadTripletsCsv(const std::string& path,
       names[k] = row.fields[table.column[k]];
       if (known.count(names[k]) == 0) {
         *error = where + "column '" + TripletColumns()[k] +
-                 "': unknown frame '" + Excerpt(names[k]) + "' (not in frames.csv)";
+                 "': unknown frame '" + Excerpt(names[k]) +
+                 "' (not in frames.csv)";
         return false;
       }
     }
@@ -53,9 +54,9 @@ bool ReadTripletsCsv(const std::string& path,
     }
     const auto inserted = line_of_target.emplace(names[0], row.line);
     if (!inserted.second) {
-      *error = where + "column 'target': duplicate target '" + Excerpt(names[0]) +
-               "' (first on line " + std::to_string(inserted.first->second) +
-               ")";
+      *error = where + "column 'target': duplicate target '" +
+               Excerpt(names[0]) + "' (first on line " +
+               std::to_string(inserted.first->second) + ")";
       return false;
     }
     result.push_back(Triplet{names[0], names[1], names[2]});

@@ -33,8 +33,7 @@ bool MergeLabelShards(const std::vector<std::string>& shard_folders,
   for (const std::string& folder : shard_folders) {
     if (SameFolder(folder, output)) {
       return Fail(error, "the output folder " + output + " is shard folder " +
-                             folder +
-                             "; merge into a folder of its own");
+                             folder + "; merge into a folder of its own");
     }
   }
   std::vector<LabelRecord> rows;

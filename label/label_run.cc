@@ -179,8 +179,8 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
       same_inputs = LabelFingerprint(options.frame, sequence, all[shard[k]],
                                      &now, &ignored) &&
                     now == records[k].inputs;
-      summary->num_changed += wanted[k] && !same_inputs &&
-                              records[k].status != kLabelFailed;
+      summary->num_changed +=
+          wanted[k] && !same_inputs && records[k].status != kLabelFailed;
       // The image path is relative to the output folder: taken from the
       // sequence as it is now, not from the record's run.
       records[k].image =
@@ -188,8 +188,8 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     }
     const bool finished =
         recorded && same_inputs && IsFinished(output, records[k]);
-    listed[k] = finished || (recorded && same_inputs &&
-                             records[k].status == kLabelFailed);
+    listed[k] = finished ||
+                (recorded && same_inputs && records[k].status == kLabelFailed);
     total += wanted[k];
     if (finished) {
       summary->num_resumed += wanted[k];

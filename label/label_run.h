@@ -6,10 +6,10 @@
 // frame's labels depend only on the frame, so the outputs are identical for
 // any worker count.
 // Resuming: frames whose completion record says they are finished, on the
-// same inputs and options (label/label_fingerprint.h), are skipped; everything else is (re)labelled, and temporary files a killed run
-// left are removed first. A lock (OUT/.label.lock, flock) keeps two runs out
-// of one folder at the same time.
-// manifest.csv is rebuilt from the records, atomically, every
+// same inputs and options (label/label_fingerprint.h), are skipped; everything
+// else is (re)labelled, and temporary files a killed run left are removed
+// first. A lock (OUT/.label.lock, flock) keeps two runs out of one folder at
+// the same time. manifest.csv is rebuilt from the records, atomically, every
 // `manifest_interval_s` while the run lasts and at its end, rows in triplet
 // order.
 #ifndef FLS3D_LABEL_LABEL_RUN_H_
@@ -42,8 +42,8 @@ struct LabelRunOptions {
 };
 
 struct LabelRunSummary {
-  int num_frames = 0;    // selected triplets
-  int num_resumed = 0;   // found finished and skipped
+  int num_frames = 0;   // selected triplets
+  int num_resumed = 0;  // found finished and skipped
   // recorded by an earlier run on other inputs or options: labelled again
   int num_changed = 0;
   int num_labelled = 0;  // labelled by this run (any status but failed)

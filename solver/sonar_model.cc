@@ -24,16 +24,19 @@ bool SonarGeometry::Check(std::string* error) const {
   }
   if (num_range_bins < 2 || num_range_bins > kMaxRangeBins) {
     return Fail(error, "num_range_bins = " + std::to_string(num_range_bins) +
-                           " must be in [2, " + std::to_string(kMaxRangeBins) + "]");
+                           " must be in [2, " + std::to_string(kMaxRangeBins) +
+                           "]");
   }
   if (num_beams < 2 || num_beams > kMaxBeams) {
-    return Fail(error, "num_beams = " + std::to_string(num_beams) + " must be in [2, " +
-                           std::to_string(kMaxBeams) + "]");
+    return Fail(error, "num_beams = " + std::to_string(num_beams) +
+                           " must be in [2, " + std::to_string(kMaxBeams) +
+                           "]");
   }
   if (int64_t{num_range_bins} * num_beams > kMaxSonarPixels) {
     return Fail(error, "num_range_bins = " + std::to_string(num_range_bins) +
                            " times num_beams = " + std::to_string(num_beams) +
-                           " must be <= " + std::to_string(kMaxSonarPixels) + " pixels");
+                           " must be <= " + std::to_string(kMaxSonarPixels) +
+                           " pixels");
   }
   if (!std::isfinite(azimuth_fov_deg) || azimuth_fov_deg <= 0.0 ||
       azimuth_fov_deg >= 180.0) {
@@ -47,8 +50,9 @@ bool SonarGeometry::Check(std::string* error) const {
   }
   if (!beam_angles_deg.empty()) {
     if (static_cast<int>(beam_angles_deg.size()) != num_beams) {
-      return Fail(error, "beam_angles_deg has " + Num(beam_angles_deg.size()) +
-                             " values, num_beams = " + std::to_string(num_beams));
+      return Fail(error,
+                  "beam_angles_deg has " + Num(beam_angles_deg.size()) +
+                      " values, num_beams = " + std::to_string(num_beams));
     }
     for (size_t j = 0; j < beam_angles_deg.size(); ++j) {
       const double a = beam_angles_deg[j];

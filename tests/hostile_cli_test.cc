@@ -1,9 +1,8 @@
 // End-to-end regressions of issue 21 ("hostile input"): each case as the
 // user met it, through the fls3d binary. Cases 1-4 and the parsers' own
 // rules have unit tests beside their code (label/, io/).
-#include <sys/stat.h>
-
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -137,8 +136,8 @@ TEST_F(HostileCliTest, AllNanTruthIsUndefinedNotZeroAndAcceptedByAll) {
   EXPECT_NE(solve.out.find("MAE undefined: none of the 0 pixels"),
             std::string::npos)
       << solve.out;
-  const nlohmann::json report = nlohmann::json::parse(
-      ReadWholeFile(dir_ + "/solve/000000.report.json"));
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadWholeFile(dir_ + "/solve/000000.report.json"));
   EXPECT_TRUE(report["ground_truth"]["mae_rad"].is_null()) << report.dump();
   EXPECT_EQ(report["ground_truth"]["num_pixels"], 0);
   const CliResult diagnose = RunFls3d("diagnose" + args + dir_ + "/diagnose");
@@ -170,8 +169,8 @@ TEST_F(HostileCliTest, InfiniteOrOutOfApertureElevationsAreErrors) {
   std::string error;
   ASSERT_TRUE(WriteNpyFloat32(dir_ + "/pred/000000.elevation.npy",
                               Image(128, 32, 1.0f), &error));
-  const CliResult r = RunFls3d("eval --predictions " + dir_ + "/pred" + args +
-                               dir_ + "/eval");
+  const CliResult r =
+      RunFls3d("eval --predictions " + dir_ + "/pred" + args + dir_ + "/eval");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("value 1 at (0, 0) is outside the aperture"),
             std::string::npos)

@@ -158,8 +158,8 @@ class LabelSoakTest : public ::testing::Test {
   // An uninterrupted run; returns its duration [s].
   double Reference(const std::string& seq, const std::string& out) {
     const auto start = std::chrono::steady_clock::now();
-    const CliResult r = RunFls3d("label --dataset " + seq + " --output " +
-                                 out + " --threads 2");
+    const CliResult r = RunFls3d("label --dataset " + seq + " --output " + out +
+                                 " --threads 2");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                          start)
@@ -168,10 +168,10 @@ class LabelSoakTest : public ::testing::Test {
 
   // One run on `seq`, killed after a random delay in [0, 2 * mean_s].
   // False when it finished before the kill.
-  bool KilledRun(const std::string& seq, const std::string& out,
-                 double mean_s, std::mt19937* random) {
-    const pid_t pid = Spawn(
-        {"label", "--dataset", seq, "--output", out, "--threads", "2"});
+  bool KilledRun(const std::string& seq, const std::string& out, double mean_s,
+                 std::mt19937* random) {
+    const pid_t pid =
+        Spawn({"label", "--dataset", seq, "--output", out, "--threads", "2"});
     EXPECT_GT(pid, 0);
     std::uniform_real_distribution<double> delay_s(0.0, 2.0 * mean_s);
     std::this_thread::sleep_for(
@@ -219,8 +219,8 @@ TEST_F(LabelSoakTest, TwentyKillsEndByteIdenticalToOneRun) {
     ++kills;
   }
   EXPECT_EQ(kills, kKills) << "the runs finished before all kills";
-  const CliResult last = RunFls3d("label --dataset " + seq + " --output " +
-                                  out + " --threads 2");
+  const CliResult last =
+      RunFls3d("label --dataset " + seq + " --output " + out + " --threads 2");
   ASSERT_EQ(last.exit_code, 0) << last.err;
   ExpectSameLabels(dir_ + "/reference", out);
 }
@@ -254,8 +254,8 @@ TEST_F(LabelSoakTest, KillsAcrossAChangedDatasetEndWithTheNewLabels) {
     }
     if (!KilledRun(seq, out, seconds / kKills, &random)) break;
   }
-  const CliResult last = RunFls3d("label --dataset " + seq + " --output " +
-                                  out + " --threads 2");
+  const CliResult last =
+      RunFls3d("label --dataset " + seq + " --output " + out + " --threads 2");
   ASSERT_EQ(last.exit_code, 0) << last.err;
   // Paths are resolved (seq -> b), so the records name b in both folders.
   ExpectSameLabels(dir_ + "/reference_b", out);
@@ -370,9 +370,9 @@ TEST(LabelCliTest, ShardsAndTheirMerge) {
   EXPECT_NE(bad.err.find("shard 1/2 is missing"), std::string::npos) << bad.err;
   // Issue 21, case 3: the output may not be one of the shards.
   const std::string manifest_0 = ReadWholeFile(dir + "/shard_0/manifest.csv");
-  const CliResult into_shard = RunFls3d("label --merge " + dir + "/shard_0," +
-                                        dir + "/shard_1 --output " + dir +
-                                        "/shard_0");
+  const CliResult into_shard =
+      RunFls3d("label --merge " + dir + "/shard_0," + dir +
+               "/shard_1 --output " + dir + "/shard_0");
   EXPECT_EQ(into_shard.exit_code, 2);
   EXPECT_NE(into_shard.err.find("is shard folder"), std::string::npos)
       << into_shard.err;
