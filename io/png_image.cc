@@ -77,7 +77,7 @@ bool ReadPngHeader(png_structp png, png_infop info, PngHeader* header) {
   return true;
 }
 
-bool ReadPngRows(png_structp png, png_infop info, png_bytepp rows) {
+bool ReadPngRows(png_structp png, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_read_image(png, rows);
   png_read_end(png, nullptr);
@@ -133,7 +133,7 @@ bool DecodeGreyPngBytes(const std::string& bytes, const std::string& path,
     for (png_uint_32 r = 0; r < header.rows; ++r) {
       row_pointers[r] = decoded.ptr<png_byte>(static_cast<int>(r));
     }
-    if (!ReadPngRows(png, info, row_pointers.data())) {
+    if (!ReadPngRows(png, row_pointers.data())) {
       problem = "corrupt PNG (" + std::string(source.message) + ")";
     }
   }

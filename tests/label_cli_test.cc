@@ -215,7 +215,10 @@ TEST_F(LabelSoakTest, TwentyKillsEndByteIdenticalToOneRun) {
   const std::string out = dir_ + "/out";
   std::mt19937 random(21);
   int kills = 0;
-  while (kills < kKills && KilledRun(seq, out, seconds / kKills, &random)) {
+  // The 20 runs together get about half the work's time, so that every
+  // kill lands before the work is done.
+  while (kills < kKills &&
+         KilledRun(seq, out, seconds / (2 * kKills), &random)) {
     ++kills;
   }
   EXPECT_EQ(kills, kKills) << "the runs finished before all kills";
@@ -252,7 +255,7 @@ TEST_F(LabelSoakTest, KillsAcrossAChangedDatasetEndWithTheNewLabels) {
       fs::remove(seq);
       fs::create_directory_symlink(b, seq);
     }
-    if (!KilledRun(seq, out, seconds / kKills, &random)) break;
+    if (!KilledRun(seq, out, seconds / (2 * kKills), &random)) break;
   }
   const CliResult last =
       RunFls3d("label --dataset " + seq + " --output " + out + " --threads 2");
