@@ -109,14 +109,15 @@ TEST_F(LabelRunTest, ResumingRedoesOnlyWhatIsNotFinished) {
   EXPECT_EQ(info.num_finished, 4);
 }
 
-// Issue 21, case 1: a resume on a copy of the dataset with other source
-// poses must not keep the labels of the first dataset.
+// Issue 21, case 1: a resume on the dataset with other source poses must
+// not keep the labels of the first poses. (Another dataset folder is
+// refused as a whole: RefusesAFolderOfAnotherSequence.)
 TEST_F(LabelRunTest, ResumingOnChangedInputsLabelsAgain) {
   const std::string out = Path("out");
   Run(out, 2);
   const std::string before = ReadText(out + "/c1_000000.elevation.npy");
   // The same frames, but c1's source poses moved by 5 cm.
-  const std::string changed = MakeSampleCopies(Path("changed"), 2);
+  const std::string changed = seq_;
   std::vector<FramePose> frames;
   std::string error;
   ASSERT_TRUE(ReadFramesCsv(changed + "/frames.csv", &frames, &error));
@@ -158,25 +159,24 @@ TEST_F(LabelRunTest, ResumingOnChangedInputsLabelsAgain) {
   EXPECT_EQ(summary.num_changed, 1);
 }
 
-// Issue 21, case 2: the manifest's image paths follow the dataset's place
-// now, not the one of the run that labelled the frame.
-TEST_F(LabelRunTest, ResumedRowsPointAtTheDatasetOfThisRun) {
-  const std::string out = Path("out");
-  Run(out, 2, "0/2");
+// Issue 21, case 2: the manifest's image paths are relative to where the
+// output folder is now, not where it was when the frame was labelled.
+TEST_F(LabelRunTest, ResumedRowsPointAtTheDatasetFromHere) {
+  Run(Path("out"), 2, "0/2");
   fs::create_directories(Path("deeper"));
-  fs::rename(seq_, Path("deeper/seq"));
+  fs::rename(Path("out"), Path("deeper/out"));
+  const std::string out = Path("deeper/out");
   LabelRunOptions options;
   LabelRunSummary summary;
   std::string error;
-  ASSERT_TRUE(RunLabelling(options, Path("deeper/seq"), out, &summary, &error))
-      << error;
+  ASSERT_TRUE(RunLabelling(options, seq_, out, &summary, &error)) << error;
   EXPECT_EQ(summary.num_resumed, 2);  // same bytes: nothing to redo
   EXPECT_EQ(summary.num_changed, 0);
   std::vector<LabelRecord> rows;
   ASSERT_TRUE(ReadLabelManifest(out + "/manifest.csv", &rows, &error));
   ASSERT_EQ(rows.size(), 4u);
   for (const LabelRecord& r : rows) {
-    EXPECT_EQ(r.image, "../deeper/seq/images/" + r.frame + ".png");
+    EXPECT_EQ(r.image, "../../seq/images/" + r.frame + ".png");
   }
 }
 

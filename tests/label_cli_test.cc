@@ -228,39 +228,37 @@ TEST_F(LabelSoakTest, TwentyKillsEndByteIdenticalToOneRun) {
   ExpectSameLabels(dir_ + "/reference", out);
 }
 
-// Case 1 under kills: the first half of the killed runs label dataset A,
-// the rest a copy B whose source poses moved; the end must be B's labels,
-// as one uninterrupted run on B writes them.
+// Case 1 under kills: the first half of the killed runs label the dataset
+// as it was, the rest after its source poses moved (frames.csv replaced in
+// place; another folder would be refused); the end must be the labels of
+// the moved poses, as one uninterrupted run writes them.
 TEST_F(LabelSoakTest, KillsAcrossAChangedDatasetEndWithTheNewLabels) {
-  const std::string a = MakeSampleCopies(dir_ + "/a", kCopies);
-  const std::string b = MakeSampleCopies(dir_ + "/b", kCopies);
+  const std::string seq = MakeSampleCopies(dir_ + "/seq", kCopies);
+  const std::string frames_a = ReadWholeFile(seq + "/frames.csv");
   std::vector<FramePose> frames;
   std::string error;
-  ASSERT_TRUE(ReadFramesCsv(b + "/frames.csv", &frames, &error)) << error;
+  ASSERT_TRUE(ReadFramesCsv(seq + "/frames.csv", &frames, &error)) << error;
   for (FramePose& f : frames) {
     if (f.name.find("_prev") != std::string::npos) {
       f.world_from_sonar.translation.x() += 0.02;
     }
   }
-  ASSERT_TRUE(WriteFramesCsv(b + "/frames.csv", frames, &error)) << error;
-  // Both datasets are reached through one path, as a user who replaced the
-  // folder's contents would.
-  const std::string seq = dir_ + "/seq";
-  const double seconds = Reference(b, dir_ + "/reference_b");
-  fs::create_directory_symlink(a, seq);
+  ASSERT_TRUE(WriteFramesCsv(seq + "/frames.csv", frames, &error)) << error;
+  const std::string frames_b = ReadWholeFile(seq + "/frames.csv");
+  const double seconds = Reference(seq, dir_ + "/reference_b");
+  std::ofstream(seq + "/frames.csv", std::ios::binary) << frames_a;
   const std::string out = dir_ + "/out";
   std::mt19937 random(1021);
   for (int kill = 0; kill < kKills; ++kill) {
     if (kill == kKills / 2) {
-      fs::remove(seq);
-      fs::create_directory_symlink(b, seq);
+      std::ofstream(seq + "/frames.csv", std::ios::binary) << frames_b;
     }
     if (!KilledRun(seq, out, seconds / (2 * kKills), &random)) break;
   }
+  std::ofstream(seq + "/frames.csv", std::ios::binary) << frames_b;
   const CliResult last =
       RunFls3d("label --dataset " + seq + " --output " + out + " --threads 2");
   ASSERT_EQ(last.exit_code, 0) << last.err;
-  // Paths are resolved (seq -> b), so the records name b in both folders.
   ExpectSameLabels(dir_ + "/reference_b", out);
 }
 
