@@ -98,7 +98,8 @@ TEST(RecipeTest, BadRecipesGiveErrorsNamingFileAndKey) {
        },
        "bad.json: splits.test.triplets = 2e+09 must be in [1, 100000]"},
       {[](nlohmann::json* j) { (*j)["sonar"]["num_range_bins"] = 1e9; },
-       "bad.json: sonar.num_range_bins = 1000000000 must be in [2, 16384]"},
+       "bad.json: sonar: key 'num_range_bins': value 1000000000 must be in "
+       "[2, 16384]"},
       {[](nlohmann::json* j) { (*j)["terrain"]["cell_m"] = 0.001; },
        "bad.json: terrain.extent_m / cell_m = 24000 must be <= 5000"},
       {[](nlohmann::json* j) {

@@ -81,7 +81,8 @@ TEST_F(HostileCliTest, HugeSizesAreRefusedBeforeAllocating) {
   recipe["sonar"]["num_range_bins"] = 1e9;
   std::ofstream(dir_ + "/big.json") << recipe.dump();
   ExpectRefused("simulate --recipe " + dir_ + "/big.json",
-                "sonar.num_range_bins = 1000000000 must be in [2, 16384]");
+                "sonar: key 'num_range_bins': value 1000000000 must be in "
+                "[2, 16384]");
   nlohmann::json sonar =
       nlohmann::json::parse(ReadWholeFile(kSample + "/sonar.json"));
   sonar["num_range_bins"] = 1000000000;
