@@ -93,11 +93,14 @@ TEST(RecipeTest, BadRecipesGiveErrorsNamingFileAndKey) {
       {[](nlohmann::json* j) { (*j)["splits"]["test"]["triplets"] = 0; },
        "bad.json: splits.test.triplets = 0 must be in [1, 100000]"},
       // Issue 21, case 7: sizes that drive allocations are bounded.
+      {[](nlohmann::json* j) { (*j)["splits"]["test"]["triplets"] = 1000000; },
+       "bad.json: splits.test.triplets = 1e+06 must be in [1, 100000]"},
       {[](nlohmann::json* j) {
-         (*j)["splits"]["test"]["triplets"] = 2000000000;
+         (*j)["sonar"] = {
+             {"range_min_m", 2.0},      {"range_max_m", 3.536},
+             {"num_range_bins", 1e9},   {"num_beams", 32},
+             {"azimuth_fov_deg", 30.0}, {"elevation_aperture_deg", 14.0}};
        },
-       "bad.json: splits.test.triplets = 2e+09 must be in [1, 100000]"},
-      {[](nlohmann::json* j) { (*j)["sonar"]["num_range_bins"] = 1e9; },
        "bad.json: sonar: key 'num_range_bins': value 1000000000 must be in "
        "[2, 16384]"},
       {[](nlohmann::json* j) { (*j)["terrain"]["cell_m"] = 0.001; },
