@@ -173,6 +173,7 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
       ColourPicture(FanView(sonar, log_post, fan_width), lo, hi, unit)};
   const std::vector<std::string> titles = {"sigma_data", "sigma",
                                            "sigma_data (fan)", "sigma (fan)"};
+  AtomicFileGroup group;  // all files of the frame, or none
   if (context.calibration != nullptr && !context.calibration->bands.empty() &&
       !WritePicture(JoinPath(folder, name + ".reliability.png"),
                     ReliabilityPicture(*context.calibration, aperture),
@@ -187,7 +188,8 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
                       Montage(pictures, titles), error) &&
          WriteFileAtomically(JoinPath(folder, name + ".diagnosis.json"),
                              DiagnosisJson(name, options, diagnosis, context),
-                             error);
+                             error) &&
+         group.Commit(error);
 }
 
 }  // namespace fls3d
