@@ -115,6 +115,8 @@ bool WriteOneFrame(const Recipe& recipe, const SonarModel& sonar,
   summary->non_bijective_fraction +=
       signal > 0 ? static_cast<double>(non_bijective) / signal : 0.0;
   Image image = frame.intensity;
+  ApplyReceiverGain(recipe.noise, noise_seed, sonar.geometry().range_min_m,
+                    sonar.range_resolution_m(), &image);
   ApplySensorNoise(recipe.noise, noise_seed, &image);
   const std::string& name = frame_out.name;
   if (!WriteFrame(root, name, image, &mask,

@@ -87,5 +87,41 @@ TEST(NoiseTest, SensorNoiseIsSeededAndMeanPreserving) {
   EXPECT_NEAR(sum / a.size(), 0.5, 0.01);
 }
 
+// Per-frame receiver gain: one factor for the whole frame (gain jitter),
+// a power of range (TVG drift), seeded, and independent between seeds.
+TEST(NoiseTest, ReceiverGainIsPerFrameAndSmoothInRange) {
+  SensorNoiseOptions options;
+  options.gain_jitter = 0.1;
+  std::vector<double> gains;
+  for (uint64_t seed = 1; seed <= 200; ++seed) {
+    Image image(8, 4, 0.5f);
+    ApplyReceiverGain(options, seed, 2.0, 0.01, &image);
+    for (float v : image.values()) ASSERT_EQ(v, image(0, 0));
+    gains.push_back(std::log(image(0, 0) / 0.5));
+  }
+  double mean = 0.0, var = 0.0;
+  for (double g : gains) mean += g / gains.size();
+  for (double g : gains) var += (g - mean) * (g - mean) / gains.size();
+  EXPECT_NEAR(std::sqrt(var), 0.1, 0.02);
+  EXPECT_NEAR(mean, 0.0, 0.03);
+
+  options.gain_jitter = 0.0;
+  options.tvg_jitter = 0.5;
+  Image a(100, 2, 0.4f), b(100, 2, 0.4f);
+  ApplyReceiverGain(options, 3, 2.0, 0.02, &a);
+  ApplyReceiverGain(options, 3, 2.0, 0.02, &b);
+  EXPECT_EQ(a.values(), b.values());
+  // factor = (r / r_mid)^δ: log factor is linear in log r with one slope.
+  const double r0 = 2.01, r1 = 2.99, rmid = 3.0;
+  const double delta0 = std::log(a(0, 0) / 0.4) / std::log(r0 / rmid);
+  const double delta1 = std::log(a(49, 0) / 0.4) / std::log(r1 / rmid);
+  EXPECT_NEAR(delta0, delta1, 1e-3 * std::abs(delta0) + 1e-4);
+  EXPECT_GT(std::abs(delta0), 1e-3);
+  // Off by default: the image is untouched.
+  Image c(4, 4, 0.3f);
+  ApplyReceiverGain(SensorNoiseOptions(), 3, 2.0, 0.02, &c);
+  for (float v : c.values()) EXPECT_EQ(v, 0.3f);
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -216,7 +216,9 @@ bool ParseRenderer(const Json& j, ObjectReader& parent, RendererOptions* o) {
       !r.Number("lambert_exponent", &o->lambert_exponent) ||
       !r.Number("tvg_exponent", &o->tvg_exponent) ||
       !r.Number("absorption_db_per_m", &o->absorption_db_per_m) ||
-      !r.Number("min_graze_deg", &o->min_graze_deg) || !r.Finish()) {
+      !r.Number("min_graze_deg", &o->min_graze_deg) ||
+      !r.Number("vertical_beam_sigma_deg", &o->vertical_beam_sigma_deg) ||
+      !r.Finish()) {
     return false;
   }
   std::string message;
@@ -226,7 +228,9 @@ bool ParseRenderer(const Json& j, ObjectReader& parent, RendererOptions* o) {
 bool ParseNoise(const Json& j, ObjectReader& parent, SensorNoiseOptions* o) {
   ObjectReader r(j, parent.source(), parent.Key("noise"), parent.error());
   if (!r.Number("speckle_looks", &o->speckle_looks) ||
-      !r.Number("gaussian_sigma", &o->gaussian_sigma) || !r.Finish()) {
+      !r.Number("gaussian_sigma", &o->gaussian_sigma) ||
+      !r.Number("gain_jitter", &o->gain_jitter) ||
+      !r.Number("tvg_jitter", &o->tvg_jitter) || !r.Finish()) {
     return false;
   }
   std::string message;

@@ -102,6 +102,14 @@ TEST(RecipeTest, BadRecipesGiveErrorsNamingFileAndKey) {
        "bad.json: sonar"},
       {[](nlohmann::json* j) { (*j)["noise"]["speckle_looks"] = -2; },
        "bad.json: noise.speckle_looks = -2"},
+      {[](nlohmann::json* j) { (*j)["noise"]["gain_jitter"] = 2; },
+       "bad.json: noise.gain_jitter = 2"},
+      {[](nlohmann::json* j) { (*j)["noise"]["tvg_jitter"] = -1; },
+       "bad.json: noise.tvg_jitter = -1"},
+      {[](nlohmann::json* j) {
+         (*j)["renderer"]["vertical_beam_sigma_deg"] = -3;
+       },
+       "bad.json: renderer.vertical_beam_sigma_deg = -3"},
       {[](nlohmann::json* j) { (*j)["objects"]["kinds"] = {"pyramid"}; },
        "bad.json: objects.kinds: \"pyramid\""},
       {[](nlohmann::json* j) { (*j)["output"]["ground_truth"] = "some"; },

@@ -117,6 +117,11 @@ bool RendererOptions::Check(std::string* error) const {
     return Fail(
         error, "min_graze_deg = " + Num(min_graze_deg) + " must be in (0, 45)");
   }
+  if (!(vertical_beam_sigma_deg >= 0.0 && vertical_beam_sigma_deg <= 90.0)) {
+    return Fail(error,
+                "vertical_beam_sigma_deg = " + Num(vertical_beam_sigma_deg) +
+                    " must be in [0, 90]");
+  }
   if (num_threads < 0) {
     return Fail(error, "num_threads = " + Num(num_threads) + " must be >= 0");
   }
@@ -148,6 +153,12 @@ void RenderSonarFrame(const Scene& scene, const SonarModel& sonar,
   const double n_minus_1 = options.lambert_exponent - 1.0;
   const double range_power = options.tvg_exponent - 2.0;
   const double d_r = sonar.range_resolution_m();
+  const double beam_sigma_rad = DegToRad(options.vertical_beam_sigma_deg);
+  auto beam_pattern = [&](double elevation_rad) {
+    if (!(beam_sigma_rad > 0.0)) return 1.0;
+    const double u = elevation_rad / beam_sigma_rad;
+    return std::exp(-0.5 * u * u);
+  };
 
   ParallelFor(cols, options.num_threads, [&](int j) {
     ColumnBins bins(rows);
@@ -172,7 +183,8 @@ void RenderSonarFrame(const Scene& scene, const SonarModel& sonar,
         const double cos_incidence = std::max(0.0, -hit.normal.dot(dir));
         ray.weight = hit.reflectivity * std::pow(cos_incidence, n_minus_1) *
                      std::pow(hit.range_m, range_power) *
-                     std::exp(absorption * hit.range_m);
+                     std::exp(absorption * hit.range_m) *
+                     beam_pattern(ray.elevation_rad);
       }
       // Joined neighbours share their cells as a segment; the rest keep half
       // a cell at their own range.

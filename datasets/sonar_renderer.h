@@ -58,7 +58,11 @@ struct RendererOptions {
   double tvg_exponent = 2.0;         // time-varying gain r^tvg (0 = none)
   double absorption_db_per_m = 0.3;  // one-way absorption [dB/m]
   double min_graze_deg = 2.0;  // steeper range steps break a segment [deg]
-  int num_threads = 0;         // 0 = all cores; output does not depend on it
+  // Vertical (elevation) beam pattern, two-way: a ray at elevation φ is
+  // weighted by exp(-φ² / (2 σ²)), so a point's brightness depends on its
+  // elevation within the aperture (ω_x and t_z change it). 0 = uniform.
+  double vertical_beam_sigma_deg = 0.0;
+  int num_threads = 0;  // 0 = all cores; output does not depend on it
 
   bool Check(std::string* error) const;
 };

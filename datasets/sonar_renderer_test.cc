@@ -115,6 +115,31 @@ TEST(SonarRendererTest, FlatSeabedHasNoStripesAndPhysicalFalloff) {
   EXPECT_GT(frame.intensity(2, j), 3.0 * frame.intensity(sonar.rows() - 3, j));
 }
 
+// The vertical beam pattern weights each bin by exp(-φ²/(2σ²)) of its
+// elevation: on a flat seabed, bin by bin, against the uniform pattern.
+TEST(SonarRendererTest, VerticalBeamPatternDimsByElevation) {
+  const SonarGeometry geometry = SmallSonar();
+  const SonarModel sonar(geometry);
+  const Mount mount = FitMount(geometry, 0.9);
+  const Rigid3d pose = MountedPose(mount, 2.0, 4.0, 0.0, 0.0);
+  RendererOptions options = FastOptions();
+  RenderedFrame uniform, patterned;
+  RenderSonarFrame(FlatScene(), sonar, pose, options, &uniform);
+  options.vertical_beam_sigma_deg = 3.0;
+  RenderSonarFrame(FlatScene(), sonar, pose, options, &patterned);
+  const int j = sonar.cols() / 2;
+  int checked = 0;
+  for (int i = 2; i < sonar.rows() - 2; ++i) {
+    if (!(uniform.intensity(i, j) > 0.01)) continue;
+    const double u = uniform.elevation_rad(i, j) / DegToRad(3.0);
+    EXPECT_NEAR(patterned.intensity(i, j) / uniform.intensity(i, j),
+                std::exp(-0.5 * u * u), 0.03)
+        << "row " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, sonar.rows() / 2);
+}
+
 TEST(SonarRendererTest, BoxCastsShadowOfPredictedLength) {
   SonarGeometry geometry = SmallSonar();
   geometry.num_range_bins = 512;  // 3 mm bins, as the ARIS
