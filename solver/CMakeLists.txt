@@ -6,6 +6,8 @@ add_library(fls3d_solver
   elevation_pyramid.cc
   elevation_solver.cc
   elevation_sweep.cc
+  gain_field.cc
+  photometric_fit.cc
   inverse_warp.cc
   motion_field.cc
   pixel_data_cost.cc
@@ -25,9 +27,11 @@ if(BUILD_TESTING)
       elevation_diagnosis_test.cc
       elevation_pyramid_test.cc
       elevation_solver_test.cc
+      gain_field_test.cc
       inverse_warp_test.cc
       motion_field_test.cc
       photometric_cost_test.cc
+      photometric_fit_test.cc
       pixel_data_cost_test.cc
       robust_l1_test.cc
       rigid_motion_test.cc

@@ -10,6 +10,7 @@
 
 #include "solver/check_error.h"
 #include "solver/elevation_objective.h"
+#include "solver/photometric_fit.h"
 #include "solver/selected_inversion.h"
 
 namespace fls3d {
@@ -136,6 +137,11 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   // The objective at the point, linearized: data rows first.
   ElevationObjective objective(solver_options, data, index, std::move(phi));
   if (solver_options.photometric_compensation) objective.FitCompensation();
+  if (solver_options.photometric_model) {
+    std::vector<GainField> gain_fields;  // the solver's model at the point
+    FitGainFields(solver_options.gain_field, data, objective.warps(),
+                  &objective.cache(), &gain_fields);
+  }
   objective.cache().Update();
   ceres::Problem& problem = objective.problem();
   ceres::Problem::EvaluateOptions evaluate;

@@ -35,6 +35,8 @@ class ElevationObjective {
   std::vector<double>& phi() { return phi_; }
   const std::vector<int>& index() const { return index_; }
   WarpCache& cache() { return *cache_; }
+  // One per source (the cache's).
+  const std::vector<InverseWarp>& warps() const { return warps_; }
 
   // Blocks of the data terms (photometric and SSIM) and of the smoothness.
   const std::vector<ceres::ResidualBlockId>& data_blocks() const {

@@ -57,6 +57,8 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     s << "function_tolerance = " << function_tolerance << " must be > 0";
   } else if (photometric_compensation && !use_warp_cache) {
     s << "photometric_compensation needs use_warp_cache";
+  } else if (photometric_model && !use_warp_cache) {
+    s << "photometric_model needs use_warp_cache";
   } else if (compensation_bands < 1) {
     s << "compensation_bands = " << compensation_bands << " must be >= 1";
   } else if (pyramid_levels < 1) {
@@ -64,11 +66,23 @@ bool ElevationSolverOptions::Check(std::string* error) const {
   } else if (num_threads < 1) {
     s << "num_threads = " << num_threads << " must be >= 1";
   } else {
-    std::string sweep_error;
-    if (!sweep.Check(&sweep_error)) s << "sweep." << sweep_error;
+    std::string sub_error;
+    if (!sweep.Check(&sub_error)) {
+      s << "sweep." << sub_error;
+    } else if (!gain_field.Check(&sub_error)) {
+      s << "gain_field." << sub_error;
+    } else if (!fit.Check(&sub_error)) {
+      s << "fit." << sub_error;
+    }
   }
   if (error != nullptr) *error = s.str();
   return s.str().empty();
+}
+
+ElevationSolverOptions PreviousSolverDefaults() {
+  ElevationSolverOptions options;
+  options.photometric_model = false;
+  return options;
 }
 
 std::string SolveSummary::BriefReport() const {
@@ -175,6 +189,11 @@ bool SolveElevation(const ElevationSolverOptions& options,
   ElevationObjective objective(options, data, std::move(index), std::move(phi));
   ceres::Problem& problem = objective.problem();
   if (options.photometric_compensation) objective.FitCompensation();
+  std::vector<GainField> gain_fields;
+  if (options.photometric_model) {
+    FitGainFields(options.gain_field, data, objective.warps(),
+                  &objective.cache(), &gain_fields);
+  }
   summary->num_parameters = static_cast<int>(objective.phi().size());
   summary->num_residual_blocks = problem.NumResidualBlocks();
   summary->setup_seconds = Now() - setup_start;
@@ -214,10 +233,18 @@ bool SolveElevation(const ElevationSolverOptions& options,
     // With compensation, a second round refits the gains at the first
     // round's elevations (the sweep's are biased by the very brightness
     // change being compensated) and refines again.
-    const int rounds = options.photometric_compensation ? 2 : 1;
+    const bool from_sweep = coarse_start.empty();
+    const int rounds = options.photometric_compensation ||
+                               (options.photometric_model && from_sweep)
+                           ? 2
+                           : 1;
     for (int round = 0; round < rounds; ++round) {
-      if (round > 0) {
+      if (round > 0 && options.photometric_compensation) {
         objective.FitCompensation();
+      }
+      if (round > 0 && options.photometric_model) {
+        FitGainFields(options.gain_field, data, objective.warps(),
+                      &objective.cache(), &gain_fields);
       }
       ceres::Solver::Summary ceres_summary;
       ceres::Solve(solver_options, &problem, &ceres_summary);
@@ -254,6 +281,9 @@ bool SolveElevation(const ElevationSolverOptions& options,
         static_cast<float>(std::min(std::max(v, -bound), bound));
     solution->solved[p] = 1;
   }
+  summary->fit = AssessPhotometricFit(
+      options.fit, options.photometric_model ? &options.gain_field : nullptr,
+      data, solution->elevation_rad);
   summary->total_seconds = Now() - start;
   return true;
 }

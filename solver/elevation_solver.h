@@ -26,6 +26,8 @@
 
 #include "solver/elevation_problem.h"
 #include "solver/elevation_sweep.h"
+#include "solver/gain_field.h"
+#include "solver/photometric_fit.h"
 
 namespace fls3d {
 
@@ -63,6 +65,17 @@ struct ElevationSolverOptions {
   // pixels warped outside a source's signal bias the band gains.
   bool photometric_compensation = false;
   int compensation_bands = 8;  // >= 1 bands of range rows
+  // The photometric model (solver/gain_field.h), on by default: a smooth
+  // gain field per source (bilinear over range x azimuth nodes), fitted
+  // robustly with a weak prior towards 1 at the start elevations of every
+  // pyramid level and held fixed in the refinement; at the coarsest level,
+  // whose start is the sweep's (biased by the very brightness change), a
+  // second round refits it at the first round's elevations. Needs
+  // use_warp_cache. Measured in benchmarks/robustness_matrix.cc
+  // (docs/photometric_model.md).
+  bool photometric_model = true;
+  GainFieldOptions gain_field;
+  PhotometricFitOptions fit;  // the self-check's thresholds
 
   // Stages.
   // Coarse-to-fine: with levels > 1 the problem is first solved at half the
@@ -134,9 +147,15 @@ struct SolveSummary {
   double jacobian_seconds = 0.0;       // Ceres: residual + Jacobian evaluation
   double linear_solver_seconds = 0.0;  // Ceres: linear solves
   double total_seconds = 0.0;
+  // How well the photometric model explains the data at the solution.
+  PhotometricFit fit;
 
   std::string BriefReport() const;
 };
+
+// The defaults before the photometric model (issue 14), to measure it
+// against: ElevationSolverOptions() with the photometric model off.
+ElevationSolverOptions PreviousSolverDefaults();
 
 // Solves one frame. Returns false with a message naming the field on bad
 // options or data, or when no mask pixel is seen by any source (e.g. the

@@ -38,6 +38,11 @@ void WarpCache::SetCompensation(int bands, int rows, std::vector<double> gain,
   Update();
 }
 
+void WarpCache::SetSlotGains(std::vector<double> gain) {
+  slot_gain_ = std::move(gain);
+  Update();
+}
+
 void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
                                      bool new_evaluation_point) {
   // Derivatives come with the values at no extra warp, so both are always
@@ -63,6 +68,10 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
                                    pixels_[k].col, phi, &value);
         double a, b;
         gain(pixels_[k].row, s, &a, &b);
+        if (!slot_gain_.empty()) {
+          a *= slot_gain_[Slot(k, s)];
+          b *= slot_gain_[Slot(k, s)];
+        }
         raw_intensity_[Slot(k, s)] = value.a;
         intensity_[Slot(k, s)] = a * value.a + b;
         derivative_[Slot(k, s)] = a * value.v[0];

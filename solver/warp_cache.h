@@ -76,6 +76,10 @@ class WarpCache : public ceres::EvaluationCallback {
   // the cached values.
   void SetCompensation(int bands, int rows, std::vector<double> gain,
                        std::vector<double> bias);
+  // The photometric model's gain per slot (solver/gain_field.h), applied on
+  // top of the compensation: a (Slot-indexed) g times the intensity and its
+  // derivative; empty = 1. Refreshes the cached values.
+  void SetSlotGains(std::vector<double> gain);
 
  private:
   const std::vector<InverseWarp>* warps_;
@@ -93,6 +97,7 @@ class WarpCache : public ceres::EvaluationCallback {
   int rows_ = 1;
   std::vector<double> gain_;  // empty = no compensation
   std::vector<double> bias_;
+  std::vector<double> slot_gain_;  // empty = no photometric model
 };
 
 // PhotometricCost's twin: e = I_t(p) - Ĩ_s(p), de/dφ_p = -dĨ_s/dφ_p.

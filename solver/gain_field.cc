@@ -1,0 +1,137 @@
+#include "solver/gain_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+
+namespace fls3d {
+
+bool GainFieldOptions::Check(std::string* error) const {
+  std::ostringstream s;
+  if (range_nodes < 1 || range_nodes > 64) {
+    s << "range_nodes = " << range_nodes << " must be in [1, 64]";
+  } else if (azimuth_nodes < 1 || azimuth_nodes > 64) {
+    s << "azimuth_nodes = " << azimuth_nodes << " must be in [1, 64]";
+  } else if (!(prior_samples >= 0.0) || !std::isfinite(prior_samples)) {
+    s << "prior_samples = " << prior_samples << " must be >= 0";
+  } else if (!(min_intensity >= 0.0 && min_intensity < 1.0)) {
+    s << "min_intensity = " << min_intensity << " must be in [0, 1)";
+  } else if (!(outlier_scales > 0.0) || !std::isfinite(outlier_scales)) {
+    s << "outlier_scales = " << outlier_scales << " must be > 0";
+  } else if (robust_passes < 1) {
+    s << "robust_passes = " << robust_passes << " must be >= 1";
+  }
+  if (error != nullptr) *error = s.str();
+  return s.str().empty();
+}
+
+GainField::GainField(const GainFieldOptions& options, int rows, int cols)
+    : options_(options),
+      rows_(rows),
+      cols_(cols),
+      gain_(static_cast<size_t>(options.range_nodes) * options.azimuth_nodes,
+            1.0) {}
+
+namespace {
+
+// Node interval of coordinate x in [0, size - 1] over `nodes` evenly spaced
+// nodes: the lower node and the weight of the upper one.
+void Interval(double x, int size, int nodes, int* lower, double* t) {
+  if (nodes == 1 || size <= 1) {
+    *lower = 0;
+    *t = 0.0;
+    return;
+  }
+  const double u = std::min(std::max(x / (size - 1), 0.0), 1.0) * (nodes - 1);
+  *lower = std::min(static_cast<int>(u), nodes - 2);
+  *t = u - *lower;
+}
+
+}  // namespace
+
+void GainField::Weights(double row, double col, int node[4],
+                        double weight[4]) const {
+  const int na = options_.azimuth_nodes;
+  int r0, c0;
+  double tr, tc;
+  Interval(row, rows_, options_.range_nodes, &r0, &tr);
+  Interval(col, cols_, na, &c0, &tc);
+  const int r1 = std::min(r0 + 1, options_.range_nodes - 1);
+  const int c1 = std::min(c0 + 1, na - 1);
+  node[0] = r0 * na + c0;
+  node[1] = r0 * na + c1;
+  node[2] = r1 * na + c0;
+  node[3] = r1 * na + c1;
+  weight[0] = (1 - tr) * (1 - tc);
+  weight[1] = (1 - tr) * tc;
+  weight[2] = tr * (1 - tc);
+  weight[3] = tr * tc;
+}
+
+double GainField::Gain(double row, double col) const {
+  int node[4];
+  double weight[4];
+  Weights(row, col, node, weight);
+  double g = 0.0;
+  for (int m = 0; m < 4; ++m) g += weight[m] * gain_[node[m]];
+  return g;
+}
+
+void GainField::Fit(const std::vector<GainSample>& samples) {
+  std::fill(gain_.begin(), gain_.end(), 1.0);
+  std::vector<uint8_t> inlier(samples.size(), 0);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    inlier[k] = samples[k].target >= options_.min_intensity &&
+                samples[k].warped >= options_.min_intensity;
+  }
+  std::vector<double> residual;
+  for (int pass = 0; pass < options_.robust_passes; ++pass) {
+    if (pass > 0) {
+      // Outliers against the last pass's field, by its robust scale.
+      residual.clear();
+      for (size_t k = 0; k < samples.size(); ++k) {
+        const GainSample& s = samples[k];
+        if (!(s.target >= options_.min_intensity &&
+              s.warped >= options_.min_intensity)) {
+          continue;
+        }
+        residual.push_back(std::abs(s.target - Gain(s.row, s.col) * s.warped));
+      }
+      if (residual.empty()) break;
+      std::nth_element(residual.begin(), residual.begin() + residual.size() / 2,
+                       residual.end());
+      const double limit =
+          options_.outlier_scales * 1.4826 * residual[residual.size() / 2];
+      for (size_t k = 0; k < samples.size(); ++k) {
+        const GainSample& s = samples[k];
+        inlier[k] = s.target >= options_.min_intensity &&
+                    s.warped >= options_.min_intensity &&
+                    std::abs(s.target - Gain(s.row, s.col) * s.warped) <= limit;
+      }
+    }
+    std::vector<double> sy(gain_.size(), 0.0), sx(sy), n(sy);
+    for (size_t k = 0; k < samples.size(); ++k) {
+      if (!inlier[k]) continue;
+      const GainSample& s = samples[k];
+      int node[4];
+      double weight[4];
+      Weights(s.row, s.col, node, weight);
+      for (int m = 0; m < 4; ++m) {
+        sy[node[m]] += weight[m] * s.target;
+        sx[node[m]] += weight[m] * s.warped;
+        n[node[m]] += weight[m];
+      }
+    }
+    for (size_t k = 0; k < gain_.size(); ++k) {
+      if (!(sx[k] > 0.0 && sy[k] > 0.0)) {
+        gain_[k] = 1.0;
+        continue;
+      }
+      const double shrink = n[k] / (n[k] + options_.prior_samples);
+      gain_[k] = std::exp(shrink * std::log(sy[k] / sx[k]));
+    }
+  }
+}
+
+}  // namespace fls3d
