@@ -86,6 +86,8 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
       }
     }
     if (ok) {
+      diagnosis.verdict = VerdictWithFit(
+          diagnosis.verdict, FrameFit(solver_options, data.problem, elevation));
       context.motions = AnalyzeSourceMotions(data.problem);
       ok = WriteDiagnosisOutputs(FLAGS_output, triplet.target, sonar, options,
                                  diagnosis, context, &error);

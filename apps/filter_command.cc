@@ -88,6 +88,8 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
       ++failures;
       continue;
     }
+    diagnosis.verdict = VerdictWithFit(
+        diagnosis.verdict, FrameFit(solver_options, data.problem, elevation));
     std::string component, motion_verdict;
     DominantMotion(AnalyzeSourceMotions(data.problem), &component,
                    &motion_verdict);
@@ -106,7 +108,8 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
     return ReportError(kName, error);
   }
   std::cout << "fls3d filter: " << triplets.size() << " triplets:";
-  for (const char* verdict : {"effective", "weak", "degenerate", "failed"}) {
+  for (const char* verdict :
+       {"effective", "weak", "unexplained", "degenerate", "failed"}) {
     std::cout << " " << counts[verdict] << " " << verdict;
   }
   std::cout << " -> " << path << std::endl;

@@ -33,4 +33,12 @@ bool FrameSolution(const ElevationSolverOptions& options,
   return true;
 }
 
+PhotometricFit FrameFit(const ElevationSolverOptions& options,
+                        const ElevationProblemData& data,
+                        const Image& elevation_rad) {
+  return AssessPhotometricFit(
+      options.fit, options.photometric_model ? &options.gain_field : nullptr,
+      data, elevation_rad);
+}
+
 }  // namespace fls3d

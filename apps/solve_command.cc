@@ -31,6 +31,9 @@ DEFINE_int32(sweep_hypotheses, 57, "Elevation hypotheses of the sweep.");
 DEFINE_bool(compensation, false,
             "Photometric compensation: affine gain/bias per source and band "
             "of range rows, fitted at the initial elevations.");
+DEFINE_bool(photometric_model, true,
+            "Smooth per-source gain field (range x azimuth) fitted robustly "
+            "with the elevation; false = the solver before issue 14.");
 DEFINE_int32(max_iterations, 5, "Ceres iterations at most, per pyramid level.");
 DEFINE_string(linear_solver, "eigen_sparse_normal_cholesky",
               "Ceres linear solver: eigen_sparse_normal_cholesky, "
@@ -51,6 +54,7 @@ ElevationSolverOptions SolverOptionsFromFlags() {
   options.sweep.num_hypotheses = FLAGS_sweep_hypotheses;
   options.max_iterations = FLAGS_max_iterations;
   options.photometric_compensation = FLAGS_compensation;
+  options.photometric_model = FLAGS_photometric_model;
   options.linear_solver = FLAGS_linear_solver;
   options.num_threads =
       FLAGS_threads > 0
@@ -101,6 +105,16 @@ int RunSolve(int /*argc*/, char** /*argv*/) {
                 << " pixels with ground truth";
     }
     std::cout << std::endl;
+    if (summary.fit.poor) {
+      std::cout << "warning: frame " << triplet.target
+                << ": the photometric model explains the data poorly "
+                   "(residual scale "
+                << summary.fit.scale_ratio << "x the noise floor, "
+                << 100.0 * summary.fit.flat_share
+                << "% of pixels no better than a flat map); do not trust "
+                   "this elevation map"
+                << std::endl;
+    }
   }
   return failures == 0 ? 0 : 1;
 }

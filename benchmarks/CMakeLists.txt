@@ -28,6 +28,14 @@ target_link_libraries(table2 PRIVATE fls3d_datasets fls3d_io fls3d_eval
 target_compile_definitions(table2 PRIVATE
   FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The photometric robustness matrix (issue 14): default vs previous solver
+# defaults on simulated brightness effects.
+add_executable(robustness_matrix robustness_matrix.cc)
+target_link_libraries(robustness_matrix PRIVATE fls3d_datasets fls3d_io
+  fls3d_eval fls3d_solver gflags)
+target_compile_definitions(robustness_matrix PRIVATE
+  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # fls3d diagnose's speed goal (issue 5): <= 3 s at 512x128.
 fls3d_add_benchmark(NAME bench_diagnosis
   SOURCES diagnosis_benchmark.cc

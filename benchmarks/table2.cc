@@ -55,6 +55,9 @@ DEFINE_string(output, "",
               "Keep everything here: MOTION/sequence, MOTION/predictions "
               "(NAME.elevation.npy), MOTION/eval (fls3d eval's files) and "
               "table2.md; empty = a temporary folder, removed at the end.");
+DEFINE_bool(previous_default, false,
+            "Solve with the solver's previous defaults (no photometric "
+            "model, issue 14) instead of today's, to compare.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
 
@@ -153,7 +156,9 @@ bool RunMotion(const PaperRow& paper, const std::string& folder,
   const SonarModel sonar(sequence.sonar);
   result->rows = sonar.rows();
   result->cols = sonar.cols();
-  ElevationSolverOptions options;
+  ElevationSolverOptions options = FLAGS_previous_default
+                                       ? PreviousSolverDefaults()
+                                       : ElevationSolverOptions();
   options.num_threads = num_threads;
   const std::string predictions = JoinPath(folder, "predictions");
   if (!MakeDirectories(predictions, error)) return false;

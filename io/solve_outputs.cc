@@ -33,6 +33,14 @@ std::string SolveReportJson(const std::string& name,
                     {"refine", summary.refine_seconds},
                     {"jacobian_evaluation", summary.jacobian_seconds},
                     {"linear_solver", summary.linear_solver_seconds}};
+  // How well the photometric model explains the data at the solution
+  // (solver/photometric_fit.h; docs/format_extensions.md).
+  j["fit"] = {{"num_pixels", summary.fit.num_pixels},
+              {"residual_scale", summary.fit.residual_scale},
+              {"noise_floor", summary.fit.noise_floor},
+              {"scale_ratio", summary.fit.scale_ratio},
+              {"flat_share", summary.fit.flat_share},
+              {"poor", summary.fit.poor}};
   j["num_parameters"] = summary.num_parameters;
   j["num_residual_blocks"] = summary.num_residual_blocks;
   j["pixels"] = {{"mask", solution.num_mask_pixels},
