@@ -145,6 +145,7 @@ TEST(ElevationSolverTest, PerPixelAndPerTermBlocksHaveTheSameCost) {
     options.use_ssim = false;  // the 9-parameter windows differ by design
     options.pyramid_levels = 1;
     options.use_warp_cache = per_term == 0;
+    options.photometric_model = false;  // needs the cache
     ElevationSolution solution;
     std::string error;
     ASSERT_TRUE(
@@ -219,6 +220,47 @@ TEST(ElevationSolverTest, CompensationUndoesABrightnessChange) {
   EXPECT_LT(compensated, 0.006) << plain;
 }
 
+// A smooth brightness change of one source (a gain ramp in range and
+// azimuth, as a beam pattern seen from another elevation gives): the
+// default photometric model removes most of the error it causes, and costs
+// nothing where brightness is constant.
+TEST(ElevationSolverTest, PhotometricModelUndoesASmoothBrightnessChange) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  const ElevationProblemData constant = data;
+  Image& image = data.sources[0].image;
+  for (int i = 0; i < image.rows(); ++i) {
+    for (int j = 0; j < image.cols(); ++j) {
+      const double gain = 1.3 - 0.4 * i / image.rows() + 0.1 * j / image.cols();
+      image(i, j) = static_cast<float>(std::min(1.0, gain * image(i, j)));
+    }
+  }
+  auto solve = [&](const ElevationProblemData& d, bool model,
+                   PhotometricFit* fit) {
+    ElevationSolverOptions options = PreviousSolverDefaults();
+    options.photometric_model = model;
+    ElevationSolution solution;
+    SolveSummary summary;
+    std::string error;
+    EXPECT_TRUE(SolveElevation(options, d, &solution, &summary, &error))
+        << error;
+    if (fit != nullptr) *fit = summary.fit;
+    int count;
+    return Mae(solution.elevation_rad, truth, &count);
+  };
+  PhotometricFit fit;
+  const double plain = solve(data, false, nullptr);
+  const double modelled = solve(data, true, &fit);
+  EXPECT_LT(modelled, 0.6 * plain) << plain << " " << modelled;
+  EXPECT_FALSE(fit.poor) << fit.scale_ratio << " " << fit.flat_share;
+  const double constant_plain = solve(constant, false, nullptr);
+  const double constant_modelled = solve(constant, true, nullptr);
+  EXPECT_LT(constant_modelled, 1.1 * constant_plain + 2e-4)
+      << constant_plain << " " << constant_modelled;
+}
+
 TEST(ElevationSolverTest, PyramidStartsFromTheCoarseSolution) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
@@ -235,6 +277,21 @@ TEST(ElevationSolverTest, PyramidStartsFromTheCoarseSolution) {
   int count;
   EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004);
   EXPECT_GT(count, 0.9 * solution.num_mask_pixels);
+}
+
+TEST(ElevationSolverTest, PhotometricModelNeedsTheWarpCache) {
+  ElevationSolverOptions options;
+  options.use_warp_cache = false;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("photometric_model"), std::string::npos);
+  options.photometric_model = false;
+  EXPECT_TRUE(options.Check(&error)) << error;
+  options.photometric_model = true;
+  options.use_warp_cache = true;
+  options.gain_field.range_nodes = 0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("gain_field.range_nodes"), std::string::npos);
 }
 
 TEST(ElevationSolverTest, CompensationNeedsTheWarpCache) {

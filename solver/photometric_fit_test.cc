@@ -1,0 +1,75 @@
+#include "solver/photometric_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/test_scene.h"
+
+namespace fls3d {
+namespace {
+
+SonarGeometry SmallSonar() {
+  SonarGeometry g;
+  g.num_range_bins = 128;
+  g.num_beams = 32;
+  return g;
+}
+
+Twist Roll(double deg) {
+  Twist t;
+  t.rotation_rad.x() = DegToRad(deg);
+  return t;
+}
+
+// The truth explains a noise-free plane triplet; the same truth against
+// sources of another scene (the images do not belong together) is flagged.
+TEST(PhotometricFitTest, TruthFitsAndForeignSourcesDoNot) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  const PhotometricFitOptions options;
+  const GainFieldOptions gains;
+  const PhotometricFit good =
+      AssessPhotometricFit(options, &gains, data, truth);
+  EXPECT_GT(good.num_pixels, 1000);
+  EXPECT_FALSE(good.poor) << good.scale_ratio << " " << good.flat_share;
+  EXPECT_LT(good.flat_share, 0.3);
+
+  // Sources mirrored in azimuth: same statistics, wrong geometry.
+  for (ElevationSource& s : data.sources) {
+    Image mirrored = s.image;
+    for (int i = 0; i < mirrored.rows(); ++i) {
+      for (int j = 0; j < mirrored.cols(); ++j) {
+        mirrored(i, j) = s.image(i, mirrored.cols() - 1 - j);
+      }
+    }
+    s.image = mirrored;
+  }
+  const PhotometricFit bad = AssessPhotometricFit(options, &gains, data, truth);
+  EXPECT_TRUE(bad.poor) << bad.scale_ratio << " " << bad.flat_share;
+  EXPECT_GT(bad.residual_scale, 2.0 * good.residual_scale);
+}
+
+TEST(PhotometricFitTest, VerdictNeverEffectiveWhenPoor) {
+  PhotometricFit fit;
+  fit.poor = true;
+  EXPECT_EQ(VerdictWithFit("effective", fit), "unexplained");
+  EXPECT_EQ(VerdictWithFit("weak", fit), "unexplained");
+  EXPECT_EQ(VerdictWithFit("degenerate", fit), "degenerate");
+  fit.poor = false;
+  EXPECT_EQ(VerdictWithFit("effective", fit), "effective");
+}
+
+TEST(PhotometricFitTest, CheckNamesTheField) {
+  PhotometricFitOptions options;
+  std::string error;
+  EXPECT_TRUE(options.Check(&error));
+  options.max_flat_share = 0.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("max_flat_share"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fls3d
