@@ -94,10 +94,12 @@ std::string SolveSummary::BriefReport() const {
   return s.str();
 }
 
-bool SolveElevation(const ElevationSolverOptions& options,
-                    const ElevationProblemData& data,
-                    ElevationSolution* solution, SolveSummary* summary,
-                    std::string* error) {
+namespace {
+
+// One pyramid level (and, recursively, the coarser ones) of SolveElevation.
+bool SolveLevel(const ElevationSolverOptions& options,
+                const ElevationProblemData& data, ElevationSolution* solution,
+                SolveSummary* summary, std::string* error) {
   const double start = Now();
   *summary = SolveSummary();
   std::string why;
@@ -132,8 +134,8 @@ bool SolveElevation(const ElevationSolverOptions& options,
     ElevationSolution coarse_solution;
     SolveSummary coarse_summary;
     std::string coarse_error;
-    if (SolveElevation(coarse_options, coarse.data, &coarse_solution,
-                       &coarse_summary, &coarse_error)) {
+    if (SolveLevel(coarse_options, coarse.data, &coarse_solution,
+                   &coarse_summary, &coarse_error)) {
       coarse_start =
           UpsampleElevation(coarse_solution.elevation_rad, rows, cols);
     }
@@ -238,7 +240,17 @@ bool SolveElevation(const ElevationSolverOptions& options,
                                (options.photometric_model && from_sweep)
                            ? 2
                            : 1;
+    // The photometric model's two rounds share the level's iterations (the
+    // error settles long before the cost, max_iterations above), so the
+    // refit costs no extra Ceres iterations.
+    const bool split = rounds == 2 && !options.photometric_compensation;
+    const int second = options.max_iterations / 2;
     for (int round = 0; round < rounds; ++round) {
+      if (split) {
+        solver_options.max_num_iterations =
+            round == 0 ? options.max_iterations - second : second;
+        if (round > 0 && solver_options.max_num_iterations == 0) break;
+      }
       if (round > 0 && options.photometric_compensation) {
         objective.FitCompensation();
       }
@@ -281,10 +293,23 @@ bool SolveElevation(const ElevationSolverOptions& options,
         static_cast<float>(std::min(std::max(v, -bound), bound));
     solution->solved[p] = 1;
   }
+  summary->total_seconds = Now() - start;
+  return true;
+}
+
+}  // namespace
+
+bool SolveElevation(const ElevationSolverOptions& options,
+                    const ElevationProblemData& data,
+                    ElevationSolution* solution, SolveSummary* summary,
+                    std::string* error) {
+  if (!SolveLevel(options, data, solution, summary, error)) return false;
+  // The self-check of the final level only (the coarser ones are starts).
+  const double start = Now();
   summary->fit = AssessPhotometricFit(
       options.fit, options.photometric_model ? &options.gain_field : nullptr,
       data, solution->elevation_rad);
-  summary->total_seconds = Now() - start;
+  summary->total_seconds += Now() - start;
   return true;
 }
 

@@ -70,7 +70,8 @@ struct ElevationSolverOptions {
   // robustly with a weak prior towards 1 at the start elevations of every
   // pyramid level and held fixed in the refinement; at the coarsest level,
   // whose start is the sweep's (biased by the very brightness change), a
-  // second round refits it at the first round's elevations. Needs
+  // second round refits it at the first round's elevations (the two rounds
+  // share that level's max_iterations). Needs
   // use_warp_cache. Measured in benchmarks/robustness_matrix.cc
   // (docs/photometric_model.md).
   bool photometric_model = true;

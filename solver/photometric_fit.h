@@ -28,8 +28,13 @@ struct PhotometricFitOptions {
   // noise floor (the residual of two views holds the noise of both, so a
   // perfect model gives ~1), or more than max_flat_share of the pixels no
   // better explained than by a flat elevation map.
+  // Measured (benchmarks/robustness_matrix.cc, 512x128, per-case medians):
+  // flat share 0.02-0.20 and ratio 0.3-2.2 where the default's MAE was
+  // <= 0.011 rad; t_z with beam pattern, gain jitter and speckle, MAE
+  // 0.026 rad: flat share 0.37, ratio 1.2. The ratio alone does not
+  // separate them; the flat share does.
   double max_scale_ratio = 3.0;  // > 0
-  double max_flat_share = 0.5;   // in (0, 1]
+  double max_flat_share = 0.3;   // in (0, 1]
   int window_radius = 2;         // >= 0 [pixels], the cost's aggregation
 
   bool Check(std::string* error) const;
