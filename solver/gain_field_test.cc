@@ -8,44 +8,54 @@
 namespace fls3d {
 namespace {
 
-// A smooth known field (bilinear in row and column, so the model can hold it
-// exactly), textured samples, and a fifth of the samples spoiled: warped
-// outside the source's signal (x = 0) or misregistered (random x).
-TEST(GainFieldTest, RecoversASmoothFieldDespiteOutliers) {
+// A known gain on textured samples, a fifth of them spoiled: warped outside
+// the source's signal (x = 0) or misregistered (random x). The node ratios
+// are local averages of the field (a smoothed field, exact for a constant
+// one) shrunk slightly towards 1 by the prior.
+TEST(GainFieldTest, RecoversTheGainDespiteOutliers) {
   const int rows = 200, cols = 60;
-  auto truth = [&](double i, double j) {
-    return 1.2 - 0.3 * i / (rows - 1) + 0.1 * j / (cols - 1);
-  };
+  auto truth = [&](double i) { return 1.3 - 0.2 * i / (rows - 1); };
   std::mt19937 random(5);
   std::uniform_real_distribution<double> texture(0.1, 0.9);
-  std::vector<GainSample> samples;
-  for (int i = 0; i < rows; ++i) {
-    for (int j = 0; j < cols; ++j) {
-      const double x = texture(random);
-      GainSample s{static_cast<float>(i), static_cast<float>(j),
-                   static_cast<float>(truth(i, j) * x), static_cast<float>(x)};
-      const int kind = (i * cols + j) % 10;
-      if (kind == 0) s.warped = 0.0f;                    // outside the signal
-      if (kind == 1) s.warped = float(texture(random));  // misregistered
-      samples.push_back(s);
+  auto make = [&](bool ramp) {
+    std::vector<GainSample> samples;
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        const double g = ramp ? truth(i) : 1.25;
+        const double x = texture(random);
+        GainSample s{static_cast<float>(i), static_cast<float>(j),
+                     static_cast<float>(g * x), static_cast<float>(x)};
+        const int kind = (i * cols + j) % 10;
+        if (kind == 0) s.warped = 0.0f;                    // outside the signal
+        if (kind == 1) s.warped = float(texture(random));  // misregistered
+        samples.push_back(s);
+      }
     }
-  }
+    return samples;
+  };
   GainFieldOptions options;
   options.range_nodes = 3;
   options.azimuth_nodes = 2;
+  options.prior_samples = 20;  // the prior has its own test
   GainField field(options, rows, cols);
-  field.Fit(samples);
-  for (int i = 0; i < rows; i += 33) {
-    for (int j = 0; j < cols; j += 13) {
-      EXPECT_NEAR(field.Gain(i, j), truth(i, j), 0.02) << i << " " << j;
-    }
+  const std::vector<GainSample> constant = make(false);
+  field.Fit(constant);
+  for (double g : field.node_gains()) {
+    EXPECT_NEAR(g, 1.25, 0.03);
+    EXPECT_LE(g, 1.25 + 1e-6);  // shrunk towards 1, never beyond
   }
-  // Without the robust passes the misregistered samples pull it off.
-  options.robust_passes = 1;
-  options.min_intensity = 0.0;
-  GainField naive(options, rows, cols);
-  naive.Fit(samples);
-  EXPECT_GT(std::abs(naive.Gain(0, 0) - truth(0, 0)), 0.05);
+  // Without the robust passes and the signal threshold the spoiled samples
+  // pull it off.
+  GainFieldOptions naive_options = options;
+  naive_options.robust_passes = 1;
+  naive_options.min_intensity = 0.0;
+  GainField naive(naive_options, rows, cols);
+  naive.Fit(constant);
+  EXPECT_GT(std::abs(naive.Gain(100, 30) - 1.25), 0.05);
+  // A ramp in range: the field follows it (smoothed by the node averages).
+  field.Fit(make(true));
+  EXPECT_GT(field.Gain(0, 30) - field.Gain(rows - 1, 30), 0.1);
+  EXPECT_NEAR(field.Gain(rows / 2, 30), truth(rows / 2), 0.03);
 }
 
 TEST(GainFieldTest, PriorKeepsNodesWithoutSignalAtOne) {
