@@ -31,6 +31,12 @@ TEST(SolveCliTest, SolvesOneFrameOfTheSample) {
   EXPECT_GT(report["pixels"]["solved"].get<int>(), 0);
   // The sample's first triplet is a w_x one: solved well below 1 degree.
   EXPECT_LT(report["ground_truth"]["mae_rad"].get<double>(), 0.03);
+  // The photometric self-check: a well-solved w_x frame fits (issue 14).
+  ASSERT_TRUE(report.contains("fit")) << report.dump();
+  EXPECT_GT(report["fit"]["num_pixels"].get<int>(), 0);
+  EXPECT_GT(report["fit"]["noise_floor"].get<double>(), 0.0);
+  EXPECT_FALSE(report["fit"]["poor"].get<bool>()) << report["fit"].dump();
+  EXPECT_EQ(r.out.find("warning:"), std::string::npos) << r.out;
   // .npy: the header's shape is the sample's 128 x 32.
   EXPECT_NE(ReadWholeFile(out + "/000000.elevation.npy").find("(128, 32)"),
             std::string::npos);
