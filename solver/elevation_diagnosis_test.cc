@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "solver/elevation_objective.h"
+#include "solver/photometric_fit.h"
 #include "solver/test_scene.h"
 
 namespace fls3d {
@@ -57,6 +58,11 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaEqualsCeresCovariance) {
     phi.push_back(truth.data()[p]);
   }
   ElevationObjective objective(solver_options, data, index, phi);
+  // The diagnosis linearizes the solver's objective, photometric model
+  // included (its gain fields fitted at the point).
+  std::vector<GainField> gain_fields;
+  FitGainFields(solver_options.gain_field, data, objective.warps(),
+                &objective.cache(), &gain_fields);
   objective.cache().Update();
   const double s2 = diagnosis.residual_variance * diagnosis.variance_inflation;
   const double aperture = 2.0 * sonar.max_elevation_rad();
