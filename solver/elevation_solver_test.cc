@@ -10,18 +10,8 @@
 namespace fls3d {
 namespace {
 
-SonarGeometry SmallSonar() {
-  SonarGeometry g;
-  g.num_range_bins = 128;
-  g.num_beams = 32;
-  return g;
-}
-
-Twist Roll(double deg) {
-  Twist t;
-  t.rotation_rad.x() = DegToRad(deg);
-  return t;
-}
+SonarGeometry SmallSonar() { return testing::SmallPlaneSonar(); }
+Twist Roll(double deg) { return testing::RollDeg(deg); }
 
 // Mean absolute error over pixels with truth and an estimate.
 double Mae(const Image& estimate, const Image& truth, int* count) {

@@ -9,18 +9,8 @@
 namespace fls3d {
 namespace {
 
-SonarGeometry SmallSonar() {
-  SonarGeometry g;
-  g.num_range_bins = 128;
-  g.num_beams = 32;
-  return g;
-}
-
-Twist Roll(double deg) {
-  Twist t;
-  t.rotation_rad.x() = DegToRad(deg);
-  return t;
-}
+SonarGeometry SmallSonar() { return testing::SmallPlaneSonar(); }
+Twist Roll(double deg) { return testing::RollDeg(deg); }
 
 // The truth explains a noise-free plane triplet; the same truth against
 // sources of another scene (the images do not belong together) is flagged.

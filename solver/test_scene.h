@@ -95,6 +95,21 @@ inline void MakePlaneTriplet(const SonarModel& sonar, const Twist& twist,
   }
 }
 
+// The 128 x 32 sonar of the solver tests (else the default geometry).
+inline SonarGeometry SmallPlaneSonar() {
+  SonarGeometry g;
+  g.num_range_bins = 128;
+  g.num_beams = 32;
+  return g;
+}
+
+// A pure roll of `deg` degrees (the motion that reveals elevation best).
+inline Twist RollDeg(double deg) {
+  Twist t;
+  t.rotation_rad.x() = DegToRad(deg);
+  return t;
+}
+
 }  // namespace testing
 }  // namespace fls3d
 
