@@ -3,16 +3,20 @@ add_library(fls3d_solver
   elevation_problem.cc
   elevation_diagnosis.cc
   elevation_objective.cc
+  elevation_objective_motion.cc
   elevation_pyramid.cc
   elevation_solver.cc
   elevation_sweep.cc
   inverse_warp.cc
+  motion_block.cc
+  motion_data_cost.cc
   motion_field.cc
   pixel_data_cost.cc
   rigid_motion.cc
   sonar_model.cc
   warp_cache.cc
   residual_noise.cc
+  warp_cache_motion.cc
   selected_inversion.cc
   motion_observability.cc
 )
@@ -29,6 +33,7 @@ if(BUILD_TESTING)
       elevation_solver_test.cc
       inverse_warp_test.cc
       motion_field_test.cc
+      motion_refinement_test.cc
       photometric_cost_test.cc
       pixel_data_cost_test.cc
       robust_l1_test.cc

@@ -36,7 +36,8 @@ double EvaluateCost(const ceres::Problem& problem,
 ElevationObjective::ElevationObjective(const ElevationSolverOptions& options,
                                        const ElevationProblemData& data,
                                        std::vector<int> unknown_index,
-                                       std::vector<double> start_rad)
+                                       std::vector<double> start_rad,
+                                       const std::vector<Rigid3d>& motion_start)
     : options_(options),
       data_(data),
       index_(std::move(unknown_index)),
@@ -47,8 +48,10 @@ ElevationObjective::ElevationObjective(const ElevationSolverOptions& options,
   const double aperture = 2.0 * bound;
   std::vector<double>& phi = phi_;
   const std::vector<int>& index = index_;
-  for (const ElevationSource& s : data.sources) {
-    warps_.emplace_back(sonar, s.source_from_target);
+  for (size_t s = 0; s < data.sources.size(); ++s) {
+    const bool start = options.refine_motion && !motion_start.empty();
+    warps_.emplace_back(
+        sonar, start ? motion_start[s] : data.sources[s].source_from_target);
   }
   const int num_sources = static_cast<int>(data.sources.size());
   for (const ElevationSource& s : data.sources)
@@ -65,6 +68,7 @@ ElevationObjective::ElevationObjective(const ElevationSolverOptions& options,
   WarpCache& cache = *cache_;
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   // Every block is built here from checked data; Ceres's per-block checks
   // (duplicate and overlapping blocks) cost setup time for nothing.
   problem_options.disable_all_safety_checks = true;
@@ -78,6 +82,7 @@ ElevationObjective::ElevationObjective(const ElevationSolverOptions& options,
     problem.SetParameterLowerBound(&v, 0, -bound);
     problem.SetParameterUpperBound(&v, 0, bound);
   }
+  if (options.refine_motion) AddMotionBlocks(motion_start);
   // Losses approximating L1, one per weight (ScaledLoss by w / scale makes
   // the cost w |r| above the scale). Photometric weights depend on how many
   // sources see the pixel (the average over sources of Eq. 15).
@@ -148,12 +153,21 @@ ElevationObjective::ElevationObjective(const ElevationSolverOptions& options,
             windows.push_back(pixel_of);
             weights.ssim = options.lambda_r * options.beta / k;
           }
-          auto* cost =
-              new PixelDataCost(&cache, v, seen_by[v], data.target(i, j),
-                                window, target, weights);
-          data_costs_.push_back(cost);
-          data_blocks_.push_back(
-              problem.AddResidualBlock(cost, nullptr, &phi[v]));
+          if (options.refine_motion) {
+            std::vector<double*> blocks;
+            ceres::CostFunction* cost =
+                NewMotionDataCost(v, seen_by[v], data.target(i, j), window,
+                                  target, weights, &blocks);
+            data_blocks_.push_back(
+                problem.AddResidualBlock(cost, nullptr, blocks));
+          } else {
+            auto* cost =
+                new PixelDataCost(&cache, v, seen_by[v], data.target(i, j),
+                                  window, target, weights);
+            data_costs_.push_back(cost);
+            data_blocks_.push_back(
+                problem.AddResidualBlock(cost, nullptr, &phi[v]));
+          }
         }
         if (options.lambda_s <= 0.0) continue;
         // Eq. 16 towards the next pixel in range (row) and azimuth (column).
@@ -291,6 +305,12 @@ void ElevationObjective::TermCosts(double* photometric, double* ssim,
   *ssim = EvaluateCost(*problem_, ssim_blocks_) -
           0.5 * SsimCost::kEpsilon * SsimCost::kEpsilon * ssim_blocks_.size();
   for (const PixelDataCost* cost : data_costs_) {
+    double p, s;
+    cost->TermCosts(&p, &s);
+    *photometric += p;
+    *ssim += s;
+  }
+  for (const MotionDataCost* cost : motion_costs_) {
     double p, s;
     cost->TermCosts(&p, &s);
     *photometric += p;

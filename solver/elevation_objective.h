@@ -7,12 +7,15 @@
 
 #include <ceres/problem.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
 #include "solver/elevation_problem.h"
 #include "solver/elevation_solver.h"
 #include "solver/inverse_warp.h"
+#include "solver/motion_block.h"
+#include "solver/motion_data_cost.h"
 #include "solver/pixel_data_cost.h"
 #include "solver/warp_cache.h"
 
@@ -24,9 +27,13 @@ class ElevationObjective {
   // -1 for a pixel that is not solved; `phi`: the unknowns' start values,
   // within ±aperture/2. Which sources see a pixel is decided at these
   // values. `options` must pass Check() and `data` must outlive this.
+  // With options.refine_motion, `motion_start` (one per source, or empty =
+  // the data's motions) starts the motion blocks; the prior stays centred on
+  // the data's motions.
   ElevationObjective(const ElevationSolverOptions& options,
                      const ElevationProblemData& data, std::vector<int> index,
-                     std::vector<double> phi);
+                     std::vector<double> phi,
+                     const std::vector<Rigid3d>& motion_start = {});
   ElevationObjective(const ElevationObjective&) = delete;
   ElevationObjective& operator=(const ElevationObjective&) = delete;
 
@@ -42,6 +49,13 @@ class ElevationObjective {
   }
   const std::vector<ceres::ResidualBlockId>& smoothness_blocks() const {
     return smoothness_blocks_;
+  }
+
+  // refine_motion: the motion blocks (one per source, motion_block.h) and
+  // their prior residual blocks (6 residuals each, unit-σ).
+  std::vector<MotionBlock>& motion_blocks() { return motion_blocks_; }
+  const std::vector<ceres::ResidualBlockId>& motion_prior_blocks() const {
+    return motion_prior_blocks_;
   }
 
   // Fits the photometric compensation's gains at the current elevations
@@ -65,6 +79,17 @@ class ElevationObjective {
   std::vector<ceres::ResidualBlockId> photometric_blocks_, ssim_blocks_,
       smoothness_blocks_, data_blocks_;
   std::vector<const PixelDataCost*> data_costs_;
+  // Motion refinement (elevation_objective_motion.cc).
+  void AddMotionBlocks(const std::vector<Rigid3d>& motion_start);
+  ceres::CostFunction* NewMotionDataCost(
+      int pixel, const std::vector<int>& seen, double target_intensity,
+      int window, const std::array<double, 9>& window_target,
+      const PixelDataCost::Weights& weights,
+      std::vector<double*>* parameter_blocks);
+  std::vector<MotionBlock> motion_blocks_;
+  std::unique_ptr<SE3Manifold> motion_manifold_;
+  std::vector<ceres::ResidualBlockId> motion_prior_blocks_;
+  std::vector<const MotionDataCost*> motion_costs_;
 };
 
 }  // namespace fls3d

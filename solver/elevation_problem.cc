@@ -52,6 +52,11 @@ bool ElevationProblemData::Check(std::string* error) const {
         std::abs(m.rotation.norm() - 1.0) > 1e-6) {
       return fail(name + " motion is not a finite rigid transform");
     }
+    const Eigen::Matrix<double, 6, 1>& sigma = sources[s].motion_prior_sigma;
+    if (!sigma.allFinite() || (sigma.array() < 0.0).any() ||
+        (sigma.any() && !(sigma.array() > 0.0).all())) {
+      return fail(name + " motion_prior_sigma must be all zero or all > 0");
+    }
   }
   return true;
 }

@@ -16,6 +16,10 @@ namespace fls3d {
 struct ElevationSource {
   Image image;                 // intensities in [0, 1], same size as target
   Rigid3d source_from_target;  // FORMAT.md: inverse(w_f_s) * w_f_t
+  // The motion's prior σ for refine_motion (elevation_solver.h): ω_x, ω_y,
+  // ω_z [rad], t_x, t_y, t_z [m]; zeros = the solver options' σ.
+  Eigen::Matrix<double, 6, 1> motion_prior_sigma =
+      Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 struct ElevationProblemData {

@@ -54,7 +54,8 @@ bool HalveProblem(const ElevationProblemData& fine, CoarseProblem* coarse) {
   }
   data.sources.clear();
   for (const ElevationSource& s : fine.sources) {
-    data.sources.push_back({Halve(s.image, rows, cols), s.source_from_target});
+    data.sources.push_back({Halve(s.image, rows, cols), s.source_from_target,
+                            s.motion_prior_sigma});
   }
   return true;
 }

@@ -61,6 +61,19 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     s << "compensation_bands = " << compensation_bands << " must be >= 1";
   } else if (pyramid_levels < 1) {
     s << "pyramid_levels = " << pyramid_levels << " must be >= 1";
+  } else if (refine_motion &&
+             (!use_warp_cache ||
+              (use_ssim && beta > 0.0 && !ssim_constant_elevation_window))) {
+    s << "refine_motion needs use_warp_cache and "
+         "ssim_constant_elevation_window";
+  } else if (!(motion_prior_rotation_rad > 0.0) ||
+             !std::isfinite(motion_prior_rotation_rad)) {
+    s << "motion_prior_rotation_rad = " << motion_prior_rotation_rad
+      << " must be > 0";
+  } else if (!(motion_prior_translation_m > 0.0) ||
+             !std::isfinite(motion_prior_translation_m)) {
+    s << "motion_prior_translation_m = " << motion_prior_translation_m
+      << " must be > 0";
   } else if (num_threads < 1) {
     s << "num_threads = " << num_threads << " must be >= 1";
   } else {
@@ -111,6 +124,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
   // Stage 0: the coarser levels of the pyramid, whose solution starts this
   // one.
   Image coarse_start;
+  std::vector<Rigid3d> motion_start;  // refine_motion: the coarse level's
   CoarseProblem coarse;
   if (options.pyramid_levels > 1 && HalveProblem(data, &coarse)) {
     ElevationSolverOptions coarse_options = options;
@@ -122,6 +136,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
                        &coarse_summary, &coarse_error)) {
       coarse_start =
           UpsampleElevation(coarse_solution.elevation_rad, rows, cols);
+      motion_start = coarse_solution.source_from_target;
     }
     summary->pyramid_seconds = Now() - start;
   }
@@ -172,7 +187,8 @@ bool SolveElevation(const ElevationSolverOptions& options,
     return false;
   }
 
-  ElevationObjective objective(options, data, std::move(index), std::move(phi));
+  ElevationObjective objective(options, data, std::move(index), std::move(phi),
+                               motion_start);
   ceres::Problem& problem = objective.problem();
   if (options.photometric_compensation) objective.FitCompensation();
   summary->num_parameters = static_cast<int>(objective.phi().size());
@@ -253,6 +269,10 @@ bool SolveElevation(const ElevationSolverOptions& options,
     solution->elevation_rad.data()[p] =
         static_cast<float>(std::min(std::max(v, -bound), bound));
     solution->solved[p] = 1;
+  }
+  solution->source_from_target.clear();
+  for (const MotionBlock& block : objective.motion_blocks()) {
+    solution->source_from_target.push_back(RigidFromBlock(block.data()));
   }
   summary->total_seconds = Now() - start;
   return true;

@@ -102,6 +102,16 @@ struct ElevationSolverOptions {
   ceres::Context* context = nullptr;
   bool verbose = false;  // Ceres's per-iteration log
 
+  // Motion refinement: each source's source_from_target becomes a Ceres
+  // parameter block on SE(3) (motion_block.h), estimated with the elevation
+  // map at every pyramid level, under a Gaussian prior centred on the given
+  // (navigation) motion with σ per rotation axis [rad] and translation axis
+  // [m] (per source overridable, ElevationSource::motion_prior_sigma). Needs
+  // use_warp_cache and, with SSIM, ssim_constant_elevation_window.
+  bool refine_motion = false;
+  double motion_prior_rotation_rad = 0.3 * 3.14159265358979323846 / 180.0;
+  double motion_prior_translation_m = 0.005;
+
   bool Check(std::string* error) const;
 };
 
@@ -112,6 +122,8 @@ struct ElevationSolution {
   int num_solved_pixels = 0;
   // Mask pixels no source sees at any elevation (left NaN and reported).
   int num_unseen_pixels = 0;
+  // With refine_motion: each source's refined source_from_target.
+  std::vector<Rigid3d> source_from_target;
 };
 
 // What NAME.report.json serializes (our SolveSummary wrapping Ceres's).

@@ -38,6 +38,8 @@ class InverseWarp {
         translation_(source_from_target.translation) {}
 
   const SonarModel& sonar() const { return *sonar_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  const Eigen::Vector3d& translation() const { return translation_; }
 
   // Algorithm 1, lines 2-4, for the target pixel (row_t, col_t).
   template <typename T>
@@ -47,8 +49,14 @@ class InverseWarp {
     const T azimuth_t(sonar_->AzimuthOfCol(col_t));
     const Eigen::Matrix<T, 3, 1> point_in_target =
         PointFromPolar(range_t, azimuth_t, elevation_rad);
-    const Eigen::Matrix<T, 3, 1> point_in_source =
-        rotation_.cast<T>() * point_in_target + translation_.cast<T>();
+    return Project<T>(rotation_.cast<T>() * point_in_target +
+                      translation_.cast<T>());
+  }
+
+  // Lines 3-4 from a point in the source frame (also used by the motion
+  // refinement's warp, motion_warp.h, which perturbs the motion).
+  template <typename T>
+  WarpedPixel<T> Project(const Eigen::Matrix<T, 3, 1>& point_in_source) const {
     T range_s, azimuth_s;
     WarpedPixel<T> out;
     PolarFromPoint(point_in_source, &range_s, &azimuth_s, &out.elevation_rad);

@@ -54,8 +54,13 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
   };
   const int n = static_cast<int>(pixels_.size());
   const int num_windows = static_cast<int>(windows_.size());
+  if (motion_enabled()) UpdateMotionWarps();
   auto warp_pixels = [&](int begin, int end) {
     for (int k = begin; k < end; ++k) {
+      if (motion_enabled()) {
+        WarpPixelWithMotion(k);
+        continue;
+      }
       const Jet phi(*pixels_[k].elevation_rad, 0);
       for (int s = 0; s < num_sources_; ++s) {
         Jet value;

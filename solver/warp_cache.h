@@ -51,6 +51,19 @@ class WarpCache : public ceres::EvaluationCallback {
   double window_intensity(int slot) const { return window_intensity_[slot]; }
   double window_derivative(int slot) const { return window_derivative_[slot]; }
 
+  // Motion refinement (motion_block.h): from now on the warps follow the
+  // given motion blocks (one per source, 7 doubles each, outliving the
+  // cache), re-read at every new evaluation point, and the cache also holds
+  // dĨ/dξ, ξ = (ω, δt) (warp_cache_motion.cc).
+  void EnableMotion(std::vector<const double*> motion_blocks);
+  bool motion_enabled() const { return !motion_blocks_.empty(); }
+  // dĨ_s(p)/dξ at a slot: 6 values.
+  const double* motion_derivative(int slot) const {
+    return &motion_derivative_[static_cast<size_t>(slot) * 6];
+  }
+  // The pixel (index into the constructor's list) of window sample m.
+  int window_pixel(int window, int m) const { return windows_[window][m]; }
+
   void PrepareForEvaluation(bool evaluate_jacobians,
                             bool new_evaluation_point) override;
   // Fills the cache now (e.g. before Problem::Evaluate outside a solve).
@@ -93,6 +106,12 @@ class WarpCache : public ceres::EvaluationCallback {
   int rows_ = 1;
   std::vector<double> gain_;  // empty = no compensation
   std::vector<double> bias_;
+  // Motion refinement: the warps at the blocks' current values.
+  void UpdateMotionWarps();
+  void WarpPixelWithMotion(int k);
+  std::vector<const double*> motion_blocks_;
+  std::vector<InverseWarp> motion_warps_;
+  std::vector<double> motion_derivative_;
 };
 
 // PhotometricCost's twin: e = I_t(p) - Ĩ_s(p), de/dφ_p = -dĨ_s/dφ_p.

@@ -1,0 +1,278 @@
+// The motion refinement (elevation_solver.h, refine_motion): gradients of
+// the new blocks against central differences on the SE(3) manifold, and
+// solves whose perturbed source motions are pulled back towards the truth.
+#include <ceres/ceres.h>
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "solver/elevation_objective.h"
+#include "solver/elevation_solver.h"
+#include "solver/motion_block.h"
+#include "solver/test_scene.h"
+
+namespace fls3d {
+namespace {
+
+SonarGeometry SmallSonar() {
+  SonarGeometry g;
+  g.num_range_bins = 128;
+  g.num_beams = 32;
+  return g;
+}
+
+Twist Roll(double deg) {
+  Twist t;
+  t.rotation_rad.x() = DegToRad(deg);
+  return t;
+}
+
+ceres::NumericDiffOptions SmallSteps() {
+  // Within one bilinear cell (cost_test_util.h).
+  ceres::NumericDiffOptions options;
+  options.ridders_relative_initial_step_size = 1e-6;
+  options.max_num_ridders_extrapolations = 4;
+  return options;
+}
+
+TEST(MotionBlockTest, RoundTripsAndDifference) {
+  const Rigid3d motion = RigidFromRotationVector(
+      Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(0.3, -0.1, 0.02));
+  const MotionBlock block = BlockFromRigid(motion);
+  const Rigid3d back = RigidFromBlock(block.data());
+  EXPECT_LT(back.rotation.angularDistance(motion.rotation), 1e-12);
+  EXPECT_LT((back.translation - motion.translation).norm(), 1e-12);
+  const Eigen::Vector3d omega(0.01, -0.02, 0.003);
+  const Rigid3d moved(
+      RigidFromRotationVector(omega, Eigen::Vector3d::Zero()).rotation *
+          motion.rotation,
+      motion.translation + Eigen::Vector3d(1e-3, 0, -2e-3));
+  const MotionVector xi = MotionDifference(moved, motion);
+  EXPECT_LT((xi.head<3>() - omega).norm(), 1e-12);
+  EXPECT_LT((xi.tail<3>() - Eigen::Vector3d(1e-3, 0, -2e-3)).norm(), 1e-12);
+}
+
+TEST(MotionBlockTest, PriorGradientsMatchOnTheManifold) {
+  const Rigid3d navigation = RigidFromRotationVector(
+      Eigen::Vector3d(0.1, -0.05, 0.02), Eigen::Vector3d(0.2, 0.0, -0.01));
+  MotionVector sigma;
+  sigma << 0.005, 0.005, 0.004, 0.005, 0.004, 0.006;
+  std::unique_ptr<ceres::CostFunction> cost(
+      MotionPriorCost::Create(navigation, sigma));
+  const Rigid3d at(
+      RigidFromRotationVector(Eigen::Vector3d(0.004, 0.003, -0.006),
+                              Eigen::Vector3d::Zero())
+              .rotation *
+          navigation.rotation,
+      navigation.translation + Eigen::Vector3d(0.002, -0.003, 0.001));
+  const MotionBlock block = BlockFromRigid(at);
+  const SE3Manifold manifold;
+  const std::vector<const ceres::Manifold*> manifolds = {&manifold};
+  const ceres::GradientChecker checker(cost.get(), &manifolds,
+                                       ceres::NumericDiffOptions());
+  const double* parameters[] = {block.data()};
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
+  // The residual is ξ / σ.
+  const MotionVector xi = MotionDifference(at, navigation);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(results.residuals[k], xi[k] / sigma[k], 1e-9);
+  }
+}
+
+// A data block whose Evaluate first writes its parameters into the
+// objective's blocks and refreshes the cache, so that central differences
+// see the warp move (the cached costs read the cache, not the parameters).
+class RefreshingCost : public ceres::CostFunction {
+ public:
+  RefreshingCost(const ceres::CostFunction* inner, std::vector<double*> targets,
+                 WarpCache* cache)
+      : inner_(inner), targets_(std::move(targets)), cache_(cache) {
+    set_num_residuals(inner->num_residuals());
+    *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    for (size_t b = 0; b < targets_.size(); ++b) {
+      std::copy(parameters[b], parameters[b] + parameter_block_sizes()[b],
+                targets_[b]);
+    }
+    cache_->Update();
+    return inner_->Evaluate(parameters, residuals, jacobians);
+  }
+
+ private:
+  const ceres::CostFunction* inner_;
+  std::vector<double*> targets_;
+  WarpCache* cache_;
+};
+
+TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
+  SonarGeometry geometry = SmallSonar();
+  geometry.num_range_bins = 64;
+  geometry.num_beams = 16;
+  const SonarModel sonar(geometry);
+  ElevationProblemData data;
+  Image truth;
+  Twist twist = Roll(6.0);
+  twist.translation_m = Eigen::Vector3d(0.02, 0.03, 0.01);
+  testing::MakePlaneTriplet(sonar, twist, &data, &truth);
+  ElevationSolverOptions options;
+  options.refine_motion = true;
+  options.num_threads = 1;
+  std::vector<int> index(data.target.size(), -1);
+  std::vector<double> phi;
+  for (size_t p = 0; p < index.size(); ++p) {
+    if (!data.mask[p]) continue;
+    index[p] = static_cast<int>(phi.size());
+    // Equal elevations: the windows' expansion is exact.
+    phi.push_back(0.03);
+  }
+  ElevationObjective objective(options, data, index, phi);
+  // Move the motions off the prior's centre.
+  for (MotionBlock& block : objective.motion_blocks()) {
+    block[4] += 0.002;
+    block[0] += 0.001;
+    const double n = Eigen::Map<Eigen::Vector4d>(block.data()).norm();
+    for (int k = 0; k < 4; ++k) block[k] /= n;
+  }
+  objective.cache().Update();
+  const SE3Manifold manifold;
+  int checked = 0, with_ssim = 0;
+  for (size_t b = 0; b < objective.data_blocks().size(); b += 211) {
+    const ceres::ResidualBlockId id = objective.data_blocks()[b];
+    ceres::Problem& problem = objective.problem();
+    std::vector<double*> blocks;
+    problem.GetParameterBlocksForResidualBlock(id, &blocks);
+    if (blocks.size() < 3) continue;  // seen by both sources
+    const RefreshingCost cost(problem.GetCostFunctionForResidualBlock(id),
+                              blocks, &objective.cache());
+    std::vector<const ceres::Manifold*> manifolds(blocks.size(), &manifold);
+    manifolds[0] = nullptr;
+    const ceres::GradientChecker checker(&cost, &manifolds, SmallSteps());
+    // Copies: the checker's probes write through the cost into the blocks.
+    std::vector<std::vector<double>> values;
+    std::vector<const double*> parameters;
+    for (size_t k = 0; k < blocks.size(); ++k) {
+      values.emplace_back(blocks[k], blocks[k] + (k == 0 ? 1 : 7));
+    }
+    for (const auto& v : values) parameters.push_back(v.data());
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters.data(), 2e-4, &results))
+        << "block " << b << ": " << results.error_log;
+    ++checked;
+    if (results.residuals[1] != 0.0) ++with_ssim;
+  }
+  EXPECT_GE(checked, 5);
+  EXPECT_GE(with_ssim, 3);
+}
+
+// Solves a ±6° roll triplet whose source motions carry per-axis errors.
+struct PerturbedSolve {
+  double mae_rad = 0.0;
+  double before_error[6] = {};  // |ξ(given, truth)| averaged over sources
+  double after_error[6] = {};   // |ξ(refined, truth)|
+};
+
+double Mae(const Image& estimate, const Image& truth) {
+  double sum = 0.0;
+  int count = 0;
+  for (size_t p = 0; p < truth.size(); ++p) {
+    const double e = estimate.data()[p], t = truth.data()[p];
+    if (!std::isfinite(e) || !std::isfinite(t)) continue;
+    sum += std::abs(e - t);
+    ++count;
+  }
+  return sum / count;
+}
+
+PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
+                              double prior_scale = 1.0) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, Roll(6.0), &data, &truth);
+  std::vector<Rigid3d> exact;
+  for (size_t s = 0; s < data.sources.size(); ++s) {
+    Rigid3d& m = data.sources[s].source_from_target;
+    exact.push_back(m);
+    // Errors orthogonal to the roll triplet's gauge: errors in ω_z
+    // proportional to the sources' rolls (-1, 0.8) are absorbed by an
+    // elevation offset (δtanφ = δω_z / ω_x, a pitch of the target frame),
+    // which only the prior decides.
+    const double sign = s == 0 ? 1.0 : 1.25;
+    m = Rigid3d(
+        RigidFromRotationVector(sign * error.head<3>(), Eigen::Vector3d::Zero())
+                .rotation *
+            m.rotation,
+        m.translation + sign * error.tail<3>());
+  }
+  ElevationSolverOptions options;
+  options.refine_motion = refine;
+  options.motion_prior_rotation_rad *= prior_scale;
+  options.motion_prior_translation_m *= prior_scale;
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string why;
+  EXPECT_TRUE(SolveElevation(options, data, &solution, &summary, &why)) << why;
+  PerturbedSolve out;
+  out.mae_rad = Mae(solution.elevation_rad, truth);
+  for (size_t s = 0; s < exact.size(); ++s) {
+    const MotionVector before =
+        MotionDifference(data.sources[s].source_from_target, exact[s]);
+    const MotionVector after =
+        MotionDifference(refine ? solution.source_from_target[s]
+                                : data.sources[s].source_from_target,
+                         exact[s]);
+    for (int k = 0; k < 6; ++k) {
+      out.before_error[k] += std::abs(before[k]) / exact.size();
+      out.after_error[k] += std::abs(after[k]) / exact.size();
+    }
+  }
+  return out;
+}
+
+TEST(MotionRefinementTest, FixesTheComponentsTheImagesSee) {
+  // 0.3° about z and 5 mm along x and y: shifts of ~1.3 beams and ~1.7
+  // range bins, which the photometric term sees directly.
+  MotionVector error;
+  error << 0.0, 0.0, DegToRad(0.3), 0.005, 0.005, 0.0;
+  const PerturbedSolve exact = SolvePerturbed(MotionVector::Zero(), false);
+  const PerturbedSolve noisy = SolvePerturbed(error, false);
+  const PerturbedSolve refined = SolvePerturbed(error, true);
+  // Measured (128x32 plane): ω_z 0.0059 -> 0.0005 rad, t_x 5.6 -> 0.24 mm,
+  // t_y 5.6 -> 1.3 mm; MAE 0.0033 exact, 0.019 noisy, 0.0053 refined.
+  // t_y's azimuth shift t_y / r is partly absorbed by an elevation offset
+  // that grows with range, which the smoothness resists but does not forbid.
+  EXPECT_LT(refined.after_error[2], refined.before_error[2] / 5.0);
+  EXPECT_LT(refined.after_error[3], refined.before_error[3] / 5.0);
+  EXPECT_LT(refined.after_error[4], refined.before_error[4] / 3.0);
+  EXPECT_GT(noisy.mae_rad, 4.0 * exact.mae_rad);
+  EXPECT_LT(refined.mae_rad, 2.0 * exact.mae_rad)
+      << "exact " << exact.mae_rad << " noisy " << noisy.mae_rad;
+}
+
+TEST(MotionRefinementTest, ExactPosesAndATightPriorChangeNothing) {
+  const PerturbedSolve plain = SolvePerturbed(MotionVector::Zero(), false);
+  const PerturbedSolve tight = SolvePerturbed(MotionVector::Zero(), true, 1e-3);
+  EXPECT_NEAR(tight.mae_rad, plain.mae_rad, 0.05 * plain.mae_rad);
+}
+
+TEST(MotionRefinementTest, OptionsNameTheBadField) {
+  ElevationSolverOptions options;
+  options.refine_motion = true;
+  options.use_warp_cache = false;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("refine_motion"), std::string::npos) << error;
+  options = ElevationSolverOptions();
+  options.motion_prior_translation_m = 0.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("motion_prior_translation_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fls3d

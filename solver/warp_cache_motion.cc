@@ -1,0 +1,48 @@
+// WarpCache's motion refinement: the warps rebuilt from the motion blocks and
+// the pixels warped with motion_warp.h's seven-derivative Jet.
+#include <algorithm>
+
+#include "solver/motion_block.h"
+#include "solver/motion_warp.h"
+#include "solver/warp_cache.h"
+
+namespace fls3d {
+
+void WarpCache::EnableMotion(std::vector<const double*> motion_blocks) {
+  motion_blocks_ = std::move(motion_blocks);
+  motion_derivative_.assign(intensity_.size() * 6, 0.0);
+  UpdateMotionWarps();
+}
+
+void WarpCache::UpdateMotionWarps() {
+  const SonarModel& sonar = (*warps_)[0].sonar();
+  motion_warps_.clear();
+  for (const double* block : motion_blocks_) {
+    motion_warps_.emplace_back(sonar, RigidFromBlock(block));
+  }
+}
+
+void WarpCache::WarpPixelWithMotion(int k) {
+  const Pixel& pixel = pixels_[k];
+  for (int s = 0; s < num_sources_; ++s) {
+    MotionJet value;
+    MotionWarpAndSample(motion_warps_[s], *(*sources_)[s], pixel.row, pixel.col,
+                        *pixel.elevation_rad, &value);
+    double a = 1.0, b = 0.0;
+    if (!gain_.empty()) {
+      const int band = std::min(bands_ - 1, pixel.row * bands_ / rows_);
+      a = gain_[band * num_sources_ + s];
+      b = bias_[band * num_sources_ + s];
+    }
+    const int slot = Slot(k, s);
+    raw_intensity_[slot] = value.a;
+    intensity_[slot] = a * value.a + b;
+    derivative_[slot] = a * value.v[0];
+    for (int m = 0; m < 6; ++m) {
+      motion_derivative_[static_cast<size_t>(slot) * 6 + m] =
+          a * value.v[1 + m];
+    }
+  }
+}
+
+}  // namespace fls3d
