@@ -11,6 +11,7 @@ add_executable(fls3d
   main.cc
   model_flag.cc
   motion_field_command.cc
+  motion_flags.cc
   simulate_command.cc
   solve_command.cc
   eval_command.cc

@@ -39,7 +39,7 @@ const std::vector<Command>& AllCommands() {
        "solve the elevation map of one triplet or all of them (Ceres)",
        "fls3d solve --dataset SEQ [--frame NAME] --output OUT [--ssim=false] "
        "[--sweep=false] [--refine=false] [--linear_solver cgnr]",
-       {"solve_command.cc"},
+       {"solve_command.cc", "motion_flags.cc"},
        {"dataset", "frame", "output", "threads"},
        &RunSolve},
       {"diagnose",
@@ -47,7 +47,7 @@ const std::vector<Command>& AllCommands() {
        "observable fraction, degenerate verdict",
        "fls3d diagnose --dataset SEQ [--frame NAME] --output OUT "
        "[--solution SOLVE_OUT] [--posterior=false]",
-       {"diagnose_command.cc"},
+       {"diagnose_command.cc", "motion_flags.cc"},
        {"dataset", "frame", "output", "threads"},
        &RunDiagnose},
       {"filter",
@@ -80,7 +80,8 @@ const std::vector<Command>& AllCommands() {
        "[solver flags of fls3d solve] [--observable_sigma_fraction 0.5] "
        "[--degenerate_below 0.02]\n"
        "       fls3d label --merge OUT0,OUT1,... --output OUT",
-       {"label_command.cc", "solve_command.cc", "diagnose_command.cc"},
+       {"label_command.cc", "solve_command.cc", "diagnose_command.cc",
+        "motion_flags.cc"},
        {"dataset", "frame", "output", "threads"},
        &RunLabel},
 #ifdef FLS3D_WITH_TORCH

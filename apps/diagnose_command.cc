@@ -9,6 +9,7 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/frame_solution.h"
+#include "apps/motion_flags.h"
 #include "io/atomic_file.h"
 #include "io/diagnosis_outputs.h"
 #include "io/sequence.h"
@@ -43,6 +44,42 @@ DiagnosisOptions DiagnosisOptionsFromFlags() {
 
 namespace {
 constexpr char kName[] = "diagnose";
+
+// --refine_motion: solves with the motions refined, then diagnoses the
+// elevation with them in place of the navigation's (the elevation's
+// diagnosis holds the motions fixed; their own σ come from the joint
+// Hessian, solver/motion_posterior.h).
+bool SolveWithMotion(const ElevationSolverOptions& options, TripletData* data,
+                     ElevationSolution* solution, Image* elevation_rad,
+                     std::string* error) {
+  SolveSummary summary;
+  if (!SolveElevation(options, data->problem, solution, &summary, error)) {
+    return false;
+  }
+  for (size_t s = 0; s < data->problem.sources.size(); ++s) {
+    data->problem.sources[s].source_from_target =
+        solution->source_from_target[s];
+  }
+  *elevation_rad = solution->elevation_rad;
+  return true;
+}
+
+// Per source, the components the images fixed (posterior σ < half the
+// prior's).
+void PrintFixedComponents(const ElevationSolution& refined) {
+  const char* names[] = {"wx", "wy", "wz", "tx", "ty", "tz"};
+  for (size_t s = 0; s < refined.motion_posterior.size(); ++s) {
+    std::cout << "; source " << s << " motion fixed by the images:";
+    bool any = false;
+    for (int k = 0; k < 6; ++k) {
+      if (!refined.motion_posterior[s].fixed_by_images[k]) continue;
+      std::cout << " " << names[k];
+      any = true;
+    }
+    if (!any) std::cout << " none";
+  }
+}
+
 }  // namespace
 
 int RunDiagnose(int /*argc*/, char** /*argv*/) {
@@ -53,6 +90,18 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
   if (!options.Check(&error)) return ReportError(kName, "flag --" + error);
   ElevationSolverOptions solver_options;
   solver_options.num_threads = ThreadsFromFlag(FLAGS_threads);
+  if (FLAGS_refine_motion && !FLAGS_solution.empty()) {
+    return ReportError(kName,
+                       "--refine_motion solves each triplet now; it cannot "
+                       "take --solution");
+  }
+  ApplyMotionFlags(&solver_options);
+  if (!solver_options.Check(&error)) {
+    return ReportError(kName, "flag --" + error);
+  }
+  // The elevation's diagnosis at the refined motions, held fixed.
+  ElevationSolverOptions fixed_motion_options = solver_options;
+  fixed_motion_options.refine_motion = false;
   Sequence sequence;
   std::vector<Triplet> triplets;
   if (!LoadSequence(FLAGS_dataset, &sequence, &error) ||
@@ -68,15 +117,20 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
     ElevationDiagnosis diagnosis, at_truth;
     DiagnosisContext context;
     SigmaCalibration calibration;
+    ElevationSolution refined;
     bool ok = LoadTripletData(sequence, triplet, sonar, &data, &error) &&
-              FrameSolution(solver_options, FLAGS_solution, triplet.target,
-                            data, &elevation, &error) &&
-              DiagnoseElevation(options, solver_options, data.problem,
+              (FLAGS_refine_motion
+                   ? SolveWithMotion(solver_options, &data, &refined,
+                                     &elevation, &error)
+                   : FrameSolution(solver_options, FLAGS_solution,
+                                   triplet.target, data, &elevation, &error)) &&
+              DiagnoseElevation(options, fixed_motion_options, data.problem,
                                 elevation, &diagnosis, &error);
+    if (FLAGS_refine_motion) context.refined = &refined;
     if (ok && data.has_truth) {
       DiagnosisOptions truth_options = options;
       truth_options.posterior = false;
-      ok = DiagnoseElevation(truth_options, solver_options, data.problem,
+      ok = DiagnoseElevation(truth_options, fixed_motion_options, data.problem,
                              data.truth_elevation_rad, &at_truth, &error);
       context.at_truth = &at_truth;
       if (options.posterior) {
@@ -108,6 +162,7 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
                 << calibration.num_pixels << " pixels, rms of error/sigma "
                 << calibration.rms_z;
     }
+    if (context.refined != nullptr) PrintFixedComponents(refined);
     std::cout << "; " << diagnosis.total_seconds << " s" << std::endl;
   }
   return failures == 0 ? 0 : 1;

@@ -8,6 +8,7 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/motion_flags.h"
 #include "apps/solver_flags.h"
 #include "io/atomic_file.h"
 #include "io/sequence.h"
@@ -52,6 +53,7 @@ ElevationSolverOptions SolverOptionsFromFlags() {
   options.max_iterations = FLAGS_max_iterations;
   options.photometric_compensation = FLAGS_compensation;
   options.linear_solver = FLAGS_linear_solver;
+  ApplyMotionFlags(&options);
   options.num_threads =
       FLAGS_threads > 0
           ? FLAGS_threads

@@ -49,3 +49,11 @@ if(FLS3D_WITH_TORCH)
   target_compile_definitions(bench_network PRIVATE
     FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+# Issue 16: elevation MAE against navigation noise, with and without
+# refine_motion (a plain program printing a Markdown table).
+add_executable(motion_noise_table motion_noise_table.cc)
+target_link_libraries(motion_noise_table PRIVATE fls3d_datasets fls3d_io
+  fls3d_solver gflags)
+target_compile_definitions(motion_noise_table PRIVATE
+  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

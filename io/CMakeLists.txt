@@ -4,6 +4,7 @@ add_library(fls3d_io
   surface_ply.cc
   distill_state.cc
   diagnosis_outputs.cc
+  motion_json.cc
   eval_outputs.cc
   frames_csv.cc
   label_manifest.cc

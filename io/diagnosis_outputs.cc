@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/motion_json.h"
 #include "io/npy_file.h"
 #include "io/pictures.h"
 
@@ -146,6 +147,9 @@ std::string DiagnosisJson(const std::string& name,
          {"dominant_component", TwistComponentName(m.dominant_component)}});
   }
   j["source_motions"] = motions;
+  if (context.refined != nullptr) {
+    j["refined_motions"] = RefinedMotionsJson(*context.refined);
+  }
   j["factor_nonzeros"] = diagnosis.factor_nonzeros;
   j["wall_time_s"] = diagnosis.total_seconds;
   j["timings_s"] = {{"evaluate", diagnosis.evaluate_seconds},

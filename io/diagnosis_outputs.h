@@ -31,6 +31,9 @@ struct DiagnosisContext {
   // The image-free analysis of each source's motion (motion-field
   // --verdict), in source order.
   std::vector<MotionObservability> motions;
+  // --refine_motion: the solve whose refined motions and their posterior
+  // (io/motion_json.h) the report adds as `refined_motions`.
+  const ElevationSolution* refined = nullptr;
 };
 
 std::string DiagnosisJson(const std::string& name,

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/motion_json.h"
 #include "io/npy_file.h"
 #include "io/pictures.h"
 
@@ -38,6 +39,9 @@ std::string SolveReportJson(const std::string& name,
   j["pixels"] = {{"mask", solution.num_mask_pixels},
                  {"solved", solution.num_solved_pixels},
                  {"unseen", solution.num_unseen_pixels}};
+  if (!solution.source_from_target.empty()) {
+    j["refined_motions"] = RefinedMotionsJson(solution);
+  }
   if (truth != nullptr) {
     j["ground_truth"] = {{"num_pixels", truth->num_pixels},
                          {"mae_rad", truth->mae_rad},

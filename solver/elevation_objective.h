@@ -57,6 +57,11 @@ class ElevationObjective {
   const std::vector<ceres::ResidualBlockId>& motion_prior_blocks() const {
     return motion_prior_blocks_;
   }
+  // Their prior σ (ω rad, t m), per source.
+  const std::vector<MotionVector>& motion_prior_sigma() const {
+    return motion_prior_sigma_;
+  }
+  const ElevationProblemData& data() const { return data_; }
 
   // Fits the photometric compensation's gains at the current elevations
   // (elevation_solver.h; needs use_warp_cache).
@@ -89,6 +94,7 @@ class ElevationObjective {
   std::vector<MotionBlock> motion_blocks_;
   std::unique_ptr<SE3Manifold> motion_manifold_;
   std::vector<ceres::ResidualBlockId> motion_prior_blocks_;
+  std::vector<MotionVector> motion_prior_sigma_;
   std::vector<const MotionDataCost*> motion_costs_;
 };
 

@@ -24,6 +24,7 @@ void ElevationObjective::AddMotionBlocks(
       sigma.head<3>().setConstant(options_.motion_prior_rotation_rad);
       sigma.tail<3>().setConstant(options_.motion_prior_translation_m);
     }
+    motion_prior_sigma_.push_back(sigma);
     motion_prior_blocks_.push_back(problem_->AddResidualBlock(
         MotionPriorCost::Create(source.source_from_target, sigma), nullptr,
         block));

@@ -12,6 +12,7 @@
 #include "solver/elevation_objective.h"
 #include "solver/elevation_pyramid.h"
 #include "solver/inverse_warp.h"
+#include "solver/motion_posterior.h"
 #include "solver/photometric_cost.h"
 #include "solver/pixel_data_cost.h"
 #include "solver/smoothness_cost.h"
@@ -24,6 +25,26 @@ namespace {
 double Now() {
   using Clock = std::chrono::steady_clock;
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+// The refined motions and their posterior at the solution.
+bool RefinedMotions(ElevationObjective* objective, ElevationSolution* solution,
+                    SolveSummary* summary, std::string* error) {
+  solution->source_from_target.clear();
+  solution->motion_correction.clear();
+  const std::vector<ElevationSource>& sources = objective->data().sources;
+  for (size_t s = 0; s < sources.size(); ++s) {
+    const Rigid3d refined =
+        RigidFromBlock(objective->motion_blocks()[s].data());
+    solution->source_from_target.push_back(refined);
+    solution->motion_correction.push_back(
+        MotionDifference(refined, sources[s].source_from_target));
+  }
+  MotionPosterior posterior;
+  if (!MotionPosteriorOf(objective, 1.0, &posterior, error)) return false;
+  solution->motion_posterior = posterior.sources;
+  summary->motion_posterior_seconds = posterior.seconds;
+  return true;
 }
 
 }  // namespace
@@ -270,9 +291,9 @@ bool SolveElevation(const ElevationSolverOptions& options,
         static_cast<float>(std::min(std::max(v, -bound), bound));
     solution->solved[p] = 1;
   }
-  solution->source_from_target.clear();
-  for (const MotionBlock& block : objective.motion_blocks()) {
-    solution->source_from_target.push_back(RigidFromBlock(block.data()));
+  if (options.refine_motion &&
+      !RefinedMotions(&objective, solution, summary, error)) {
+    return false;
   }
   summary->total_seconds = Now() - start;
   return true;

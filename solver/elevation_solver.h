@@ -26,6 +26,7 @@
 
 #include "solver/elevation_problem.h"
 #include "solver/elevation_sweep.h"
+#include "solver/motion_block.h"
 
 namespace fls3d {
 
@@ -122,8 +123,11 @@ struct ElevationSolution {
   int num_solved_pixels = 0;
   // Mask pixels no source sees at any elevation (left NaN and reported).
   int num_unseen_pixels = 0;
-  // With refine_motion: each source's refined source_from_target.
+  // With refine_motion: each source's refined source_from_target and its
+  // posterior (motion_posterior.h).
   std::vector<Rigid3d> source_from_target;
+  std::vector<SourceMotionPosterior> motion_posterior;
+  std::vector<MotionVector> motion_correction;  // ξ(refined, given)
 };
 
 // What NAME.report.json serializes (our SolveSummary wrapping Ceres's).
@@ -145,6 +149,7 @@ struct SolveSummary {
   double refine_seconds = 0.0;
   double jacobian_seconds = 0.0;       // Ceres: residual + Jacobian evaluation
   double linear_solver_seconds = 0.0;  // Ceres: linear solves
+  double motion_posterior_seconds = 0.0;  // refine_motion's σ
   double total_seconds = 0.0;
 
   std::string BriefReport() const;

@@ -44,6 +44,20 @@ MotionVector MotionDifference(const Rigid3d& motion, const Rigid3d& reference);
 // AmbientFromMotion gives M (6x7, row-major) with J_ambient = J_ξ M.
 void AmbientFromMotion(const double* block, double* m_6x7);
 
+// A refined motion's uncertainty (motion_posterior.h).
+struct SourceMotionPosterior {
+  MotionVector prior_sigma;      // ω [rad], t [m]
+  MotionVector posterior_sigma;  // marginal, elevation unknown
+  MotionVector sigma_given_elevation;
+  MotionVector correlation_with_elevation;  // in [0, 1]
+  // posterior_sigma < kMotionFixedRatio × prior_sigma, per component.
+  bool fixed_by_images[6] = {};
+};
+
+// A component counts as fixed by the images when its posterior σ is below
+// this share of its prior σ.
+constexpr double kMotionFixedRatio = 0.5;
+
 // The navigation prior: r = W ξ(x, nav), W = diag(1/σ), 6 residuals. σ are
 // [rad] for ω and [m] for δt, all > 0.
 struct MotionPriorCost {

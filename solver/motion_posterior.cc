@@ -1,0 +1,121 @@
+#include "solver/motion_posterior.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace fls3d {
+namespace {
+
+double Now() {
+  using Clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+bool MotionPosteriorOf(ElevationObjective* objective, double variance_inflation,
+                       MotionPosterior* posterior, std::string* error) {
+  const double start = Now();
+  *posterior = MotionPosterior();
+  ceres::Problem& problem = objective->problem();
+  std::vector<MotionBlock>& motions = objective->motion_blocks();
+  const int num_sources = static_cast<int>(motions.size());
+  const int n = static_cast<int>(objective->phi().size());
+  const int q = 6 * num_sources;
+  objective->cache().Update();
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.apply_loss_function = true;
+  evaluate.residual_blocks = objective->data_blocks();
+  int data_rows = 0;
+  for (ceres::ResidualBlockId block : evaluate.residual_blocks) {
+    data_rows +=
+        problem.GetCostFunctionForResidualBlock(block)->num_residuals();
+  }
+  evaluate.residual_blocks.insert(evaluate.residual_blocks.end(),
+                                  objective->smoothness_blocks().begin(),
+                                  objective->smoothness_blocks().end());
+  for (double& v : objective->phi()) evaluate.parameter_blocks.push_back(&v);
+  for (MotionBlock& b : motions) evaluate.parameter_blocks.push_back(b.data());
+  double cost = 0.0;
+  std::vector<double> residuals;
+  ceres::CRSMatrix jacobian;
+  if (!problem.Evaluate(evaluate, &cost, &residuals, nullptr, &jacobian)) {
+    *error = "the cost could not be evaluated at the solution";
+    return false;
+  }
+  // J in (φ, ξ): the rotation's tangent δ is ω / 2, so dr/dω = (dr/dδ) / 2.
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(jacobian.values.size());
+  int m = 0;
+  double sum_squares = 0.0;
+  for (int row = 0; row < jacobian.num_rows; ++row) {
+    bool empty = residuals[row] == 0.0;
+    for (int e = jacobian.rows[row]; e < jacobian.rows[row + 1]; ++e) {
+      const int col = jacobian.cols[e];
+      double v = jacobian.values[e];
+      if (v != 0.0) empty = false;
+      if (col >= n && (col - n) % 6 < 3) v *= 0.5;
+      entries.emplace_back(row, col, v);
+    }
+    if (!empty && row < data_rows) {
+      ++m;
+      sum_squares += residuals[row] * residuals[row];
+    }
+  }
+  Eigen::SparseMatrix<double> j(jacobian.num_rows, n + q);
+  j.setFromTriplets(entries.begin(), entries.end());
+  const double s2 = sum_squares / std::max(1, m - n - q);
+  posterior->residual_variance = s2;
+  const Eigen::SparseMatrix<double> h =
+      (Eigen::SparseMatrix<double>(j.transpose()) * j) /
+      (variance_inflation * s2);
+  // H_φφ with a 1e-6 share of the bounds' uniform precision (12 /
+  // aperture², as the diagnosis): unseen directions stay factorizable.
+  Eigen::SparseMatrix<double> h_phi = h.topLeftCorner(n, n);
+  const double aperture = 2.0 * objective->data().sonar->max_elevation_rad();
+  for (int k = 0; k < n; ++k) {
+    h_phi.coeffRef(k, k) += 1e-6 * 12.0 / (aperture * aperture);
+  }
+  const Eigen::MatrixXd h_phi_xi = Eigen::MatrixXd(h.block(0, n, n, q));
+  Eigen::MatrixXd h_xi = Eigen::MatrixXd(h.block(n, n, q, q));
+  for (int s = 0; s < num_sources; ++s) {
+    SourceMotionPosterior source;
+    source.prior_sigma = objective->motion_prior_sigma()[s];
+    for (int k = 0; k < 6; ++k) {
+      h_xi(6 * s + k, 6 * s + k) += 1.0 / std::pow(source.prior_sigma[k], 2);
+    }
+    posterior->sources.push_back(source);
+  }
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(h_phi);
+  if (cholesky.info() != Eigen::Success) {
+    *error =
+        "the elevation block of the joint Hessian is not positive definite";
+    return false;
+  }
+  const Eigen::MatrixXd schur =
+      h_xi - h_phi_xi.transpose() * cholesky.solve(h_phi_xi);
+  const Eigen::MatrixXd marginal = schur.inverse();
+  const Eigen::MatrixXd given = h_xi.inverse();
+  for (int s = 0; s < num_sources; ++s) {
+    SourceMotionPosterior& source = posterior->sources[s];
+    for (int k = 0; k < 6; ++k) {
+      const int i = 6 * s + k;
+      source.posterior_sigma[k] = std::sqrt(std::max(0.0, marginal(i, i)));
+      source.sigma_given_elevation[k] = std::sqrt(std::max(0.0, given(i, i)));
+      source.correlation_with_elevation[k] = std::sqrt(
+          std::max(0.0, 1.0 - given(i, i) / std::max(marginal(i, i), 1e-300)));
+      source.fixed_by_images[k] =
+          source.posterior_sigma[k] < kMotionFixedRatio * source.prior_sigma[k];
+    }
+  }
+  posterior->seconds = Now() - start;
+  return true;
+}
+
+}  // namespace fls3d
