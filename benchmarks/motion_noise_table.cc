@@ -38,6 +38,7 @@ DEFINE_int32(rows, 0, "Range bins; 0 = the recipe's.");
 DEFINE_int32(cols, 0, "Beams; 0 = the recipe's.");
 DEFINE_int32(seed, 16, "Seed of the pose perturbations.");
 DEFINE_int32(threads, 2, "Solver threads.");
+DEFINE_double(prior_weight, 1.0, "ElevationSolverOptions::motion_prior_weight.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
 
@@ -132,6 +133,7 @@ void RunMotion(const std::string& motion, const std::string& folder) {
         options.num_threads = FLAGS_threads;
         options.photometric_compensation = motion == "tz";
         options.refine_motion = refine;
+        options.motion_prior_weight = FLAGS_prior_weight;
         ElevationSolution solution;
         SolveSummary summary;
         const double t0 = Now();

@@ -3,6 +3,8 @@
 // the data costs that depend on them.
 #include <ceres/ceres.h>
 
+#include <cmath>
+
 #include "solver/elevation_objective.h"
 
 namespace fls3d {
@@ -25,9 +27,11 @@ void ElevationObjective::AddMotionBlocks(
       sigma.tail<3>().setConstant(options_.motion_prior_translation_m);
     }
     motion_prior_sigma_.push_back(sigma);
+    // The weight w scales the cost ½ |ξ/σ|²: residuals ξ / (σ / √w).
     motion_prior_blocks_.push_back(problem_->AddResidualBlock(
-        MotionPriorCost::Create(source.source_from_target, sigma), nullptr,
-        block));
+        MotionPriorCost::Create(source.source_from_target,
+                                sigma / std::sqrt(options_.motion_prior_weight)),
+        nullptr, block));
     blocks.push_back(block);
   }
   cache_->EnableMotion(std::move(blocks));

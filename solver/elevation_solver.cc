@@ -95,6 +95,9 @@ bool ElevationSolverOptions::Check(std::string* error) const {
              !std::isfinite(motion_prior_translation_m)) {
     s << "motion_prior_translation_m = " << motion_prior_translation_m
       << " must be > 0";
+  } else if (!(motion_prior_weight > 0.0) ||
+             !std::isfinite(motion_prior_weight)) {
+    s << "motion_prior_weight = " << motion_prior_weight << " must be > 0";
   } else if (num_threads < 1) {
     s << "num_threads = " << num_threads << " must be >= 1";
   } else {

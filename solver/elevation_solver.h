@@ -112,6 +112,10 @@ struct ElevationSolverOptions {
   bool refine_motion = false;
   double motion_prior_rotation_rad = 0.3 * 3.14159265358979323846 / 180.0;
   double motion_prior_translation_m = 0.005;
+  // Multiplies the prior's cost (> 0): the data cost is not a calibrated
+  // likelihood, so a unit weight understates the prior against it
+  // (docs/motion_refinement.md).
+  double motion_prior_weight = 1.0;
 
   bool Check(std::string* error) const;
 };
