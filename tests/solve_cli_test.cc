@@ -36,6 +36,41 @@ TEST(SolveCliTest, SolvesOneFrameOfTheSample) {
             std::string::npos);
 }
 
+TEST(SolveCliTest, RefineMotionReportsTheRefinedMotionsAndTheirSigma) {
+  const std::string out = MakeTempDir("solve_motion") + "/out";
+  const CliResult r =
+      RunFls3d("solve --dataset " + kSample + " --frame 000000 --output " +
+               out + " --refine_motion --motion_prior_rot_deg 0.2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadWholeFile(out + "/000000.report.json"));
+  const nlohmann::json& motions = report["refined_motions"];
+  ASSERT_EQ(motions.size(), 2u) << report.dump();
+  for (const nlohmann::json& m : motions) {
+    ASSERT_EQ(m["posterior_sigma"].size(), 6u);
+    for (int k = 0; k < 6; ++k) {
+      const double prior = m["prior_sigma"][k].get<double>();
+      const double posterior = m["posterior_sigma"][k].get<double>();
+      EXPECT_NEAR(prior, k < 3 ? 0.2 : 0.005, 1e-12);
+      // The data only add information.
+      EXPECT_GT(posterior, 0.0);
+      EXPECT_LE(posterior, prior * (1.0 + 1e-9));
+      const double rho = m["correlation_with_elevation"][k].get<double>();
+      EXPECT_GE(rho, 0.0);
+      EXPECT_LE(rho, 1.0);
+    }
+  }
+  // A bad prior is a one-line error naming the field.
+  const CliResult bad =
+      RunFls3d("solve --dataset " + kSample + " --output " + out +
+               "2 --refine_motion "
+               "--motion_prior_trans_m 0");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("motion_prior_translation_m"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "2"));
+}
+
 TEST(SolveCliTest, BadInputIsAOneLineErrorWithoutOutput) {
   const std::string dir = MakeTempDir("solve_bad");
   std::filesystem::copy(kSample, dir + "/seq",
