@@ -54,6 +54,6 @@ endif()
 # refine_motion (a plain program printing a Markdown table).
 add_executable(motion_noise_table motion_noise_table.cc)
 target_link_libraries(motion_noise_table PRIVATE fls3d_datasets fls3d_io
-  fls3d_solver gflags)
+  fls3d_eval fls3d_solver gflags)
 target_compile_definitions(motion_noise_table PRIVATE
   FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

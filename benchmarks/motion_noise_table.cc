@@ -25,6 +25,7 @@
 
 #include "datasets/dataset_generator.h"
 #include "datasets/recipe.h"
+#include "eval/elevation_error.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_solver.h"
@@ -38,7 +39,8 @@ DEFINE_int32(rows, 0, "Range bins; 0 = the recipe's.");
 DEFINE_int32(cols, 0, "Beams; 0 = the recipe's.");
 DEFINE_int32(seed, 16, "Seed of the pose perturbations.");
 DEFINE_int32(threads, 2, "Solver threads.");
-DEFINE_double(prior_weight, 1.0, "ElevationSolverOptions::motion_prior_weight.");
+DEFINE_double(prior_weight, 1.0,
+              "ElevationSolverOptions::motion_prior_weight.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
 
@@ -55,18 +57,6 @@ double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double Mae(const Image& estimate, const Image& truth) {
-  double sum = 0.0;
-  int count = 0;
-  for (size_t p = 0; p < truth.size(); ++p) {
-    const double e = estimate.data()[p], t = truth.data()[p];
-    if (!std::isfinite(e) || !std::isfinite(t)) continue;
-    sum += std::abs(e - t);
-    ++count;
-  }
-  return count > 0 ? sum / count : std::nan("");
 }
 
 std::vector<std::string> Split(const std::string& s, char by) {

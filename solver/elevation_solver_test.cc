@@ -10,31 +10,9 @@
 namespace fls3d {
 namespace {
 
-SonarGeometry SmallSonar() {
-  SonarGeometry g;
-  g.num_range_bins = 128;
-  g.num_beams = 32;
-  return g;
-}
-
-Twist Roll(double deg) {
-  Twist t;
-  t.rotation_rad.x() = DegToRad(deg);
-  return t;
-}
-
-// Mean absolute error over pixels with truth and an estimate.
-double Mae(const Image& estimate, const Image& truth, int* count) {
-  double sum = 0.0;
-  *count = 0;
-  for (size_t p = 0; p < truth.size(); ++p) {
-    const double e = estimate.data()[p], t = truth.data()[p];
-    if (!std::isfinite(e) || !std::isfinite(t)) continue;
-    sum += std::abs(e - t);
-    ++*count;
-  }
-  return *count > 0 ? sum / *count : std::nan("");
-}
+using testing::Mae;
+using testing::Roll;
+using testing::SmallSonar;
 
 TEST(ElevationSolverTest, RecoversAPlaneFromARollTriplet) {
   const SonarModel sonar(SmallSonar());

@@ -17,18 +17,8 @@
 namespace fls3d {
 namespace {
 
-SonarGeometry SmallSonar() {
-  SonarGeometry g;
-  g.num_range_bins = 128;
-  g.num_beams = 32;
-  return g;
-}
-
-Twist Roll(double deg) {
-  Twist t;
-  t.rotation_rad.x() = DegToRad(deg);
-  return t;
-}
+using testing::Roll;
+using testing::SmallSonar;
 
 ceres::NumericDiffOptions SmallSteps() {
   // Within one bilinear cell (cost_test_util.h).
@@ -177,18 +167,6 @@ struct PerturbedSolve {
   double after_error[6] = {};   // |ξ(refined, truth)|
 };
 
-double Mae(const Image& estimate, const Image& truth) {
-  double sum = 0.0;
-  int count = 0;
-  for (size_t p = 0; p < truth.size(); ++p) {
-    const double e = estimate.data()[p], t = truth.data()[p];
-    if (!std::isfinite(e) || !std::isfinite(t)) continue;
-    sum += std::abs(e - t);
-    ++count;
-  }
-  return sum / count;
-}
-
 PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
                               double prior_scale = 1.0) {
   const SonarModel sonar(SmallSonar());
@@ -219,7 +197,8 @@ PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
   std::string why;
   EXPECT_TRUE(SolveElevation(options, data, &solution, &summary, &why)) << why;
   PerturbedSolve out;
-  out.mae_rad = Mae(solution.elevation_rad, truth);
+  int count = 0;
+  out.mae_rad = testing::Mae(solution.elevation_rad, truth, &count);
   for (size_t s = 0; s < exact.size(); ++s) {
     const MotionVector before =
         MotionDifference(data.sources[s].source_from_target, exact[s]);

@@ -126,6 +126,34 @@ inline void AddGaussianNoise(double sigma, unsigned seed,
   for (ElevationSource& source : data->sources) add(&source.image);
 }
 
+// A 128x32 sonar of the default geometry, for fast solver tests.
+inline SonarGeometry SmallSonar() {
+  SonarGeometry g;
+  g.num_range_bins = 128;
+  g.num_beams = 32;
+  return g;
+}
+
+// A pure roll (ω_x) of `deg` degrees.
+inline Twist Roll(double deg) {
+  Twist t;
+  t.rotation_rad.x() = DegToRad(deg);
+  return t;
+}
+
+// Mean absolute error over pixels with truth and an estimate.
+inline double Mae(const Image& estimate, const Image& truth, int* count) {
+  double sum = 0.0;
+  *count = 0;
+  for (size_t p = 0; p < truth.size(); ++p) {
+    const double e = estimate.data()[p], t = truth.data()[p];
+    if (!std::isfinite(e) || !std::isfinite(t)) continue;
+    sum += std::abs(e - t);
+    ++*count;
+  }
+  return *count > 0 ? sum / *count : std::nan("");
+}
+
 }  // namespace testing
 }  // namespace fls3d
 
