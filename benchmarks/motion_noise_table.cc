@@ -133,7 +133,8 @@ void RunMotion(const std::string& motion, const std::string& folder) {
         Cell& cell = refine ? refined : plain;
         cell.seconds.push_back(Now() - t0);
         cell.mae.push_back(
-            Mae(solution.elevation_rad, data.truth_elevation_rad));
+            CompareElevation(solution.elevation_rad, data.truth_elevation_rad)
+                .mae_rad);
         for (size_t s = 0; s < exact.size(); ++s) {
           const Rigid3d& estimate =
               refine ? solution.source_from_target[s]
