@@ -115,6 +115,8 @@ bool WriteOneFrame(const Recipe& recipe, const SonarModel& sonar,
   summary->non_bijective_fraction +=
       signal > 0 ? static_cast<double>(non_bijective) / signal : 0.0;
   Image image = frame.intensity;
+  ApplyReceiverGain(recipe.noise, noise_seed, sonar.geometry().range_min_m,
+                    sonar.range_resolution_m(), &image);
   ApplySensorNoise(recipe.noise, noise_seed, &image);
   const std::string& name = frame_out.name;
   if (!WriteFrame(root, name, image, &mask,
@@ -147,8 +149,9 @@ bool GenerateOptions::Check(std::string* error) const {
     *error = "split = \"" + split + "\" must be train, val or test";
     return false;
   }
-  if (triplets < 0) {
-    *error = "triplets = " + std::to_string(triplets) + " must be >= 0";
+  if (triplets < 0 || triplets > kMaxTriplets) {
+    *error = "triplets = " + std::to_string(triplets) + " must be in [0, " +
+             std::to_string(kMaxTriplets) + "]";
     return false;
   }
   if (num_threads < 0) {

@@ -91,7 +91,20 @@ TEST(RecipeTest, BadRecipesGiveErrorsNamingFileAndKey) {
       {[](nlohmann::json* j) { (*j)["splits"]["test"].erase("terrain_seeds"); },
        "bad.json: splits.test.terrain_seeds is missing"},
       {[](nlohmann::json* j) { (*j)["splits"]["test"]["triplets"] = 0; },
-       "bad.json: splits.test.triplets = 0 must be >= 1"},
+       "bad.json: splits.test.triplets = 0 must be in [1, 100000]"},
+      // Issue 21, case 7: sizes that drive allocations are bounded.
+      {[](nlohmann::json* j) { (*j)["splits"]["test"]["triplets"] = 1000000; },
+       "bad.json: splits.test.triplets = 1e+06 must be in [1, 100000]"},
+      {[](nlohmann::json* j) {
+         (*j)["sonar"] = {
+             {"range_min_m", 2.0},      {"range_max_m", 3.536},
+             {"num_range_bins", 1e9},   {"num_beams", 32},
+             {"azimuth_fov_deg", 30.0}, {"elevation_aperture_deg", 14.0}};
+       },
+       "bad.json: sonar: key 'num_range_bins': value 1000000000 must be in "
+       "[2, 16384]"},
+      {[](nlohmann::json* j) { (*j)["terrain"]["cell_m"] = 0.001; },
+       "bad.json: terrain.extent_m / cell_m = 24000 must be <= 5000"},
       {[](nlohmann::json* j) {
          (*j)["mount"] = {{"height_m", 1.0}};
        },
@@ -102,6 +115,14 @@ TEST(RecipeTest, BadRecipesGiveErrorsNamingFileAndKey) {
        "bad.json: sonar"},
       {[](nlohmann::json* j) { (*j)["noise"]["speckle_looks"] = -2; },
        "bad.json: noise.speckle_looks = -2"},
+      {[](nlohmann::json* j) { (*j)["noise"]["gain_jitter"] = 2; },
+       "bad.json: noise.gain_jitter = 2"},
+      {[](nlohmann::json* j) { (*j)["noise"]["tvg_jitter"] = -1; },
+       "bad.json: noise.tvg_jitter = -1"},
+      {[](nlohmann::json* j) {
+         (*j)["renderer"]["vertical_beam_sigma_deg"] = -3;
+       },
+       "bad.json: renderer.vertical_beam_sigma_deg = -3"},
       {[](nlohmann::json* j) { (*j)["objects"]["kinds"] = {"pyramid"}; },
        "bad.json: objects.kinds: \"pyramid\""},
       {[](nlohmann::json* j) { (*j)["output"]["ground_truth"] = "some"; },

@@ -6,6 +6,7 @@
 
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
+#include "io/excerpt.h"
 
 namespace fls3d {
 namespace {
@@ -50,7 +51,7 @@ bool CheckFrameName(const std::string& name, std::string* error) {
     }
   }
   if (reason.empty()) return true;
-  if (error != nullptr) *error = "frame name '" + name + "' " + reason;
+  if (error != nullptr) *error = "frame name '" + Excerpt(name) + "' " + reason;
   return false;
 }
 
@@ -74,9 +75,9 @@ bool ReadFramesCsv(const std::string& path, std::vector<FramePose>* frames,
     }
     const auto inserted = line_of_name.emplace(frame.name, row.line);
     if (!inserted.second) {
-      *error = where + "column 'name': duplicate frame name '" + frame.name +
-               "' (first on line " + std::to_string(inserted.first->second) +
-               ")";
+      *error = where + "column 'name': duplicate frame name '" +
+               Excerpt(frame.name) + "' (first on line " +
+               std::to_string(inserted.first->second) + ")";
       return false;
     }
     double v[7];  // tx, ty, tz, qx, qy, qz, qw

@@ -34,6 +34,14 @@ std::string SolveReportJson(const std::string& name,
                     {"refine", summary.refine_seconds},
                     {"jacobian_evaluation", summary.jacobian_seconds},
                     {"linear_solver", summary.linear_solver_seconds}};
+  // How well the photometric model explains the data at the solution
+  // (solver/photometric_fit.h; docs/format_extensions.md).
+  j["fit"] = {{"num_pixels", summary.fit.num_pixels},
+              {"residual_scale", summary.fit.residual_scale},
+              {"noise_floor", summary.fit.noise_floor},
+              {"scale_ratio", summary.fit.scale_ratio},
+              {"flat_share", summary.fit.flat_share},
+              {"poor", summary.fit.poor}};
   j["num_parameters"] = summary.num_parameters;
   j["num_residual_blocks"] = summary.num_residual_blocks;
   j["pixels"] = {{"mask", solution.num_mask_pixels},
@@ -43,9 +51,16 @@ std::string SolveReportJson(const std::string& name,
     j["refined_motions"] = RefinedMotionsJson(solution);
   }
   if (truth != nullptr) {
-    j["ground_truth"] = {{"num_pixels", truth->num_pixels},
-                         {"mae_rad", truth->mae_rad},
-                         {"median_abs_error_rad", truth->median_abs_error_rad}};
+    // An error over no pixel is undefined: null, never 0 (issue 21, case 10).
+    auto defined = [&](double v) {
+      return truth->num_pixels > 0 ? nlohmann::ordered_json(v)
+                                   : nlohmann::ordered_json();
+    };
+    j["ground_truth"] = {
+        {"num_pixels", truth->num_pixels},
+        {"num_truth_pixels", truth->num_truth_pixels},
+        {"mae_rad", defined(truth->mae_rad)},
+        {"median_abs_error_rad", defined(truth->median_abs_error_rad)}};
   }
   return j.dump(2) + "\n";
 }
@@ -114,6 +129,8 @@ bool WriteSolveOutputs(const std::string& folder, const std::string& name,
         ColourPicture(FanView(sonar, abs_error, fan_width), 0.0, top, "rad"));
     titles.push_back("|error| (fan)");
   }
+  // The report, written last, is the file that says the set is complete.
+  AtomicFileGroup group;
   return WriteNpyFloat32(JoinPath(folder, name + ".elevation.npy"),
                          solution.elevation_rad, error) &&
          WriteFileAtomically(JoinPath(folder, name + ".ply"),
@@ -125,7 +142,8 @@ bool WriteSolveOutputs(const std::string& folder, const std::string& name,
              JoinPath(folder, name + ".report.json"),
              SolveReportJson(name, summary, solution,
                              truth != nullptr ? &stats : nullptr),
-             error);
+             error) &&
+         group.Commit(error);
 }
 
 }  // namespace fls3d

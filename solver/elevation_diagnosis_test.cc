@@ -8,6 +8,7 @@
 #include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
 #include "solver/residual_noise.h"
+#include "solver/photometric_fit.h"
 #include "solver/test_scene.h"
 
 namespace fls3d {
@@ -58,6 +59,11 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   std::vector<double> phi;
   testing::UnknownsAtTruth(data, truth, &index, &phi);
   ElevationObjective objective(solver_options, data, index, phi);
+  // The diagnosis linearizes the solver's objective, photometric model
+  // included (its gain fields fitted at the point).
+  std::vector<GainField> gain_fields;
+  FitGainFields(solver_options.gain_field, data, objective.warps(),
+                &objective.cache(), &gain_fields);
   objective.cache().Update();
   ResidualNoise noise;
   MeasureResidualNoise(data, index, phi, objective.cache(), &noise);

@@ -78,6 +78,8 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     s << "function_tolerance = " << function_tolerance << " must be > 0";
   } else if (photometric_compensation && !use_warp_cache) {
     s << "photometric_compensation needs use_warp_cache";
+  } else if (photometric_model && !use_warp_cache) {
+    s << "photometric_model needs use_warp_cache";
   } else if (compensation_bands < 1) {
     s << "compensation_bands = " << compensation_bands << " must be >= 1";
   } else if (pyramid_levels < 1) {
@@ -101,11 +103,23 @@ bool ElevationSolverOptions::Check(std::string* error) const {
   } else if (num_threads < 1) {
     s << "num_threads = " << num_threads << " must be >= 1";
   } else {
-    std::string sweep_error;
-    if (!sweep.Check(&sweep_error)) s << "sweep." << sweep_error;
+    std::string sub_error;
+    if (!sweep.Check(&sub_error)) {
+      s << "sweep." << sub_error;
+    } else if (!gain_field.Check(&sub_error)) {
+      s << "gain_field." << sub_error;
+    } else if (!fit.Check(&sub_error)) {
+      s << "fit." << sub_error;
+    }
   }
   if (error != nullptr) *error = s.str();
   return s.str().empty();
+}
+
+ElevationSolverOptions PreviousSolverDefaults() {
+  ElevationSolverOptions options;
+  options.photometric_model = false;
+  return options;
 }
 
 std::string SolveSummary::BriefReport() const {
@@ -117,10 +131,12 @@ std::string SolveSummary::BriefReport() const {
   return s.str();
 }
 
-bool SolveElevation(const ElevationSolverOptions& options,
-                    const ElevationProblemData& data,
-                    ElevationSolution* solution, SolveSummary* summary,
-                    std::string* error) {
+namespace {
+
+// One pyramid level (and, recursively, the coarser ones) of SolveElevation.
+bool SolveLevel(const ElevationSolverOptions& options,
+                const ElevationProblemData& data, ElevationSolution* solution,
+                SolveSummary* summary, std::string* error) {
   const double start = Now();
   *summary = SolveSummary();
   std::string why;
@@ -156,8 +172,8 @@ bool SolveElevation(const ElevationSolverOptions& options,
     ElevationSolution coarse_solution;
     SolveSummary coarse_summary;
     std::string coarse_error;
-    if (SolveElevation(coarse_options, coarse.data, &coarse_solution,
-                       &coarse_summary, &coarse_error)) {
+    if (SolveLevel(coarse_options, coarse.data, &coarse_solution,
+                   &coarse_summary, &coarse_error)) {
       coarse_start =
           UpsampleElevation(coarse_solution.elevation_rad, rows, cols);
       motion_start = coarse_solution.source_from_target;
@@ -215,6 +231,11 @@ bool SolveElevation(const ElevationSolverOptions& options,
                                motion_start);
   ceres::Problem& problem = objective.problem();
   if (options.photometric_compensation) objective.FitCompensation();
+  std::vector<GainField> gain_fields;
+  if (options.photometric_model) {
+    FitGainFields(options.gain_field, data, objective.warps(),
+                  &objective.cache(), &gain_fields);
+  }
   summary->num_parameters = static_cast<int>(objective.phi().size());
   summary->num_residual_blocks = problem.NumResidualBlocks();
   summary->setup_seconds = Now() - setup_start;
@@ -254,10 +275,28 @@ bool SolveElevation(const ElevationSolverOptions& options,
     // With compensation, a second round refits the gains at the first
     // round's elevations (the sweep's are biased by the very brightness
     // change being compensated) and refines again.
-    const int rounds = options.photometric_compensation ? 2 : 1;
+    const bool from_sweep = coarse_start.empty();
+    const int rounds = options.photometric_compensation ||
+                               (options.photometric_model && from_sweep)
+                           ? 2
+                           : 1;
+    // The photometric model's two rounds share the level's iterations (the
+    // error settles long before the cost, max_iterations above), so the
+    // refit costs no extra Ceres iterations.
+    const bool split = rounds == 2 && !options.photometric_compensation;
+    const int second = options.max_iterations / 2;
     for (int round = 0; round < rounds; ++round) {
-      if (round > 0) {
+      if (split) {
+        solver_options.max_num_iterations =
+            round == 0 ? options.max_iterations - second : second;
+        if (round > 0 && solver_options.max_num_iterations == 0) break;
+      }
+      if (round > 0 && options.photometric_compensation) {
         objective.FitCompensation();
+      }
+      if (round > 0 && options.photometric_model) {
+        FitGainFields(options.gain_field, data, objective.warps(),
+                      &objective.cache(), &gain_fields);
       }
       ceres::Solver::Summary ceres_summary;
       ceres::Solve(solver_options, &problem, &ceres_summary);
@@ -299,6 +338,22 @@ bool SolveElevation(const ElevationSolverOptions& options,
     return false;
   }
   summary->total_seconds = Now() - start;
+  return true;
+}
+
+}  // namespace
+
+bool SolveElevation(const ElevationSolverOptions& options,
+                    const ElevationProblemData& data,
+                    ElevationSolution* solution, SolveSummary* summary,
+                    std::string* error) {
+  if (!SolveLevel(options, data, solution, summary, error)) return false;
+  // The self-check of the final level only (the coarser ones are starts).
+  const double start = Now();
+  summary->fit = AssessPhotometricFit(
+      options.fit, options.photometric_model ? &options.gain_field : nullptr,
+      data, solution->elevation_rad);
+  summary->total_seconds += Now() - start;
   return true;
 }
 

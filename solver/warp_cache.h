@@ -89,6 +89,10 @@ class WarpCache : public ceres::EvaluationCallback {
   // the cached values.
   void SetCompensation(int bands, int rows, std::vector<double> gain,
                        std::vector<double> bias);
+  // The photometric model's gain per slot (solver/gain_field.h), applied on
+  // top of the compensation: a (Slot-indexed) g times the intensity and its
+  // derivative; empty = 1. Refreshes the cached values.
+  void SetSlotGains(std::vector<double> gain);
 
  private:
   const std::vector<InverseWarp>* warps_;
@@ -112,6 +116,7 @@ class WarpCache : public ceres::EvaluationCallback {
   std::vector<const double*> motion_blocks_;
   std::vector<InverseWarp> motion_warps_;
   std::vector<double> motion_derivative_;
+  std::vector<double> slot_gain_;  // empty = no photometric model
 };
 
 // PhotometricCost's twin: e = I_t(p) - Ĩ_s(p), de/dφ_p = -dĨ_s/dφ_p.

@@ -35,6 +35,10 @@ void WarpCache::WarpPixelWithMotion(int k) {
       b = bias_[band * num_sources_ + s];
     }
     const int slot = Slot(k, s);
+    if (!slot_gain_.empty()) {  // the photometric model's gain field
+      a *= slot_gain_[slot];
+      b *= slot_gain_[slot];
+    }
     raw_intensity_[slot] = value.a;
     intensity_[slot] = a * value.a + b;
     derivative_[slot] = a * value.v[0];

@@ -1,0 +1,93 @@
+#include "solver/gain_field.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace fls3d {
+namespace {
+
+// A known gain on textured samples, a fifth of them spoiled: warped outside
+// the source's signal (x = 0) or misregistered (random x). The node ratios
+// are local averages of the field (a smoothed field, exact for a constant
+// one) shrunk slightly towards 1 by the prior.
+TEST(GainFieldTest, RecoversTheGainDespiteOutliers) {
+  const int rows = 200, cols = 60;
+  auto truth = [&](double i) { return 1.3 - 0.2 * i / (rows - 1); };
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> texture(0.1, 0.9);
+  auto make = [&](bool ramp) {
+    std::vector<GainSample> samples;
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        const double g = ramp ? truth(i) : 1.25;
+        const double x = texture(random);
+        GainSample s{static_cast<float>(i), static_cast<float>(j),
+                     static_cast<float>(g * x), static_cast<float>(x)};
+        const int kind = (i * cols + j) % 10;
+        if (kind == 0) s.warped = 0.0f;                    // outside the signal
+        if (kind == 1) s.warped = float(texture(random));  // misregistered
+        samples.push_back(s);
+      }
+    }
+    return samples;
+  };
+  GainFieldOptions options;
+  options.range_nodes = 3;
+  options.azimuth_nodes = 2;
+  options.prior_samples = 20;  // the prior has its own test
+  GainField field(options, rows, cols);
+  const std::vector<GainSample> constant = make(false);
+  field.Fit(constant);
+  for (double g : field.node_gains()) {
+    EXPECT_NEAR(g, 1.25, 0.03);
+    EXPECT_LE(g, 1.25 + 1e-6);  // shrunk towards 1, never beyond
+  }
+  // Without the robust passes and the signal threshold the spoiled samples
+  // pull it off.
+  GainFieldOptions naive_options = options;
+  naive_options.robust_passes = 1;
+  naive_options.min_intensity = 0.0;
+  GainField naive(naive_options, rows, cols);
+  naive.Fit(constant);
+  EXPECT_GT(std::abs(naive.Gain(100, 30) - 1.25), 0.05);
+  // A ramp in range: the field follows it (smoothed by the node averages).
+  field.Fit(make(true));
+  EXPECT_GT(field.Gain(0, 30) - field.Gain(rows - 1, 30), 0.1);
+  EXPECT_NEAR(field.Gain(rows / 2, 30), truth(rows / 2), 0.03);
+}
+
+TEST(GainFieldTest, PriorKeepsNodesWithoutSignalAtOne) {
+  GainFieldOptions options;
+  GainField field(options, 100, 40);
+  // Signal only in the first rows, gain 1.5 there.
+  std::vector<GainSample> samples;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 40; ++j) {
+      samples.push_back({float(i), float(j), 0.75f, 0.5f});
+    }
+  }
+  field.Fit(samples);
+  EXPECT_NEAR(field.Gain(99, 20), 1.0, 1e-9);
+  EXPECT_GT(field.Gain(0, 20), 1.2);
+  EXPECT_LT(field.Gain(0, 20), 1.5);  // shrunk towards 1 by the prior
+  field.Fit({});
+  EXPECT_EQ(field.Gain(0, 0), 1.0);
+}
+
+TEST(GainFieldTest, CheckNamesTheField) {
+  GainFieldOptions options;
+  std::string error;
+  EXPECT_TRUE(options.Check(&error));
+  options.prior_samples = -1.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("prior_samples"), std::string::npos);
+  options = GainFieldOptions();
+  options.robust_passes = 0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("robust_passes"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fls3d
