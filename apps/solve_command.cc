@@ -8,6 +8,7 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/motion_flags.h"
 #include "apps/solver_flags.h"
 #include "io/atomic_file.h"
 #include "io/sequence.h"
@@ -56,6 +57,7 @@ ElevationSolverOptions SolverOptionsFromFlags() {
   options.photometric_compensation = FLAGS_compensation;
   options.photometric_model = FLAGS_photometric_model;
   options.linear_solver = FLAGS_linear_solver;
+  ApplyMotionFlags(&options);
   options.num_threads =
       FLAGS_threads > 0
           ? FLAGS_threads

@@ -5,6 +5,7 @@ add_library(fls3d_io
   distill_state.cc
   elevation_map.cc
   diagnosis_outputs.cc
+  motion_json.cc
   eval_outputs.cc
   frames_csv.cc
   label_manifest.cc

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/motion_json.h"
 #include "io/npy_file.h"
 #include "io/pictures.h"
 
@@ -46,6 +47,9 @@ std::string SolveReportJson(const std::string& name,
   j["pixels"] = {{"mask", solution.num_mask_pixels},
                  {"solved", solution.num_solved_pixels},
                  {"unseen", solution.num_unseen_pixels}};
+  if (!solution.source_from_target.empty()) {
+    j["refined_motions"] = RefinedMotionsJson(solution);
+  }
   if (truth != nullptr) {
     // An error over no pixel is undefined: null, never 0 (issue 21, case 10).
     auto defined = [&](double v) {

@@ -12,6 +12,7 @@
 #include "solver/elevation_objective.h"
 #include "solver/elevation_pyramid.h"
 #include "solver/inverse_warp.h"
+#include "solver/motion_posterior.h"
 #include "solver/photometric_cost.h"
 #include "solver/pixel_data_cost.h"
 #include "solver/smoothness_cost.h"
@@ -24,6 +25,26 @@ namespace {
 double Now() {
   using Clock = std::chrono::steady_clock;
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+// The refined motions and their posterior at the solution.
+bool RefinedMotions(ElevationObjective* objective, ElevationSolution* solution,
+                    SolveSummary* summary, std::string* error) {
+  solution->source_from_target.clear();
+  solution->motion_correction.clear();
+  const std::vector<ElevationSource>& sources = objective->data().sources;
+  for (size_t s = 0; s < sources.size(); ++s) {
+    const Rigid3d refined =
+        RigidFromBlock(objective->motion_blocks()[s].data());
+    solution->source_from_target.push_back(refined);
+    solution->motion_correction.push_back(
+        MotionDifference(refined, sources[s].source_from_target));
+  }
+  MotionPosterior posterior;
+  if (!MotionPosteriorOf(objective, 1.0, &posterior, error)) return false;
+  solution->motion_posterior = posterior.sources;
+  summary->motion_posterior_seconds = posterior.seconds;
+  return true;
 }
 
 }  // namespace
@@ -63,6 +84,22 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     s << "compensation_bands = " << compensation_bands << " must be >= 1";
   } else if (pyramid_levels < 1) {
     s << "pyramid_levels = " << pyramid_levels << " must be >= 1";
+  } else if (refine_motion &&
+             (!use_warp_cache ||
+              (use_ssim && beta > 0.0 && !ssim_constant_elevation_window))) {
+    s << "refine_motion needs use_warp_cache and "
+         "ssim_constant_elevation_window";
+  } else if (!(motion_prior_rotation_rad > 0.0) ||
+             !std::isfinite(motion_prior_rotation_rad)) {
+    s << "motion_prior_rotation_rad = " << motion_prior_rotation_rad
+      << " must be > 0";
+  } else if (!(motion_prior_translation_m > 0.0) ||
+             !std::isfinite(motion_prior_translation_m)) {
+    s << "motion_prior_translation_m = " << motion_prior_translation_m
+      << " must be > 0";
+  } else if (!(motion_prior_weight > 0.0) ||
+             !std::isfinite(motion_prior_weight)) {
+    s << "motion_prior_weight = " << motion_prior_weight << " must be > 0";
   } else if (num_threads < 1) {
     s << "num_threads = " << num_threads << " must be >= 1";
   } else {
@@ -127,6 +164,7 @@ bool SolveLevel(const ElevationSolverOptions& options,
   // Stage 0: the coarser levels of the pyramid, whose solution starts this
   // one.
   Image coarse_start;
+  std::vector<Rigid3d> motion_start;  // refine_motion: the coarse level's
   CoarseProblem coarse;
   if (options.pyramid_levels > 1 && HalveProblem(data, &coarse)) {
     ElevationSolverOptions coarse_options = options;
@@ -138,6 +176,7 @@ bool SolveLevel(const ElevationSolverOptions& options,
                    &coarse_summary, &coarse_error)) {
       coarse_start =
           UpsampleElevation(coarse_solution.elevation_rad, rows, cols);
+      motion_start = coarse_solution.source_from_target;
     }
     summary->pyramid_seconds = Now() - start;
   }
@@ -188,7 +227,8 @@ bool SolveLevel(const ElevationSolverOptions& options,
     return false;
   }
 
-  ElevationObjective objective(options, data, std::move(index), std::move(phi));
+  ElevationObjective objective(options, data, std::move(index), std::move(phi),
+                               motion_start);
   ceres::Problem& problem = objective.problem();
   if (options.photometric_compensation) objective.FitCompensation();
   std::vector<GainField> gain_fields;
@@ -292,6 +332,10 @@ bool SolveLevel(const ElevationSolverOptions& options,
     solution->elevation_rad.data()[p] =
         static_cast<float>(std::min(std::max(v, -bound), bound));
     solution->solved[p] = 1;
+  }
+  if (options.refine_motion &&
+      !RefinedMotions(&objective, solution, summary, error)) {
+    return false;
   }
   summary->total_seconds = Now() - start;
   return true;

@@ -26,6 +26,7 @@
 
 #include "solver/elevation_problem.h"
 #include "solver/elevation_sweep.h"
+#include "solver/motion_block.h"
 #include "solver/gain_field.h"
 #include "solver/photometric_fit.h"
 
@@ -116,6 +117,20 @@ struct ElevationSolverOptions {
   ceres::Context* context = nullptr;
   bool verbose = false;  // Ceres's per-iteration log
 
+  // Motion refinement: each source's source_from_target becomes a Ceres
+  // parameter block on SE(3) (motion_block.h), estimated with the elevation
+  // map at every pyramid level, under a Gaussian prior centred on the given
+  // (navigation) motion with σ per rotation axis [rad] and translation axis
+  // [m] (per source overridable, ElevationSource::motion_prior_sigma). Needs
+  // use_warp_cache and, with SSIM, ssim_constant_elevation_window.
+  bool refine_motion = false;
+  double motion_prior_rotation_rad = 0.3 * 3.14159265358979323846 / 180.0;
+  double motion_prior_translation_m = 0.005;
+  // Multiplies the prior's cost (> 0): the data cost is not a calibrated
+  // likelihood, so a unit weight understates the prior against it
+  // (docs/motion_refinement.md).
+  double motion_prior_weight = 1.0;
+
   bool Check(std::string* error) const;
 };
 
@@ -126,6 +141,11 @@ struct ElevationSolution {
   int num_solved_pixels = 0;
   // Mask pixels no source sees at any elevation (left NaN and reported).
   int num_unseen_pixels = 0;
+  // With refine_motion: each source's refined source_from_target and its
+  // posterior (motion_posterior.h).
+  std::vector<Rigid3d> source_from_target;
+  std::vector<SourceMotionPosterior> motion_posterior;
+  std::vector<MotionVector> motion_correction;  // ξ(refined, given)
 };
 
 // What NAME.report.json serializes (our SolveSummary wrapping Ceres's).
@@ -147,6 +167,7 @@ struct SolveSummary {
   double refine_seconds = 0.0;
   double jacobian_seconds = 0.0;       // Ceres: residual + Jacobian evaluation
   double linear_solver_seconds = 0.0;  // Ceres: linear solves
+  double motion_posterior_seconds = 0.0;  // refine_motion's σ
   double total_seconds = 0.0;
   // How well the photometric model explains the data at the solution.
   PhotometricFit fit;

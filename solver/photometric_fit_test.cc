@@ -9,8 +9,8 @@
 namespace fls3d {
 namespace {
 
-SonarGeometry SmallSonar() { return testing::SmallPlaneSonar(); }
-Twist Roll(double deg) { return testing::RollDeg(deg); }
+using testing::Roll;
+using testing::SmallSonar;
 
 // The truth explains a noise-free plane triplet; the same truth against
 // sources of another scene (the images do not belong together) is flagged.
