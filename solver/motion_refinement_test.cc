@@ -243,6 +243,7 @@ TEST(MotionRefinementTest, ExactPosesAndATightPriorChangeNothing) {
 TEST(MotionRefinementTest, OptionsNameTheBadField) {
   ElevationSolverOptions options;
   options.refine_motion = true;
+  options.photometric_model = false;  // its own need of the cache comes first
   options.use_warp_cache = false;
   std::string error;
   EXPECT_FALSE(options.Check(&error));
