@@ -7,7 +7,7 @@ fls3d_add_benchmark(NAME bench_solver
   SOURCES solver_benchmark.cc
   LIBS fls3d_datasets fls3d_io fls3d_solver)
 target_compile_definitions(bench_solver PRIVATE
-  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 fls3d_add_benchmark(NAME bench_selected_inversion
   SOURCES selected_inversion_benchmark.cc
@@ -18,7 +18,7 @@ fls3d_add_benchmark(NAME bench_micro
   SOURCES micro_benchmark.cc
   LIBS fls3d_datasets fls3d_io fls3d_eval fls3d_solver)
 target_compile_definitions(bench_micro PRIVATE
-  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The paper's Table II: simulate, solve and evaluate the six basic motions
 # (a plain program: one timed run of the pipeline, a table as its result).
@@ -26,7 +26,7 @@ add_executable(table2 table2.cc)
 target_link_libraries(table2 PRIVATE fls3d_datasets fls3d_io fls3d_eval
   fls3d_solver gflags)
 target_compile_definitions(table2 PRIVATE
-  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The photometric robustness matrix (issue 14): default vs previous solver
 # defaults on simulated brightness effects.
@@ -41,13 +41,13 @@ fls3d_add_benchmark(NAME bench_diagnosis
   SOURCES diagnosis_benchmark.cc
   LIBS fls3d_datasets fls3d_io fls3d_solver)
 target_compile_definitions(bench_diagnosis PRIVATE
-  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 fls3d_add_benchmark(NAME bench_label
   SOURCES label_benchmark.cc
   LIBS fls3d_datasets fls3d_label)
 target_compile_definitions(bench_label PRIVATE
-  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The distilled network against the solver per frame (issue 9; optional).
 if(FLS3D_WITH_TORCH)
@@ -55,7 +55,7 @@ if(FLS3D_WITH_TORCH)
     SOURCES network_benchmark.cc
     LIBS fls3d_distill fls3d_datasets fls3d_io fls3d_solver)
   target_compile_definitions(bench_network PRIVATE
-    FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # Issue 16: elevation MAE against navigation noise, with and without

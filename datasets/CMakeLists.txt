@@ -14,7 +14,8 @@ add_library(fls3d_datasets
   sonar_renderer.cc
   terrain.cc
 )
-target_include_directories(fls3d_datasets PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fls3d_datasets PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(fls3d_datasets
   PUBLIC fls3d_solver fls3d_io Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)

@@ -8,7 +8,8 @@ add_library(fls3d_eval
   surface_polylines.cc
   sigma_calibration.cc
 )
-target_include_directories(fls3d_eval PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fls3d_eval PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(fls3d_eval
   PUBLIC fls3d_solver Eigen3::Eigen
   PRIVATE nanoflann::nanoflann)

@@ -21,7 +21,8 @@ add_library(fls3d_io
   triplets_csv.cc
   motion_verdict.cc
 )
-target_include_directories(fls3d_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fls3d_io PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # libpng directly for decoding: OpenCV's decoder lets libpng print its own
 # messages to stderr before ours (issue 21, case 17).
 find_package(PNG REQUIRED)

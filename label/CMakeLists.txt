@@ -9,7 +9,8 @@ add_library(fls3d_label
   openmp_limit.cc
   shard.cc
 )
-target_include_directories(fls3d_label PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fls3d_label PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(fls3d_label
   PUBLIC fls3d_io fls3d_solver Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)

@@ -23,7 +23,8 @@ add_library(fls3d_solver
   selected_inversion.cc
   motion_observability.cc
 )
-target_include_directories(fls3d_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fls3d_solver PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(fls3d_solver PUBLIC Ceres::ceres Eigen3::Eigen)
 
 if(BUILD_TESTING)

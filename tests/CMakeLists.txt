@@ -64,3 +64,16 @@ fls3d_add_test(NAME hostile_cli_test
   LIBS fls3d_io nlohmann_json::nlohmann_json)
 target_include_directories(hostile_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(hostile_cli_test fls3d)
+
+# The library as users consume it (docs/library.md): installed and found with
+# find_package by examples/consumer, and added as a subproject. Label
+# "install": they run cmake, so they are not in the sanitizer's unit set.
+add_test(NAME install_consumer_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 "${CMAKE_CXX_COMPILER_LAUNCHER}")
+add_test(NAME subproject_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/subproject_test.sh
+                 ${PROJECT_SOURCE_DIR} "${CMAKE_CXX_COMPILER_LAUNCHER}")
+set_tests_properties(install_consumer_test subproject_test PROPERTIES
+  LABELS install TIMEOUT 600)

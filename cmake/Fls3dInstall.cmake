@@ -1,0 +1,112 @@
+# The library side of fls3d (docs/library.md): targets fls3d::<component> in
+# the build tree (ALIAS) and in an installed tree (fls3dConfig.cmake), the
+# public headers under <prefix>/include/fls3d/, the libraries and the fls3d
+# command.
+#
+# The public API is the headers listed here, and only those are installed
+# (as Ceres installs include/ceres/ and keeps internal/ceres/ to itself):
+# the README's library example and what its headers include. Everything else
+# in the source folders (cost functors, warp caches, test helpers) is
+# internal and may change without notice. tests/install_consumer_test.sh
+# checks that every installed header's includes are installed too, so a
+# public header that starts to include an internal one fails a test.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# fls3d_public_library(<target> <component> HEADERS <folder/header.h>...)
+function(fls3d_public_library target component)
+  cmake_parse_arguments(ARG "" "" "HEADERS" ${ARGN})
+  add_library(fls3d::${component} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${component})
+  set_property(GLOBAL APPEND PROPERTY FLS3D_EXPORTED_TARGETS ${target})
+  set_property(GLOBAL APPEND PROPERTY FLS3D_COMPONENTS ${component})
+  foreach(header IN LISTS ARG_HEADERS)
+    get_filename_component(folder ${header} DIRECTORY)
+    install(FILES ${PROJECT_SOURCE_DIR}/${header}
+            DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fls3d/${folder}
+            COMPONENT fls3d_development)
+  endforeach()
+endfunction()
+
+fls3d_public_library(fls3d_solver solver HEADERS
+  solver/elevation_diagnosis.h
+  solver/elevation_problem.h
+  solver/elevation_solver.h
+  solver/elevation_sweep.h
+  solver/image.h
+  solver/motion_field.h
+  solver/motion_observability.h
+  solver/rigid_motion.h
+  solver/scalar.h
+  solver/sonar_model.h)
+fls3d_public_library(fls3d_eval eval HEADERS
+  eval/cloud_metrics.h
+  eval/elevation_error.h
+  eval/frame_metrics.h
+  eval/point_cloud.h)
+fls3d_public_library(fls3d_io io HEADERS
+  io/atomic_file.h
+  io/diagnosis_outputs.h
+  io/eval_outputs.h
+  io/frames_csv.h
+  io/label_manifest.h
+  io/label_outputs.h
+  io/motion_verdict.h
+  io/npy_file.h
+  io/pictures.h
+  io/png_image.h
+  io/sequence.h
+  io/solve_outputs.h
+  io/sonar_json.h
+  io/triplet_problem.h
+  io/triplets_csv.h)
+fls3d_public_library(fls3d_aris aris HEADERS
+  io/aris_beam_table.h
+  io/aris_file.h
+  io/aris_import.h
+  io/tum_poses.h)
+fls3d_public_library(fls3d_datasets datasets HEADERS
+  datasets/albedo.h
+  datasets/dataset_generator.h
+  datasets/motion_sampler.h
+  datasets/mount.h
+  datasets/noise.h
+  datasets/random.h
+  datasets/recipe.h
+  datasets/scene.h
+  datasets/sensor_noise.h
+  datasets/sonar_renderer.h
+  datasets/terrain.h)
+fls3d_public_library(fls3d_label label HEADERS
+  label/label_frame.h
+  label/label_merge.h
+  label/label_progress.h
+  label/label_run.h
+  label/shard.h)
+
+if(NOT FLS3D_INSTALL)
+  return()
+endif()
+
+set(FLS3D_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fls3d)
+get_property(fls3d_targets GLOBAL PROPERTY FLS3D_EXPORTED_TARGETS)
+get_property(FLS3D_COMPONENTS GLOBAL PROPERTY FLS3D_COMPONENTS)
+install(TARGETS ${fls3d_targets} EXPORT fls3dTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT fls3d_development
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT fls3d_runtime
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fls3d)
+install(TARGETS fls3d RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        COMPONENT fls3d_runtime)
+install(EXPORT fls3dTargets NAMESPACE fls3d:: DESTINATION ${FLS3D_CMAKE_DIR}
+        COMPONENT fls3d_development)
+configure_package_config_file(
+  ${PROJECT_SOURCE_DIR}/cmake/fls3dConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/fls3dConfig.cmake
+  INSTALL_DESTINATION ${FLS3D_CMAKE_DIR})
+# 0.x: a minor version may break the API, so only the same minor matches.
+write_basic_package_version_file(
+  ${PROJECT_BINARY_DIR}/fls3dConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fls3dConfig.cmake
+              ${PROJECT_BINARY_DIR}/fls3dConfigVersion.cmake
+        DESTINATION ${FLS3D_CMAKE_DIR} COMPONENT fls3d_development)
