@@ -13,9 +13,17 @@ option(BUILD_TESTING "Build the unit and end-to-end tests" ON)
 option(BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(FLS3D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FLS3D_WITH_TORCH "Build the optional LibTorch network" OFF)
+option(FLS3D_WITH_PYTHON "Build the Python module fls3d (pybind11)" ON)
 option(FLS3D_INSTALL "Generate the install rules (cmake --install)" ON)
 
 add_compile_options(-Wall -Wextra)
+if(FLS3D_WITH_PYTHON)
+  # The static libraries also link into the Python module, a shared object.
+  # Without semantic interposition GCC optimizes PIC code as it does the
+  # executables' default PIE code (calls within a library may be inlined).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 if(FLS3D_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
@@ -68,6 +76,9 @@ if(FLS3D_WITH_TORCH)
   add_subdirectory(distill)
 endif()
 add_subdirectory(apps)
+if(FLS3D_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 # Targets fls3d::*, install rules and fls3dConfig.cmake (docs/library.md).
 include(cmake/Fls3dInstall.cmake)
 if(BUILD_TESTING)

@@ -28,6 +28,8 @@ PACKAGES+=(libnanoflann-dev)
 PACKAGES+=(libpng-dev)
 # The test of the README's Python snippet (tests/label_readme_test.cc).
 PACKAGES+=(python3-numpy)
+# The Python module `fls3d` (python/) and its pytest tests.
+PACKAGES+=(pybind11-dev python3-dev python3-pytest)
 # Only for the optional network (distill/, -DFLS3D_WITH_TORCH=ON): LibTorch,
 # and PyTorch for the test that loads the exported model in Python.
 TORCH_PACKAGES=(libtorch-dev python3-torch)
@@ -162,14 +164,16 @@ case "${1:-}" in
     ;;
   torch-test)
     ensure_packages "${PACKAGES[@]}" "${TORCH_PACKAGES[@]}"
-    configure_and_build "$ROOT/build-torch" -DFLS3D_WITH_TORCH=ON
+    # The Python module and the install checks run in the default build.
+    configure_and_build "$ROOT/build-torch" -DFLS3D_WITH_TORCH=ON \
+      -DFLS3D_WITH_PYTHON=OFF
     FLS3D_REQUIRE_PYTHON_TORCH=1 \
-      ctest --test-dir "$ROOT/build-torch" --output-on-failure -j"$JOBS"
+      ctest --test-dir "$ROOT/build-torch" --output-on-failure -j"$JOBS" -LE install
     ;;
   sanitize)
     ensure_packages "${PACKAGES[@]}"
     configure_and_build "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DFLS3D_SANITIZE=ON
+      -DFLS3D_SANITIZE=ON -DFLS3D_WITH_PYTHON=OFF
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir "$ROOT/build-asan" --output-on-failure -j"$JOBS" -L unit

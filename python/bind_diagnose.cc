@@ -1,0 +1,80 @@
+// fls3d.diagnose: is elevation observable in one frame's problem
+// (solver/elevation_diagnosis.h): σ, σ_data and the verdict, with the GIL
+// released while the Hessian is built and inverted.
+#include "io/diagnosis_outputs.h"
+#include "python/options.h"
+#include "solver/elevation_diagnosis.h"
+#include "solver/motion_observability.h"
+
+namespace fls3d {
+namespace python {
+namespace {
+
+py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
+                  const py::sequence& source_from_target,
+                  const SonarModel& sonar, const py::object& mask,
+                  const py::object& elevation, const py::kwargs& kwargs) {
+  ElevationSolverOptions solver_options = DefaultSolverOptions();
+  DiagnosisOptions options;
+  std::vector<std::string> unused = KeywordNames(kwargs);
+  SolverOptionTable().Apply(kwargs, &solver_options, &unused);
+  DiagnosisOptionTable().Apply(kwargs, &options, &unused);
+  std::vector<std::string> known = DiagnosisOptionTable().names();
+  for (const std::string& n : SolverOptionTable().names()) known.push_back(n);
+  RejectUnusedKeywords("diagnose", unused, known);
+  CheckDiagnosisOptions(options);
+  CheckSolverOptions(&solver_options);
+  const ElevationProblemData data =
+      ProblemFromArrays(target, sources, source_from_target, sonar, mask);
+  Image elevation_rad;
+  if (!elevation.is_none()) {
+    elevation_rad =
+        ImageFromArray(elevation.cast<FloatArray>(), sonar, "elevation");
+  }
+  ElevationDiagnosis diagnosis;
+  DiagnosisContext context;
+  std::string error;
+  bool ok = true;
+  {
+    py::gil_scoped_release release;
+    if (elevation_rad.empty()) {  // as `fls3d diagnose` without --solution
+      ElevationSolution solution;
+      SolveSummary summary;
+      ok = SolveElevation(solver_options, data, &solution, &summary, &error);
+      elevation_rad = std::move(solution.elevation_rad);
+    }
+    ok = ok && DiagnoseElevation(options, solver_options, data, elevation_rad,
+                                 &diagnosis, &error);
+    if (ok) context.motions = AnalyzeSourceMotions(data);
+  }
+  if (!ok) throw py::value_error(error);
+  // The fields of `fls3d diagnose`'s NAME.diagnosis.json, and the maps.
+  py::dict result =
+      DictFromJson(DiagnosisJson("", options, diagnosis, context));
+  result.attr("pop")("frame");
+  result["sigma_rad"] = ArrayFromImage(std::move(diagnosis.sigma_rad));
+  result["sigma_data_rad"] =
+      ArrayFromImage(std::move(diagnosis.sigma_data_rad));
+  result["elevation_rad"] = ArrayFromImage(std::move(elevation_rad));
+  return result;
+}
+
+}  // namespace
+
+void BindDiagnose(py::module_& m) {
+  m.def("diagnose", &Diagnose, py::arg("target"), py::arg("sources"),
+        py::arg("source_from_target"), py::arg("sonar"), py::kw_only(),
+        py::arg("mask") = py::none(), py::arg("elevation") = py::none(),
+        R"doc(Diagnoses whether one frame's elevation is observable.
+
+The arguments of solve(); elevation: the map to diagnose at (default: solve
+now, as `fls3d diagnose` without --solution). Options: the flags of
+`fls3d diagnose` (diagnose_options()) and of `fls3d solve`. Returns a dict
+with the fields of NAME.diagnosis.json (verdict, degenerate,
+observable_fraction, ...) and the float32 H x W maps sigma_rad (posterior
+sigma), sigma_data_rad (data only, inf = no information) and
+elevation_rad.)doc");
+}
+
+}  // namespace python
+}  // namespace fls3d

@@ -1,0 +1,139 @@
+// The options of fls3d.solve and fls3d.diagnose: keyword arguments named as
+// the CLI's flags (apps/solve_command.cc, apps/diagnose_command.cc), set
+// through the tables below, then checked by the options' own Check(), whose
+// message the ValueError carries exactly as the CLI prints it after
+// "fls3d solve: error: ". python/tests/solve_test.py checks that every flag
+// of `fls3d solve` and `fls3d diagnose` is here.
+#include <algorithm>
+#include <thread>
+
+#include "python/options.h"
+
+namespace fls3d {
+namespace python {
+
+template <>
+bool OptionValue<bool>(const std::string& name, const py::handle& value) {
+  if (!py::isinstance<py::bool_>(value)) {
+    throw py::value_error("illegal value '" + std::string(py::repr(value)) +
+                          "' specified for bool flag '" + name + "'");
+  }
+  return value.cast<bool>();
+}
+template <>
+int OptionValue<int>(const std::string& name, const py::handle& value) {
+  if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value)) {
+    throw py::value_error("illegal value '" + std::string(py::repr(value)) +
+                          "' specified for int32 flag '" + name + "'");
+  }
+  return value.cast<int>();
+}
+template <>
+double OptionValue<double>(const std::string& name, const py::handle& value) {
+  if (!(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) ||
+      py::isinstance<py::bool_>(value)) {
+    throw py::value_error("illegal value '" + std::string(py::repr(value)) +
+                          "' specified for double flag '" + name + "'");
+  }
+  return value.cast<double>();
+}
+template <>
+std::string OptionValue<std::string>(const std::string& name,
+                                     const py::handle& value) {
+  if (!py::isinstance<py::str>(value)) {
+    throw py::value_error("illegal value '" + std::string(py::repr(value)) +
+                          "' specified for string flag '" + name + "'");
+  }
+  return value.cast<std::string>();
+}
+
+std::vector<std::string> KeywordNames(const py::dict& kwargs) {
+  std::vector<std::string> names;
+  for (auto item : kwargs) names.push_back(py::str(item.first));
+  return names;
+}
+
+void RejectUnusedKeywords(const std::string& function,
+                          const std::vector<std::string>& unused,
+                          const std::vector<std::string>& known) {
+  if (unused.empty()) return;
+  std::string options;
+  for (const std::string& name : known) {
+    options += (options.empty() ? "" : ", ") + name;
+  }
+  throw py::type_error(function + "() got an unexpected keyword argument '" +
+                       unused.front() + "' (options: " + options + ")");
+}
+
+const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
+  using O = ElevationSolverOptions;
+  static const auto* table = [] {
+    auto* t = new OptionTable<O>;
+    t->Member("beta", &O::beta)
+        .Member("lambda_r", &O::lambda_r)
+        .Member("lambda_s", &O::lambda_s)
+        .Member("ssim", &O::use_ssim)
+        .Member("ssim_constant_window", &O::ssim_constant_elevation_window)
+        .Member("pyramid_levels", &O::pyramid_levels)
+        .Member("sweep", &O::use_sweep)
+        .Member("refine", &O::use_refinement)
+        .Add<int>("sweep_hypotheses",
+                  [](O& o) -> int& { return o.sweep.num_hypotheses; })
+        .Member("compensation", &O::photometric_compensation)
+        .Member("max_iterations", &O::max_iterations)
+        .Member("linear_solver", &O::linear_solver)
+        // --threads: 0 (the default) or less = every core, as the CLI.
+        .Member("threads", &O::num_threads);
+    return t;
+  }();
+  return *table;
+}
+
+const OptionTable<DiagnosisOptions>& DiagnosisOptionTable() {
+  using O = DiagnosisOptions;
+  static const auto* table = [] {
+    auto* t = new OptionTable<O>;
+    t->Member("observable_sigma_fraction", &O::observable_sigma_fraction)
+        .Member("degenerate_below", &O::degenerate_below)
+        .Member("effective_from", &O::effective_from)
+        .Member("posterior", &O::posterior);
+    return t;
+  }();
+  return *table;
+}
+
+ElevationSolverOptions DefaultSolverOptions() {
+  ElevationSolverOptions options;
+  options.num_threads = 0;  // the CLI's --threads default: every core
+  return options;
+}
+
+void CheckSolverOptions(ElevationSolverOptions* options) {
+  if (options->num_threads <= 0) {
+    options->num_threads =
+        std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  }
+  std::string error;
+  if (!options->Check(&error)) throw py::value_error("flag --" + error);
+}
+
+void CheckDiagnosisOptions(const DiagnosisOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw py::value_error("flag --" + error);
+}
+
+void BindOptions(py::module_& m) {
+  m.def(
+      "solve_options",
+      [] { return SolverOptionTable().Values(DefaultSolverOptions()); },
+      "The keyword options of solve() (the flags of `fls3d solve`) and "
+      "their defaults.");
+  m.def(
+      "diagnose_options",
+      [] { return DiagnosisOptionTable().Values(DiagnosisOptions()); },
+      "The diagnosis options of diagnose() (the flags of `fls3d diagnose`) "
+      "and their defaults.");
+}
+
+}  // namespace python
+}  // namespace fls3d

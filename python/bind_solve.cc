@@ -1,0 +1,58 @@
+// fls3d.solve: one frame's elevation map (solver/elevation_solver.h) from
+// numpy arrays, with the GIL released while Ceres runs.
+#include "io/solve_outputs.h"
+#include "python/options.h"
+#include "solver/elevation_solver.h"
+
+namespace fls3d {
+namespace python {
+namespace {
+
+py::tuple Solve(const FloatArray& target, const py::sequence& sources,
+                const py::sequence& source_from_target, const SonarModel& sonar,
+                const py::object& mask, const py::kwargs& kwargs) {
+  const OptionTable<ElevationSolverOptions>& table = SolverOptionTable();
+  ElevationSolverOptions options = DefaultSolverOptions();
+  std::vector<std::string> unused = KeywordNames(kwargs);
+  table.Apply(kwargs, &options, &unused);
+  RejectUnusedKeywords("solve", unused, table.names());
+  CheckSolverOptions(&options);
+  const ElevationProblemData data =
+      ProblemFromArrays(target, sources, source_from_target, sonar, mask);
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  bool ok;
+  {
+    py::gil_scoped_release release;
+    ok = SolveElevation(options, data, &solution, &summary, &error);
+  }
+  if (!ok) throw py::value_error(error);
+  // The same fields as `fls3d solve`'s NAME.report.json.
+  const py::dict report =
+      DictFromJson(SolveReportJson("", summary, solution, nullptr));
+  report.attr("pop")("frame");
+  return py::make_tuple(ArrayFromImage(std::move(solution.elevation_rad)),
+                        report);
+}
+
+}  // namespace
+
+void BindSolve(py::module_& m) {
+  m.def("solve", &Solve, py::arg("target"), py::arg("sources"),
+        py::arg("source_from_target"), py::arg("sonar"), py::kw_only(),
+        py::arg("mask") = py::none(),
+        R"doc(Solves one frame's elevation map (the paper's Eq. 15-17).
+
+target: float32 H x W intensities in [0, 1]; sources: a list of such
+images; source_from_target: a list of 4 x 4 transforms (FORMAT.md:
+inverse(world_from_sonar[s]) @ world_from_sonar[t]); sonar: a SonarModel;
+mask: H x W, non-zero = solve here (default: target > 0.01, as a sequence
+without masks). Options are the flags of `fls3d solve` as keywords (see
+solve_options()); a bad value raises ValueError with the CLI's message.
+Returns (elevation_rad float32 H x W with NaN where unsolved, report dict
+with the fields of NAME.report.json).)doc");
+}
+
+}  // namespace python
+}  // namespace fls3d

@@ -1,0 +1,144 @@
+"""fls3d.solve and fls3d.diagnose against the fls3d command."""
+import json
+import re
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import fls3d
+from conftest import SAMPLE, SOURCE_DIR, cli_error, run_cli
+
+
+def solve(t, sonar, **options):
+    return fls3d.solve(t["target"], t["sources"], t["source_from_target"],
+                       sonar, mask=t["mask"], **options)
+
+
+def test_solve_equals_the_command(sample, triplet, cli_solution):
+    cli_elevation, out = cli_solution
+    elevation, report = solve(triplet, sample.sonar, threads=2)
+    assert elevation.dtype == np.float32
+    assert elevation.shape == sample.sonar.shape
+    np.testing.assert_array_equal(np.isnan(elevation), np.isnan(cli_elevation))
+    solved = ~np.isnan(elevation)
+    assert solved.sum() > 0.9 * triplet["mask"].sum()
+    assert np.max(np.abs(elevation[solved] - cli_elevation[solved])) <= 1e-6
+    cli_report = json.loads(
+        (out / f"{triplet['target_name']}.report.json").read_text())
+    for key in ("usable", "iterations", "num_parameters", "pixels"):
+        assert report[key] == cli_report[key], key
+    assert report["final_cost"] == pytest.approx(cli_report["final_cost"],
+                                                 rel=1e-9)
+
+
+def test_solve_beats_a_constant_guess(sample, triplet):
+    elevation, _ = solve(triplet, sample.sonar)
+    truth = triplet["truth_elevation_rad"]
+    both = ~np.isnan(elevation) & ~np.isnan(truth)
+    mae = np.mean(np.abs(elevation[both] - truth[both]))
+    constant = np.mean(np.abs(truth[both] - np.mean(truth[both])))
+    assert mae < 0.5 * constant, (mae, constant)
+
+
+def test_bad_option_raises_the_commands_message(sample, triplet, tmp_path):
+    for flag, value in (("beta", 2.0), ("pyramid_levels", 0),
+                        ("linear_solver", "dense_qr"), ("sweep_hypotheses", 1)):
+        cli = run_cli("solve", "--dataset", SAMPLE, "--output", tmp_path,
+                      f"--{flag}={value}", check=False)
+        with pytest.raises(ValueError) as raised:
+            solve(triplet, sample.sonar, **{flag: value})
+        assert str(raised.value) == cli_error(cli), flag
+
+
+def test_bad_input_raises(sample, triplet):
+    sonar = sample.sonar
+    with pytest.raises(ValueError, match="illegal value 'True' specified for "
+                       "double flag 'beta'"):
+        solve(triplet, sonar, beta=True)
+    with pytest.raises(ValueError, match="int32 flag 'max_iterations'"):
+        solve(triplet, sonar, max_iterations=2.5)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'gamma'"):
+        solve(triplet, sonar, gamma=1.0)
+    with pytest.raises(ValueError, match=r"target: shape \(4, 4\)"):
+        fls3d.solve(np.zeros((4, 4), np.float32), triplet["sources"],
+                    triplet["source_from_target"], sonar)
+    with pytest.raises(ValueError, match="same length"):
+        fls3d.solve(triplet["target"], triplet["sources"][:1],
+                    triplet["source_from_target"], sonar)
+    bad_motion = [m.copy() for m in triplet["source_from_target"]]
+    bad_motion[1][0, 0] = 3.0
+    with pytest.raises(ValueError, match=r"source_from_target\[1\]"):
+        fls3d.solve(triplet["target"], triplet["sources"], bad_motion, sonar)
+    nan_target = triplet["target"].copy()
+    nan_target[0, 0] = np.nan
+    with pytest.raises(ValueError, match="target"):
+        fls3d.solve(nan_target, triplet["sources"],
+                    triplet["source_from_target"], sonar)
+
+
+def test_every_flag_of_the_commands_is_an_option():
+    def flags(command):
+        text = open(f"{SOURCE_DIR}/apps/{command}_command.cc").read()
+        return set(re.findall(r"DEFINE_\w+\((\w+),", text))
+
+    assert flags("solve") <= set(fls3d.solve_options())
+    assert "threads" in fls3d.solve_options()
+    # --solution is a folder of `fls3d solve`: diagnose(elevation=...).
+    assert flags("diagnose") - {"solution"} <= set(fls3d.diagnose_options())
+    assert fls3d.solve_options()["beta"] == 0.3
+
+
+def test_solve_releases_the_gil(sample, triplet):
+    done = threading.Event()
+
+    def work():
+        solve(triplet, sample.sonar, threads=1, max_iterations=20)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    start = time.perf_counter()
+    worker.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    seconds = time.perf_counter() - start
+    # With the GIL held by the solve this loop would not run until it ends.
+    assert ticks >= min(20, 0.2 * seconds / 0.001), (ticks, seconds)
+
+
+def test_diagnose_equals_the_command(sample, triplet, cli_solution, tmp_path):
+    cli_elevation, solution = cli_solution
+    run_cli("diagnose", "--dataset", SAMPLE, "--frame",
+            triplet["target_name"], "--solution", solution, "--output",
+            tmp_path, "--threads", 2)
+    name = triplet["target_name"]
+    cli = json.loads((tmp_path / f"{name}.diagnosis.json").read_text())
+    result = fls3d.diagnose(triplet["target"], triplet["sources"],
+                            triplet["source_from_target"], sample.sonar,
+                            mask=triplet["mask"], elevation=cli_elevation,
+                            threads=2)
+    assert result["verdict"] == cli["verdict"]
+    assert result["observable_fraction"] == pytest.approx(
+        cli["observable_fraction"], rel=1e-9)
+    for key in ("sigma", "sigma_data"):
+        expected = np.load(tmp_path / f"{name}.{key}.npy")
+        got = result[key + "_rad"]
+        np.testing.assert_array_equal(np.isfinite(got), np.isfinite(expected))
+        # Where the data say (almost) nothing, sigma_data = sqrt(s^2 / H_pp)
+        # with H_pp near 0 is round-off (1e13 rad): compare the sigmas that
+        # mean something, below the aperture.
+        meaningful = np.isfinite(expected) & (expected < 0.25)
+        assert meaningful.sum() > 0.5 * np.isfinite(expected).sum(), key
+        np.testing.assert_allclose(got[meaningful], expected[meaningful],
+                                   rtol=1e-6)
+    with pytest.raises(ValueError) as raised:
+        fls3d.diagnose(triplet["target"], triplet["sources"],
+                       triplet["source_from_target"], sample.sonar,
+                       effective_from=2.0)
+    bad = run_cli("diagnose", "--dataset", SAMPLE, "--output", tmp_path,
+                  "--effective_from=2", check=False)
+    assert str(raised.value) == cli_error(bad)
