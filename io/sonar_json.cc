@@ -207,6 +207,10 @@ bool WriteSonarJson(const std::string& path, const SonarGeometry& geometry,
     *error = CheckErrorToKeyError(path, check_error);
     return false;
   }
+  return WriteFileAtomically(path, SonarJsonText(geometry), error);
+}
+
+std::string SonarJsonText(const SonarGeometry& geometry) {
   // ordered_json keeps FORMAT.md's key order; numbers are written in the
   // shortest form that reads back exactly.
   nlohmann::ordered_json root;
@@ -219,7 +223,7 @@ bool WriteSonarJson(const std::string& path, const SonarGeometry& geometry,
     root["beam_angles_deg"] = geometry.beam_angles_deg;
   }
   root["elevation_aperture_deg"] = geometry.elevation_aperture_deg;
-  return WriteFileAtomically(path, root.dump(2) + "\n", error);
+  return root.dump(2) + "\n";
 }
 
 }  // namespace fls3d

@@ -15,7 +15,10 @@ bool ParseSonarJson(const std::string& text, const std::string& source_name,
                     SonarGeometry* geometry, std::string* error);
 bool ReadSonarJson(const std::string& path, SonarGeometry* geometry,
                    std::string* error);
-// Writes every field (beam_angles_deg only when non-empty), atomically.
+// The JSON text of every field (beam_angles_deg only when non-empty), in
+// FORMAT.md's key order.
+std::string SonarJsonText(const SonarGeometry& geometry);
+// Writes SonarJsonText, atomically, after checking the geometry.
 bool WriteSonarJson(const std::string& path, const SonarGeometry& geometry,
                     std::string* error);
 

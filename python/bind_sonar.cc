@@ -88,18 +88,6 @@ py::tuple PixelCentres(const SonarModel& sonar) {
   return py::make_tuple(ranges, azimuths);
 }
 
-py::dict GeometryDict(const SonarGeometry& g) {
-  py::dict d;
-  d["range_min_m"] = g.range_min_m;
-  d["range_max_m"] = g.range_max_m;
-  d["num_range_bins"] = g.num_range_bins;
-  d["num_beams"] = g.num_beams;
-  d["azimuth_fov_deg"] = g.azimuth_fov_deg;
-  if (!g.beam_angles_deg.empty()) d["beam_angles_deg"] = g.beam_angles_deg;
-  d["elevation_aperture_deg"] = g.elevation_aperture_deg;
-  return d;
-}
-
 }  // namespace
 
 void BindSonar(py::module_& m) {
@@ -123,7 +111,9 @@ void BindSonar(py::module_& m) {
                              &SonarModel::max_elevation_rad)
       .def_property_readonly(
           "geometry",
-          [](const SonarModel& s) { return GeometryDict(s.geometry()); },
+          [](const SonarModel& s) {
+            return DictFromJson(SonarJsonText(s.geometry()));
+          },
           "sonar.json's fields as a dict.")
       .def("project", &Project, py::arg("points"),
            "(pixels (N, 2) of continuous (row, col), visible (N,) bool) of "
