@@ -43,7 +43,8 @@ fls3d_public_library(fls3d_eval eval HEADERS
   eval/cloud_metrics.h
   eval/elevation_error.h
   eval/frame_metrics.h
-  eval/point_cloud.h)
+  eval/point_cloud.h
+  eval/surface_polylines.h)
 fls3d_public_library(fls3d_io io HEADERS
   io/atomic_file.h
   io/diagnosis_outputs.h
@@ -58,6 +59,7 @@ fls3d_public_library(fls3d_io io HEADERS
   io/sequence.h
   io/solve_outputs.h
   io/sonar_json.h
+  io/surface_ply.h
   io/triplet_problem.h
   io/triplets_csv.h)
 fls3d_public_library(fls3d_aris aris HEADERS
