@@ -5,6 +5,7 @@ add_executable(fls3d
   common_flags.cc
   diagnose_command.cc
   filter_command.cc
+  flag_bounds.cc
   frame_solution.cc
   import_aris_command.cc
   label_command.cc

@@ -3,12 +3,9 @@
 #include <gflags/gflags.h>
 
 #include <algorithm>
-#include <charconv>
 #include <iostream>
-#include <thread>
 
 #include "io/excerpt.h"
-#include "solver/sonar_model.h"
 
 namespace fls3d {
 namespace {
@@ -50,39 +47,12 @@ bool CheckFlagBounds(const Command& command, std::string* error) {
         !Owned(command, flag)) {
       continue;
     }
-    int64_t value = 0;
-    const std::string& text = flag.current_value;
-    const auto r =
-        std::from_chars(text.data(), text.data() + text.size(), value);
-    if (r.ec == std::errc() && r.ptr == text.data() + text.size() &&
-        value >= bound.min && value <= bound.max) {
-      continue;
-    }
-    *error = "flag --" + std::string(bound.name) + " = " + Excerpt(text) +
-             " must be in [" + std::to_string(bound.min) + ", " +
-             std::to_string(bound.max) + "] " + bound.meaning;
-    return false;
+    if (!CheckFlagBound(bound, flag.current_value, error)) return false;
   }
   return true;
 }
 
 }  // namespace
-
-int MaxThreads() {
-  return 8 * std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
-
-const std::vector<FlagBound>& FlagBounds() {
-  static const std::vector<FlagBound> bounds = {
-      {"threads", 0, MaxThreads(), "(0 = one per core; at most 8 per core)"},
-      // The sweep holds a cost per hypothesis and pixel; 1000 steps across
-      // the aperture are far finer than any range resolution needs.
-      {"sweep_hypotheses", 2, 1000, "(elevation hypotheses of the sweep)"},
-      {"triplets", 0, 100000, "(triplets per split; 0 = the recipe's)"},
-      {"range_bins", 0, kMaxRangeBins, "(0 = one bin per ARIS sample)"},
-  };
-  return bounds;
-}
 
 bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
                        int* exit_code) {

@@ -49,6 +49,11 @@ struct FlagBound {
   const char* meaning;  // appended to the message, e.g. "(0 = keep)"
 };
 const std::vector<FlagBound>& FlagBounds();
+// False, with "flag --NAME = TEXT must be in [MIN, MAX] MEANING", unless
+// `text` is an integer within the bound (apps/flag_bounds.cc: no gflags, so
+// the Python module checks its keywords with the same rule and message).
+bool CheckFlagBound(const FlagBound& bound, const std::string& text,
+                    std::string* error);
 
 // Prints "fls3d <command>: error: <message>" on one line to stderr; returns
 // the exit code for bad input (2).

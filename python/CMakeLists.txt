@@ -23,6 +23,8 @@ pybind11_add_module(fls3d_python MODULE
   bind_solve.cc
   bind_sonar.cc
   module.cc
+  # The CLI's flag bounds (no gflags in it), for the same checks.
+  ${PROJECT_SOURCE_DIR}/apps/flag_bounds.cc
 )
 target_link_libraries(fls3d_python PRIVATE fls3d_io fls3d_solver)
 set_target_properties(fls3d_python PROPERTIES

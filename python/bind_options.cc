@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "apps/command.h"
 #include "python/options.h"
 
 namespace fls3d {
@@ -82,7 +83,7 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
         .Member("compensation", &O::photometric_compensation)
         .Member("max_iterations", &O::max_iterations)
         .Member("linear_solver", &O::linear_solver)
-        // --threads: 0 (the default) or less = every core, as the CLI.
+        // --threads: 0 (the default) = every core; bounded as the CLI.
         .Member("threads", &O::num_threads);
     return t;
   }();
@@ -109,6 +110,19 @@ ElevationSolverOptions DefaultSolverOptions() {
 }
 
 void CheckSolverOptions(ElevationSolverOptions* options) {
+  // The CLI's bounds of the flags that size allocations first (the same
+  // rule and message as `fls3d solve`), then the options' own Check().
+  const OptionTable<ElevationSolverOptions>& table = SolverOptionTable();
+  for (const FlagBound& bound : FlagBounds()) {
+    const auto& names = table.names();
+    if (std::find(names.begin(), names.end(), bound.name) == names.end()) {
+      continue;
+    }
+    std::string error;
+    if (!CheckFlagBound(bound, table.Text(*options, bound.name), &error)) {
+      throw py::value_error(error);
+    }
+  }
   if (options->num_threads <= 0) {
     options->num_threads =
         std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

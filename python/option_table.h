@@ -79,6 +79,11 @@ class OptionTable {
     return values;
   }
   const std::vector<std::string>& names() const { return names_; }
+  // The value of option `name` in `options` as the CLI would spell it
+  // (for the CLI's bounds check of integer flags, apps/flag_bounds.cc).
+  std::string Text(const Options& options, const std::string& name) const {
+    return py::str(getters_.at(name)(options));
+  }
 
  private:
   std::vector<std::string> names_;
