@@ -44,6 +44,7 @@ fls3d_public_library(fls3d_eval eval HEADERS
   eval/elevation_error.h
   eval/frame_metrics.h
   eval/point_cloud.h
+  eval/sigma_calibration.h
   eval/surface_polylines.h)
 fls3d_public_library(fls3d_io io HEADERS
   io/atomic_file.h
