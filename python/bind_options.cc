@@ -81,6 +81,16 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
         .Add<int>("sweep_hypotheses",
                   [](O& o) -> int& { return o.sweep.num_hypotheses; })
         .Member("compensation", &O::photometric_compensation)
+        .Member("photometric_model", &O::photometric_model)
+        // apps/motion_flags.cc
+        .Member("refine_motion", &O::refine_motion)
+        .Converted<double>(
+            "motion_prior_rot_deg",
+            [](O& o, double deg) {
+              o.motion_prior_rotation_rad = DegToRad(deg);
+            },
+            [](const O& o) { return RadToDeg(o.motion_prior_rotation_rad); })
+        .Member("motion_prior_trans_m", &O::motion_prior_translation_m)
         .Member("max_iterations", &O::max_iterations)
         .Member("linear_solver", &O::linear_solver)
         // --threads: 0 (the default) = every core; bounded as the CLI.

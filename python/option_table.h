@@ -47,6 +47,19 @@ class OptionTable {
     };
     return *this;
   }
+  // An option in other units than its field: `set(options, value)` and
+  // `get(options)` convert (e.g. degrees on the CLI, radians in the field).
+  template <typename T, typename Set, typename Get>
+  OptionTable& Converted(const std::string& name, Set set, Get get) {
+    names_.push_back(name);
+    setters_[name] = [name, set](Options* options, const py::handle& v) {
+      set(*options, OptionValue<T>(name, v));
+    };
+    getters_[name] = [get](const Options& options) {
+      return py::cast(get(options));
+    };
+    return *this;
+  }
   // A plain member: Member("beta", &ElevationSolverOptions::beta).
   template <typename T>
   OptionTable& Member(const std::string& name, T Options::*member) {

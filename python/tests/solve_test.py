@@ -81,14 +81,17 @@ def test_bad_input_raises(sample, triplet):
 
 def test_every_flag_of_the_commands_is_an_option():
     def flags(command):
-        text = open(f"{SOURCE_DIR}/apps/{command}_command.cc").read()
+        name = "motion_flags" if command == "motion" else f"{command}_command"
+        text = open(f"{SOURCE_DIR}/apps/{name}.cc").read()
         return set(re.findall(r"DEFINE_\w+\((\w+),", text))
 
-    assert flags("solve") <= set(fls3d.solve_options())
-    assert "threads" in fls3d.solve_options()
+    solve_options = set(fls3d.solve_options())
+    assert flags("solve") | flags("motion") <= solve_options
+    assert "threads" in solve_options
     # --solution is a folder of `fls3d solve`: diagnose(elevation=...).
     assert flags("diagnose") - {"solution"} <= set(fls3d.diagnose_options())
     assert fls3d.solve_options()["beta"] == 0.3
+    assert fls3d.solve_options()["motion_prior_rot_deg"] == pytest.approx(0.3)
 
 
 def test_solve_releases_the_gil(sample, triplet):
