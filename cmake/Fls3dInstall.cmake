@@ -13,14 +13,17 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# fls3d_public_library(<target> <component> HEADERS <folder/header.h>...)
+# fls3d_public_library(<target> <component> HEADERS <folder/header.h>...
+#                      [INTERNAL_HEADERS <folder/header.h>...])
+# INTERNAL_HEADERS are installed only because public headers include them
+# (as Ceres installs include/ceres/internal/): not API, see docs/library.md.
 function(fls3d_public_library target component)
-  cmake_parse_arguments(ARG "" "" "HEADERS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "HEADERS;INTERNAL_HEADERS" ${ARGN})
   add_library(fls3d::${component} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${component})
   set_property(GLOBAL APPEND PROPERTY FLS3D_EXPORTED_TARGETS ${target})
   set_property(GLOBAL APPEND PROPERTY FLS3D_COMPONENTS ${component})
-  foreach(header IN LISTS ARG_HEADERS)
+  foreach(header IN LISTS ARG_HEADERS ARG_INTERNAL_HEADERS)
     get_filename_component(folder ${header} DIRECTORY)
     install(FILES ${PROJECT_SOURCE_DIR}/${header}
             DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fls3d/${folder}
@@ -38,7 +41,14 @@ fls3d_public_library(fls3d_solver solver HEADERS
   solver/motion_observability.h
   solver/rigid_motion.h
   solver/scalar.h
-  solver/sonar_model.h)
+  solver/sonar_model.h
+  INTERNAL_HEADERS  # what elevation_solver.h includes for its members
+  solver/bilinear_sampler.h
+  solver/gain_field.h
+  solver/inverse_warp.h
+  solver/motion_block.h
+  solver/photometric_fit.h
+  solver/warp_cache.h)
 fls3d_public_library(fls3d_eval eval HEADERS
   eval/cloud_metrics.h
   eval/elevation_error.h
