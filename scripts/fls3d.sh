@@ -168,7 +168,7 @@ case "${1:-}" in
     configure_and_build "$ROOT/build-torch" -DFLS3D_WITH_TORCH=ON \
       -DFLS3D_WITH_PYTHON=OFF
     FLS3D_REQUIRE_PYTHON_TORCH=1 \
-      ctest --test-dir "$ROOT/build-torch" --output-on-failure -j"$JOBS" -LE install
+      ctest --test-dir "$ROOT/build-torch" --output-on-failure -j"$JOBS" -LE "install|slurm"
     ;;
   sanitize)
     ensure_packages "${PACKAGES[@]}"
