@@ -34,7 +34,7 @@ add_executable(robustness_matrix robustness_matrix.cc)
 target_link_libraries(robustness_matrix PRIVATE fls3d_datasets fls3d_io
   fls3d_eval fls3d_solver gflags)
 target_compile_definitions(robustness_matrix PRIVATE
-  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # fls3d diagnose's speed goal (issue 5): <= 3 s at 512x128.
 fls3d_add_benchmark(NAME bench_diagnosis
@@ -64,4 +64,4 @@ add_executable(motion_noise_table motion_noise_table.cc)
 target_link_libraries(motion_noise_table PRIVATE fls3d_datasets fls3d_io
   fls3d_eval fls3d_solver gflags)
 target_compile_definitions(motion_noise_table PRIVATE
-  FLS3D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
