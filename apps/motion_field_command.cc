@@ -18,6 +18,7 @@
 #include "io/pictures.h"
 #include "io/sonar_json.h"
 #include "solver/motion_field.h"
+#include "solver/motion_field_sweep.h"
 #include "solver/motion_observability.h"
 #include "solver/sonar_model.h"
 
@@ -47,57 +48,25 @@ namespace {
 
 constexpr char kName[] = "motion-field";
 
-bool CheckFlags(std::string* error) {
-  auto finite = [&](const char* name, double v) {
-    if (std::isfinite(v)) return true;
-    *error = std::string("--") + name + " must be a finite number";
-    return false;
-  };
-  if (!finite("range_m", FLAGS_range_m) || !finite("tx", FLAGS_tx) ||
-      !finite("ty", FLAGS_ty) || !finite("tz", FLAGS_tz) ||
-      !finite("wx", FLAGS_wx) || !finite("wy", FLAGS_wy) ||
-      !finite("wz", FLAGS_wz) ||
-      !finite("elevation_deg", FLAGS_elevation_deg) ||
-      !finite("azimuth_min_deg", FLAGS_azimuth_min_deg) ||
-      !finite("azimuth_max_deg", FLAGS_azimuth_max_deg) ||
-      !finite("azimuth_step_deg", FLAGS_azimuth_step_deg)) {
-    return false;
-  }
-  // Finite is not enough: --wx 1e308 overflowed the field to -inf (issue
-  // 21, case 14). A per-frame motion turns by at most half a turn and moves
-  // by at most 1 km; a sonar sees at most 1 km.
-  auto within = [&](const char* name, double v, double bound) {
-    if (std::abs(v) <= bound) return true;
-    std::ostringstream s;
-    s << "--" << name << " = " << v << " must be in [-" << bound << ", "
-      << bound << "]";
-    *error = s.str();
-    return false;
-  };
-  if (!within("tx", FLAGS_tx, 1000.0) || !within("ty", FLAGS_ty, 1000.0) ||
-      !within("tz", FLAGS_tz, 1000.0) || !within("wx", FLAGS_wx, 180.0) ||
-      !within("wy", FLAGS_wy, 180.0) || !within("wz", FLAGS_wz, 180.0)) {
-    return false;
-  }
-  std::ostringstream s;
-  if (FLAGS_range_m <= 0.0 || FLAGS_range_m > 1000.0) {
-    s << "--range_m = " << FLAGS_range_m << " must be in (0, 1000]";
-  } else if (std::abs(FLAGS_elevation_deg) >= 90.0) {
-    s << "--elevation_deg = " << FLAGS_elevation_deg << " must be in (-90, 90)";
-  } else if (FLAGS_azimuth_max_deg < FLAGS_azimuth_min_deg ||
-             std::abs(FLAGS_azimuth_min_deg) >= 90.0 ||
-             std::abs(FLAGS_azimuth_max_deg) >= 90.0) {
-    s << "--azimuth_min_deg/--azimuth_max_deg = " << FLAGS_azimuth_min_deg
-      << "/" << FLAGS_azimuth_max_deg << " must satisfy -90 < min <= max < 90";
-  } else if (FLAGS_azimuth_step_deg <= 0.0 ||
-             (FLAGS_azimuth_max_deg - FLAGS_azimuth_min_deg) /
-                     FLAGS_azimuth_step_deg >
-                 1e6) {
-    s << "--azimuth_step_deg = " << FLAGS_azimuth_step_deg
-      << " must be > 0 and give at most 1e6 samples";
-  }
-  *error = s.str();
-  return error->empty();
+MotionFlags MotionOfFlags() {
+  MotionFlags motion;
+  motion.tx = FLAGS_tx;
+  motion.ty = FLAGS_ty;
+  motion.tz = FLAGS_tz;
+  motion.wx_deg = FLAGS_wx;
+  motion.wy_deg = FLAGS_wy;
+  motion.wz_deg = FLAGS_wz;
+  return motion;
+}
+
+MotionFieldSweepOptions SweepOfFlags() {
+  MotionFieldSweepOptions sweep;
+  sweep.range_m = FLAGS_range_m;
+  sweep.elevation_deg = FLAGS_elevation_deg;
+  sweep.azimuth_min_deg = FLAGS_azimuth_min_deg;
+  sweep.azimuth_max_deg = FLAGS_azimuth_max_deg;
+  sweep.azimuth_step_deg = FLAGS_azimuth_step_deg;
+  return sweep;
 }
 
 // --verdict: analyze, print the verdict and the summary, write the files.
@@ -125,7 +94,11 @@ int RunVerdict(const SonarModel& sonar, const Twist& twist) {
 
 int RunMotionField(int /*argc*/, char** /*argv*/) {
   std::string error;
-  if (!CheckFlags(&error)) return ReportError(kName, error);
+  const MotionFlags motion = MotionOfFlags();
+  const MotionFieldSweepOptions sweep = SweepOfFlags();
+  if (!motion.Check(&error) || !sweep.Check(&error)) {
+    return ReportError(kName, error);
+  }
   SonarGeometry geometry;
   if (!FLAGS_sonar.empty() && !ReadSonarJson(FLAGS_sonar, &geometry, &error)) {
     return ReportError(kName, error);
@@ -135,13 +108,9 @@ int RunMotionField(int /*argc*/, char** /*argv*/) {
     return ReportError(kName, error);
   }
 
-  Twist twist;
-  twist.translation_m = Eigen::Vector3d(FLAGS_tx, FLAGS_ty, FLAGS_tz);
-  twist.rotation_rad = Eigen::Vector3d(DegToRad(FLAGS_wx), DegToRad(FLAGS_wy),
-                                       DegToRad(FLAGS_wz));
+  const Twist twist = motion.ToTwist();
   if (FLAGS_verdict) return RunVerdict(sonar, twist);
   const double r = FLAGS_range_m;
-  const double phi = DegToRad(FLAGS_elevation_deg);
   const double rho = sonar.range_resolution_m();
   const double gamma = r * sonar.mean_beam_spacing_rad();
 
@@ -158,20 +127,13 @@ int RunMotionField(int /*argc*/, char** /*argv*/) {
   PlotSeries dy_exact{"dy/dt Eq. 9", {}, {}, false};
   PlotSeries dx_approx{"dx/dt Eq. 10", {}, {}, true};
   PlotSeries dy_approx{"dy/dt Eq. 10", {}, {}, true};
-  const int n = static_cast<int>(
-                    std::floor((FLAGS_azimuth_max_deg - FLAGS_azimuth_min_deg) /
-                                   FLAGS_azimuth_step_deg +
-                               1e-9)) +
-                1;
-  for (int k = 0; k < n; ++k) {
-    const double deg = FLAGS_azimuth_min_deg + k * FLAGS_azimuth_step_deg;
-    const double theta = DegToRad(deg);
-    const Eigen::Vector2d exact = MotionFieldExact(r, theta, phi, twist);
-    const Eigen::Vector2d approx = MotionFieldApprox(r, theta, phi, twist);
-    csv << deg << "," << exact.x() << "," << exact.y() << "," << approx.x()
-        << "," << approx.y() << "\n";
+  for (const MotionFieldSample& sample : MotionFieldSweep(sweep, twist)) {
+    const Eigen::Vector2d& exact = sample.exact_m;
+    const Eigen::Vector2d& approx = sample.approx_m;
+    csv << sample.azimuth_deg << "," << exact.x() << "," << exact.y() << ","
+        << approx.x() << "," << approx.y() << "\n";
     for (PlotSeries* s : {&dx_exact, &dy_exact, &dx_approx, &dy_approx}) {
-      s->x.push_back(deg);
+      s->x.push_back(sample.azimuth_deg);
     }
     dx_exact.y.push_back(exact.x());
     dy_exact.y.push_back(exact.y());

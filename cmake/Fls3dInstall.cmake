@@ -38,6 +38,7 @@ fls3d_public_library(fls3d_solver solver HEADERS
   solver/elevation_sweep.h
   solver/image.h
   solver/motion_field.h
+  solver/motion_field_sweep.h
   solver/motion_observability.h
   solver/rigid_motion.h
   solver/scalar.h

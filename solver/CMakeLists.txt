@@ -13,6 +13,7 @@ add_library(fls3d_solver
   motion_block.cc
   motion_data_cost.cc
   motion_field.cc
+  motion_field_sweep.cc
   motion_posterior.cc
   pixel_data_cost.cc
   rigid_motion.cc

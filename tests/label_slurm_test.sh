@@ -227,6 +227,11 @@ bash "$SLURM_LOCAL" start-node "$STATE"
 wait_until "${third}_2 to be requeued" task_is "${third}_2" PENDING
 say "after the node came back (the task requeued by Slurm):"
 show_states "$third"
+# Right after slurmd re-registers, slurmctld still sends the dead
+# incarnation's node-failure kill, which can hit the relaunched task (seen
+# once in CI as "CANCELLED ... DUE TO NODE FAILURE", state FAILED
+# JobLaunchFailure). Let that settle before the relaunch.
+sleep 5
 scontrol update jobid="${third}_2" starttime=now
 wait_until "array $third to end" array_ended "$third"
 say "the requeued task ended:"

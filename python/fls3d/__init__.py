@@ -14,12 +14,14 @@ from collections.abc import Mapping
 
 from . import _fls3d
 from ._fls3d import (Sequence, SonarModel, diagnose, diagnose_options,
-                     motion_verdict, read_image, solve, solve_options)
+                     motion_field, motion_verdict, read_image, solve,
+                     solve_options)
 from .label_dataset import LabelDataset
 
 __all__ = [
     "LabelDataset", "Sequence", "SonarModel", "diagnose", "diagnose_options",
-    "motion_verdict", "read_image", "read_sequence", "solve", "solve_options"
+    "motion_field", "motion_verdict", "read_image", "read_sequence", "solve",
+    "solve_options"
 ]
 
 
