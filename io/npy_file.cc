@@ -7,6 +7,7 @@
 #include <map>
 
 #include "io/atomic_file.h"
+#include "io/excerpt.h"
 
 namespace fls3d {
 namespace {
@@ -46,14 +47,15 @@ class HeaderParser {
       PyValue key;
       if (!ParseValue(&key, error)) return false;
       if (key.kind != PyValue::Kind::kString) {
-        return Fail("dict key " + key.text + " is not a string", error);
+        return Fail("dict key " + Excerpt(key.text) + " is not a string",
+                    error);
       }
       SkipSpace();
       if (!Consume(':')) return Fail("expected ':' after a key", error);
       PyValue value;
       if (!ParseValue(&value, error)) return false;
       if (!dict->emplace(key.text, value).second) {
-        return Fail("key '" + key.text + "' appears twice", error);
+        return Fail("key '" + Excerpt(key.text) + "' appears twice", error);
       }
       SkipSpace();
       if (Consume('}')) break;
@@ -111,7 +113,7 @@ class HeaderParser {
       }
       if (value->text == "-") return Fail("bad number", error);
       if (value->text.size() > 18) {
-        return Fail("integer " + value->text + " is too large", error);
+        return Fail("integer " + Excerpt(value->text) + " is too large", error);
       }
       value->kind = PyValue::Kind::kInt;
       value->integer = std::stoll(value->text);
@@ -128,7 +130,8 @@ class HeaderParser {
         return true;
       }
     }
-    return Fail(std::string("unexpected character '") + c + "'", error);
+    return Fail("unexpected character '" + Excerpt(std::string(1, c)) + "'",
+                error);
   }
 
   void SkipSpace() {
@@ -212,15 +215,15 @@ bool ReadNpyFloat32(const std::string& path, int expected_rows,
   const PyValue& descr = dict["descr"];
   if (descr.kind != PyValue::Kind::kString || descr.text != "<f4") {
     const std::string shown = descr.kind == PyValue::Kind::kString
-                                  ? "'" + descr.text + "'"
-                                  : descr.text;
+                                  ? "'" + Excerpt(descr.text) + "'"
+                                  : Excerpt(descr.text);
     *error = path + ": key 'descr': " + shown +
              " is not '<f4' (little-endian float32)";
     return false;
   }
   const PyValue& fortran_order = dict["fortran_order"];
   if (fortran_order.kind != PyValue::Kind::kBool || fortran_order.boolean) {
-    *error = path + ": key 'fortran_order': " + fortran_order.text +
+    *error = path + ": key 'fortran_order': " + Excerpt(fortran_order.text) +
              ", expected False (C order)";
     return false;
   }
@@ -228,7 +231,8 @@ bool ReadNpyFloat32(const std::string& path, int expected_rows,
   if (shape.kind != PyValue::Kind::kTuple || shape.items.size() != 2 ||
       shape.items[0].kind != PyValue::Kind::kInt ||
       shape.items[1].kind != PyValue::Kind::kInt) {
-    *error = path + ": key 'shape': " + shape.text + " is not 2-D (rows, cols)";
+    *error = path + ": key 'shape': " + Excerpt(shape.text) +
+             " is not 2-D (rows, cols)";
     return false;
   }
   const int64_t rows = shape.items[0].integer;
@@ -236,7 +240,8 @@ bool ReadNpyFloat32(const std::string& path, int expected_rows,
   const int64_t kMaxSide = std::numeric_limits<int>::max();
   if (rows < 0 || cols < 0 || rows > kMaxSide || cols > kMaxSide ||
       (rows > 0 && cols > (std::numeric_limits<int64_t>::max() / 4) / rows)) {
-    *error = path + ": key 'shape': " + shape.text + " is out of range";
+    *error =
+        path + ": key 'shape': " + Excerpt(shape.text) + " is out of range";
     return false;
   }
   if (expected_rows > 0 && expected_cols > 0 &&

@@ -173,5 +173,21 @@ TEST_F(NpyFileTest, MalformedHeader) {
       "missing key 'fortran_order'"));
 }
 
+// The fuzzer's find (fuzz/regressions/npy/): header text quoted in an error
+// may hold newlines and control bytes; the message stays one line.
+TEST_F(NpyFileTest, HeaderTextWithNewlinesIsQuotedOnOneLine) {
+  const std::string shape = WriteNpy(
+      "a.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (1,\n2,\n3)}",
+      24);
+  EXPECT_TRUE(Contains(ReadError(shape), "key 'shape': (1,\\n2,\\n3)"));
+  const std::string descr = WriteNpy(
+      "b.npy", "{'descr': '<f\n\x01', 'fortran_order': False, 'shape': (1, 1)}",
+      4);
+  EXPECT_TRUE(Contains(ReadError(descr), "'<f\\n\\x01' is not '<f4'"));
+  const std::string key =
+      WriteNpy("c.npy", "{('a',\n'b'): 1, 'descr': '<f4'}", 0);
+  EXPECT_TRUE(Contains(ReadError(key), "dict key ('a',\\n'b') is not"));
+}
+
 }  // namespace
 }  // namespace fls3d
