@@ -19,7 +19,8 @@ if(BUILD_TESTING)
       distill_trainer_test.cc
       eae_net_test.cc
       cost_volume_test.cc
-    LIBS fls3d_distill fls3d_label fls3d_io)
+    LIBS fls3d_distill fls3d_label fls3d_io
+    LABEL torch)
 endif()
 
 # The differentiable inverse warp (Algorithm 1 with grid_sample) and the
@@ -37,5 +38,6 @@ if(BUILD_TESTING)
     SOURCES
       torch_warp_test.cc
       self_supervised_loss_test.cc
-    LIBS fls3d_torch_warp fls3d_solver)
+    LIBS fls3d_torch_warp fls3d_solver
+    LABEL torch)
 endif()

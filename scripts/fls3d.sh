@@ -7,7 +7,7 @@
 #   bash scripts/fls3d.sh fuzz      libFuzzer on every parser (build-fuzz/),
 #                                   FLS3D_FUZZ_SECONDS (20) each; fails on a find
 #   bash scripts/fls3d.sh build     install what is missing and build
-#   bash scripts/fls3d.sh torch-test  the optional LibTorch build (build-torch/):
+#   bash scripts/fls3d.sh torch-test  the optional LibTorch network in build/:
 #                                   also installs libtorch-dev, python3-torch
 #   bash scripts/fls3d.sh slurm-test  label on a real one-node Slurm cluster
 #                                   (as root): also installs slurm-wlm, munge
@@ -164,15 +164,24 @@ case "${1:-}" in
     ;;
   torch-test)
     ensure_packages "${PACKAGES[@]}" "${TORCH_PACKAGES[@]}"
-    # The Python module and the install checks run in the default build.
-    configure_and_build "$ROOT/build-torch" -DFLS3D_WITH_TORCH=ON \
-      -DFLS3D_WITH_PYTHON=OFF
+    # The default build directory with the network switched on: only
+    # distill/, the fls3d binary and their tests are compiled again (a
+    # build directory of its own compiled everything a second time, about
+    # a quarter of CI). It runs the tests labelled torch; the rest ran in
+    # `test`. The switch stays on in build/ (later `test` runs include the
+    # torch tests; -DFLS3D_WITH_TORCH=OFF turns it off).
+    configure_and_build "$BUILD" -DFLS3D_WITH_TORCH=ON
     FLS3D_REQUIRE_PYTHON_TORCH=1 \
-      ctest --test-dir "$ROOT/build-torch" --output-on-failure -j"$JOBS" -LE "install|slurm"
+      ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" -L torch
     ;;
   sanitize)
     ensure_packages "${PACKAGES[@]}"
+    # -O1 -g1 (line tables, enough for ASan's reports) instead of
+    # RelWithDebInfo's -O2 -g: the Ceres cost files compile in half the CPU
+    # time (elevation_objective.cc 39 s against 81 s under ASan), and the
+    # sanitizer build is the longest step of CI.
     configure_and_build "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
       -DFLS3D_SANITIZE=ON -DFLS3D_WITH_PYTHON=OFF
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -45,7 +45,8 @@ add_dependencies(label_cli_test fls3d)
 if(FLS3D_WITH_TORCH)
   fls3d_add_test(NAME distill_cli_test
     SOURCES distill_cli_test.cc
-    LIBS fls3d_io nlohmann_json::nlohmann_json)
+    LIBS fls3d_io nlohmann_json::nlohmann_json
+    LABEL torch)
   target_include_directories(distill_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(distill_cli_test fls3d)
 endif()
