@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "solver/check_error.h"
+
 namespace fls3d {
 namespace {
 
@@ -15,9 +17,8 @@ bool FiniteImage(const Image& image) {
 }  // namespace
 
 bool ElevationProblemData::Check(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    if (error != nullptr) *error = message;
-    return false;
+  auto fail = [error](const std::string& message) {
+    return check::Fail(error, message);
   };
   if (sonar == nullptr) return fail("sonar is null");
   const int rows = sonar->rows(), cols = sonar->cols();

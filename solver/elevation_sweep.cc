@@ -7,26 +7,24 @@
 #include <limits>
 #include <thread>
 
+#include "solver/check_error.h"
 #include "solver/inverse_warp.h"
 
 namespace fls3d {
 
 bool ElevationSweepOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
+  using check::Fail;
   if (num_hypotheses < 2) {
-    return fail("num_hypotheses = " + std::to_string(num_hypotheses) +
-                " must be >= 2");
+    return Fail(error, "num_hypotheses = " + std::to_string(num_hypotheses) +
+                           " must be >= 2");
   }
   if (window_radius < 0) {
-    return fail("window_radius = " + std::to_string(window_radius) +
-                " must be >= 0");
+    return Fail(error, "window_radius = " + std::to_string(window_radius) +
+                           " must be >= 0");
   }
   if (num_threads < 1) {
-    return fail("num_threads = " + std::to_string(num_threads) +
-                " must be >= 1");
+    return Fail(error, "num_threads = " + std::to_string(num_threads) +
+                           " must be >= 1");
   }
   return true;
 }

@@ -3,27 +3,40 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <sstream>
+
+#include "solver/check_error.h"
 
 namespace fls3d {
 
+using check::Fail;
+using check::Num;
+
 bool GainFieldOptions::Check(std::string* error) const {
-  std::ostringstream s;
   if (range_nodes < 1 || range_nodes > 64) {
-    s << "range_nodes = " << range_nodes << " must be in [1, 64]";
-  } else if (azimuth_nodes < 1 || azimuth_nodes > 64) {
-    s << "azimuth_nodes = " << azimuth_nodes << " must be in [1, 64]";
-  } else if (!(prior_samples >= 0.0) || !std::isfinite(prior_samples)) {
-    s << "prior_samples = " << prior_samples << " must be >= 0";
-  } else if (!(min_intensity >= 0.0 && min_intensity < 1.0)) {
-    s << "min_intensity = " << min_intensity << " must be in [0, 1)";
-  } else if (!(outlier_scales > 0.0) || !std::isfinite(outlier_scales)) {
-    s << "outlier_scales = " << outlier_scales << " must be > 0";
-  } else if (robust_passes < 1) {
-    s << "robust_passes = " << robust_passes << " must be >= 1";
+    return Fail(error, "range_nodes = " + std::to_string(range_nodes) +
+                           " must be in [1, 64]");
   }
-  if (error != nullptr) *error = s.str();
-  return s.str().empty();
+  if (azimuth_nodes < 1 || azimuth_nodes > 64) {
+    return Fail(error, "azimuth_nodes = " + std::to_string(azimuth_nodes) +
+                           " must be in [1, 64]");
+  }
+  if (!(prior_samples >= 0.0) || !std::isfinite(prior_samples)) {
+    return Fail(error,
+                "prior_samples = " + Num(prior_samples) + " must be >= 0");
+  }
+  if (!(min_intensity >= 0.0 && min_intensity < 1.0)) {
+    return Fail(error,
+                "min_intensity = " + Num(min_intensity) + " must be in [0, 1)");
+  }
+  if (!(outlier_scales > 0.0) || !std::isfinite(outlier_scales)) {
+    return Fail(error,
+                "outlier_scales = " + Num(outlier_scales) + " must be > 0");
+  }
+  if (robust_passes < 1) {
+    return Fail(error, "robust_passes = " + std::to_string(robust_passes) +
+                           " must be >= 1");
+  }
+  return true;
 }
 
 GainField::GainField(const GainFieldOptions& options, int rows, int cols)
