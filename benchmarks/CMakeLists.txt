@@ -28,6 +28,11 @@ target_link_libraries(table2 PRIVATE fls3d_datasets fls3d_io fls3d_eval
 target_compile_definitions(table2 PRIVATE
   FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The objective's two block layouts side by side (issue 13).
+add_executable(block_layout block_layout.cc)
+target_link_libraries(block_layout PRIVATE fls3d_io fls3d_eval fls3d_solver
+  gflags)
+
 # The photometric robustness matrix (issue 14): default vs previous solver
 # defaults on simulated brightness effects.
 add_executable(robustness_matrix robustness_matrix.cc)
