@@ -158,7 +158,7 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
       ++failures;
       continue;
     }
-    std::cout << triplet.target << ": " << diagnosis.verdict
+    std::cout << triplet.target << ": " << ToString(diagnosis.verdict)
               << ", observable fraction " << diagnosis.observable_fraction
               << " (sigma_data < " << diagnosis.sigma_threshold_rad
               << " rad), effective rank " << diagnosis.effective_rank << " of "

@@ -39,7 +39,7 @@ void DominantMotion(const std::vector<MotionObservability>& motions,
     if (m.motion.median_px > best) {
       best = m.motion.median_px;
       *component = TwistComponentName(m.dominant_component);
-      *verdict = MotionVerdictName(m.motion.verdict);
+      *verdict = ToString(m.motion.verdict);
     }
   }
 }
@@ -94,11 +94,11 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
     DominantMotion(AnalyzeSourceMotions(data.problem), &component,
                    &motion_verdict);
     csv << triplet.target << "," << std::setprecision(6)
-        << diagnosis.observable_fraction << "," << diagnosis.verdict << ","
-        << component << "," << motion_verdict << "," << diagnosis.effective_rank
-        << "," << diagnosis.num_pixels << ",\n";
-    ++counts[diagnosis.verdict];
-    std::cout << triplet.target << ": " << diagnosis.verdict
+        << diagnosis.observable_fraction << "," << ToString(diagnosis.verdict)
+        << "," << component << "," << motion_verdict << ","
+        << diagnosis.effective_rank << "," << diagnosis.num_pixels << ",\n";
+    ++counts[ToString(diagnosis.verdict)];
+    std::cout << triplet.target << ": " << ToString(diagnosis.verdict)
               << ", observable fraction " << diagnosis.observable_fraction
               << ", dominant motion " << component << " (" << motion_verdict
               << ")" << std::endl;

@@ -75,9 +75,13 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
   if (!FLAGS_merge.empty()) return RunMerge();
   if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
   LabelRunOptions options;
-  options.frame.solver = SolverOptionsFromFlags();
+  std::string error;
+  if (!SolverOptionsFromFlags(&options.frame.solver, &error)) {
+    return ReportError(kName, "flag --" + error);
+  }
   options.frame.diagnosis = DiagnosisOptionsFromFlags();
-  if (options.frame.solver.linear_solver == "sparse_normal_cholesky") {
+  if (options.frame.solver.linear_solver ==
+      LinearSolver::kSparseNormalCholesky) {
     // Cap CHOLMOD's OpenMP team (label/openmp_limit.h); gflags kept the
     // arguments as they were given ("label", flags...).
     std::vector<std::string> argv = {"fls3d"};
@@ -85,7 +89,6 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
     RestartWithOpenMpThreadLimit(argv);
   }
   options.frame_name = FLAGS_frame;
-  std::string error;
   if (FLAGS_threads < 0) {
     return ReportError(kName,
                        "flag --threads = " + std::to_string(FLAGS_threads) +

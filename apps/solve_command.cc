@@ -42,7 +42,8 @@ DEFINE_string(linear_solver, "eigen_sparse_normal_cholesky",
 
 namespace fls3d {
 
-ElevationSolverOptions SolverOptionsFromFlags() {
+bool SolverOptionsFromFlags(ElevationSolverOptions* result,
+                            std::string* error) {
   ElevationSolverOptions options;
   options.beta = FLAGS_beta;
   options.lambda_r = FLAGS_lambda_r;
@@ -56,13 +57,17 @@ ElevationSolverOptions SolverOptionsFromFlags() {
   options.max_iterations = FLAGS_max_iterations;
   options.photometric_compensation = FLAGS_compensation;
   options.photometric_model = FLAGS_photometric_model;
-  options.linear_solver = FLAGS_linear_solver;
+  if (!LinearSolverFromString(FLAGS_linear_solver, &options.linear_solver,
+                              error)) {
+    return false;
+  }
   ApplyMotionFlags(&options);
   options.num_threads =
       FLAGS_threads > 0
           ? FLAGS_threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  return options;
+  *result = options;
+  return true;
 }
 
 namespace {
@@ -72,9 +77,11 @@ constexpr char kName[] = "solve";
 int RunSolve(int /*argc*/, char** /*argv*/) {
   if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
   if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
-  const ElevationSolverOptions options = SolverOptionsFromFlags();
+  ElevationSolverOptions options;
   std::string error;
-  if (!options.Check(&error)) return ReportError(kName, "flag --" + error);
+  if (!SolverOptionsFromFlags(&options, &error) || !options.Check(&error)) {
+    return ReportError(kName, "flag --" + error);
+  }
   Sequence sequence;
   std::vector<Triplet> triplets;
   if (!LoadSequence(FLAGS_dataset, &sequence, &error) ||

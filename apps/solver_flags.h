@@ -3,13 +3,17 @@
 #ifndef FLS3D_APPS_SOLVER_FLAGS_H_
 #define FLS3D_APPS_SOLVER_FLAGS_H_
 
+#include <string>
+
 #include "solver/elevation_solver.h"
 
 namespace fls3d {
 
 // The options the flags ask for; num_threads from --threads (0 = all cores).
-// Not yet checked (call Check()).
-ElevationSolverOptions SolverOptionsFromFlags();
+// False with "linear_solver = ..." for an unknown --linear_solver; not yet
+// checked otherwise (call Check()).
+bool SolverOptionsFromFlags(ElevationSolverOptions* options,
+                            std::string* error);
 
 }  // namespace fls3d
 

@@ -61,12 +61,12 @@ class FrameProblem {
   explicit FrameProblem(const LoadedTriplet& t) {
     const ElevationProblemData& data = t.data.problem;
     const double bound = t.sonar->max_elevation_rad();
-    std::vector<int> index(data.mask.size(), -1);
+    UnknownIndex index(data.target.rows(), data.target.cols());
     std::vector<double> phi;
     for (size_t p = 0; p < data.mask.size(); ++p) {
       const double truth = t.data.truth_elevation_rad.data()[p];
       if (!data.mask[p] || !std::isfinite(truth)) continue;
-      index[p] = static_cast<int>(phi.size());
+      index.Add(p);
       phi.push_back(std::min(std::max(truth, -bound), bound));
     }
     objective_ = std::make_unique<ElevationObjective>(

@@ -22,7 +22,7 @@ nlohmann::ordered_json Number(double v) {
 nlohmann::ordered_json Summary(const ElevationDiagnosis& d) {
   nlohmann::ordered_json j;
   j["degenerate"] = d.degenerate;
-  j["verdict"] = d.verdict;
+  j["verdict"] = ToString(d.verdict);
   j["observable_fraction"] = d.observable_fraction;
   j["num_pixels"] = d.num_pixels;
   j["num_solved_pixels"] = d.num_solved_pixels;
@@ -127,7 +127,7 @@ std::string DiagnosisJson(const std::string& name,
       {"rank_sigma_data_rad", diagnosis.rank_threshold_rad},
       {"degenerate_below_observable_fraction", options.degenerate_below},
       {"effective_from_observable_fraction", options.effective_from}};
-  j["verdict"] = diagnosis.verdict;
+  j["verdict"] = ToString(diagnosis.verdict);
   j["at_solution"] = Summary(diagnosis);
   if (context.at_truth != nullptr) j["at_truth"] = Summary(*context.at_truth);
   if (context.calibration != nullptr) {
@@ -142,7 +142,7 @@ std::string DiagnosisJson(const std::string& name,
   nlohmann::ordered_json motions = nlohmann::ordered_json::array();
   for (const MotionObservability& m : context.motions) {
     motions.push_back(
-        {{"verdict", MotionVerdictName(m.motion.verdict)},
+        {{"verdict", ToString(m.motion.verdict)},
          {"median_aperture_displacement_px", m.motion.median_px},
          {"dominant_component", TwistComponentName(m.dominant_component)}});
   }

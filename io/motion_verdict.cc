@@ -13,7 +13,7 @@ namespace {
 
 nlohmann::ordered_json SummaryJson(const SensitivitySummary& s) {
   nlohmann::ordered_json j;
-  j["verdict"] = MotionVerdictName(s.verdict);
+  j["verdict"] = ToString(s.verdict);
   j["aperture_displacement_px"] = {{"median", s.median_px},
                                    {"p10", s.p10_px},
                                    {"p90", s.p90_px},
@@ -31,8 +31,8 @@ std::string SummaryLine(const char* name, const SensitivitySummary& s) {
   std::snprintf(line, sizeof(line),
                 "  %-6s %-10s D median %7.3f px (p10 %7.3f, p90 %7.3f, max "
                 "%7.3f; range bins %7.3f, beams %7.3f)\n",
-                name, MotionVerdictName(s.verdict), s.median_px, s.p10_px,
-                s.p90_px, s.max_px, s.median_range_px, s.median_beam_px);
+                name, ToString(s.verdict), s.median_px, s.p10_px, s.p90_px,
+                s.max_px, s.median_range_px, s.median_beam_px);
   return line;
 }
 
@@ -42,7 +42,7 @@ std::string MotionVerdictJson(const SonarModel& sonar, const Twist& twist,
                               const MotionObservabilityOptions& options,
                               const MotionObservability& result) {
   nlohmann::ordered_json j;
-  j["verdict"] = MotionVerdictName(result.motion.verdict);
+  j["verdict"] = ToString(result.motion.verdict);
   j["dominant_component"] = TwistComponentName(result.dominant_component);
   j["motion"] = {{"tx_m", twist.translation_m.x()},
                  {"ty_m", twist.translation_m.y()},
@@ -75,9 +75,8 @@ std::string MotionVerdictJson(const SonarModel& sonar, const Twist& twist,
 std::string MotionVerdictReport(const MotionObservabilityOptions& options,
                                 const MotionObservability& result) {
   std::ostringstream s;
-  s << "verdict: " << MotionVerdictName(result.motion.verdict)
-    << " (dominant component " << TwistComponentName(result.dominant_component)
-    << ")\n";
+  s << "verdict: " << ToString(result.motion.verdict) << " (dominant component "
+    << TwistComponentName(result.dominant_component) << ")\n";
   s << "D = displacement an elevation change across the "
     << RadToDeg(result.aperture_rad)
     << " deg aperture causes; degenerate if p90 < "

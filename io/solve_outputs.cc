@@ -47,6 +47,8 @@ std::string SolveReportJson(const std::string& name,
   j["pixels"] = {{"mask", solution.num_mask_pixels},
                  {"solved", solution.num_solved_pixels},
                  {"unseen", solution.num_unseen_pixels}};
+  // Coarser pyramid levels that failed (solver/elevation_solver.h).
+  j["failed_pyramid_levels"] = summary.failed_pyramid_levels;
   if (!solution.source_from_target.empty()) {
     j["refined_motions"] = RefinedMotionsJson(solution);
   }

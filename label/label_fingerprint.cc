@@ -85,7 +85,7 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << " sweep_window_radius=" << s.sweep.window_radius
     << " initial_elevation_rad=" << FormatDouble(s.initial_elevation_rad)
     << " use_refinement=" << s.use_refinement
-    << " linear_solver=" << s.linear_solver
+    << " linear_solver=" << ToString(s.linear_solver)
     << " max_iterations=" << s.max_iterations
     << " function_tolerance=" << FormatDouble(s.function_tolerance)
     << " observable_sigma_fraction="

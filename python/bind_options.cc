@@ -92,7 +92,15 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
             [](const O& o) { return RadToDeg(o.motion_prior_rotation_rad); })
         .Member("motion_prior_trans_m", &O::motion_prior_translation_m)
         .Member("max_iterations", &O::max_iterations)
-        .Member("linear_solver", &O::linear_solver)
+        .Converted<std::string>(
+            "linear_solver",
+            [](O& o, const std::string& name) {
+              std::string error;
+              if (!LinearSolverFromString(name, &o.linear_solver, &error)) {
+                throw py::value_error("flag --" + error);
+              }
+            },
+            [](const O& o) { return std::string(ToString(o.linear_solver)); })
         // --threads: 0 (the default) = every core; bounded as the CLI.
         .Member("threads", &O::num_threads);
     return t;

@@ -1,6 +1,7 @@
 # solver/: the maths of fls3d. Eigen and Ceres only: no OpenCV, no files.
 add_library(fls3d_solver
   elevation_problem.cc
+  frame_verdict.cc
   elevation_diagnosis.cc
   elevation_objective.cc
   elevation_objective_motion.cc
@@ -48,6 +49,7 @@ if(BUILD_TESTING)
       smoothness_cost_test.cc
       sonar_model_test.cc
       ssim_cost_test.cc
+      unknown_index_test.cc
       warp_cache_test.cc
     LIBS fls3d_solver)
   fls3d_add_test(NAME solver_diagnostics_test

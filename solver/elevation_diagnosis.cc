@@ -10,9 +10,10 @@
 
 #include "solver/check_error.h"
 #include "solver/elevation_objective.h"
-#include "solver/residual_noise.h"
 #include "solver/photometric_fit.h"
+#include "solver/residual_noise.h"
 #include "solver/selected_inversion.h"
+#include "solver/unknown_index.h"
 
 namespace fls3d {
 namespace {
@@ -93,6 +94,61 @@ bool SmoothnessAtZero(ElevationObjective* objective,
   return true;
 }
 
+// The cost's temperature T: the cost / T is the log-posterior whose data
+// curvature equals the noise's Fisher information, in total.
+double PosteriorTemperature(const std::vector<double>& cost_information,
+                            const ResidualNoise& noise) {
+  double cost_total = 0.0, fisher_total = 0.0;
+  for (size_t v = 0; v < cost_information.size(); ++v) {
+    cost_total += cost_information[v];
+    fisher_total += noise.information[v];
+  }
+  return cost_total > 0.0 && fisher_total > 0.0 ? cost_total / fisher_total
+                                                : 1.0;
+}
+
+// The smoothness prior's precision. The smoothness λ_s |r| (r = k Δφ) is a
+// Laplace prior exp(−λ_s k |Δφ| / T) on each neighbour difference. Its
+// soft-L1 curvature at the mode, λ_s k² / a (a its scale), is an artefact
+// of the smoothing (2T / (λ_s a) times that of the next choice, and
+// unbounded as a → 0); the Gaussian of the prior's own variance
+// 2 T² / (λ_s k)² stands for it. The rows taken at Δφ = 0 are
+// k √(λ_s / a), hence the factor λ_s a / (2 T²).
+Eigen::SparseMatrix<double> SmoothnessPrecision(
+    const Eigen::SparseMatrix<double>& smoothness, double smoothness_weight,
+    double smoothness_scale, double temperature, int n) {
+  Eigen::SparseMatrix<double> h(n, n);
+  if (smoothness.rows() > 0) {
+    const Eigen::SparseMatrix<double> st = smoothness.transpose();
+    h = Eigen::SparseMatrix<double>(st * smoothness) *
+        (smoothness_weight * smoothness_scale /
+         (2.0 * temperature * temperature));
+  }
+  return h;
+}
+
+// The information each unknown lends the posterior. Only an observable
+// pixel (σ_data below the threshold: the verdict's own test) lends any:
+// the Laplace approximation takes its cost as quadratic over ±2σ, which for
+// a weakly informed pixel spans most of the aperture, where the warped
+// texture no longer resembles its linearization. Pooled, such pixels (all
+// of a degenerate motion's) claimed a certainty their cost profile does not
+// have. In a frame the verdict calls degenerate no pixel lends any: its few
+// "observable" pixels (chance texture matches) would otherwise anchor the
+// whole smooth field (docs/solver_defaults.md).
+std::vector<double> LentInformation(const std::vector<double>& sigma_data,
+                                    const ResidualNoise& noise,
+                                    const ElevationDiagnosis& diagnosis) {
+  std::vector<double> information(sigma_data.size(), 0.0);
+  for (size_t v = 0; v < sigma_data.size(); ++v) {
+    if (!diagnosis.degenerate &&
+        sigma_data[v] < diagnosis.sigma_threshold_rad) {
+      information[v] = noise.information[v];
+    }
+  }
+  return information;
+}
+
 // σ of every unknown: the Laplace approximation of the posterior whose
 // likelihood is the measured noise (residual_noise.h) and whose prior is the
 // solver's smoothness, corrected for correlated residuals and bounded by
@@ -105,53 +161,19 @@ bool PosteriorSigma(const Eigen::SparseMatrix<double>& smoothness,
                     double bound, ElevationDiagnosis* diagnosis,
                     std::vector<double>* sigma, std::string* error) {
   const int n = static_cast<int>(phi.size());
-  // The cost's temperature T: the cost / T is the log-posterior whose data
-  // curvature equals the noise's Fisher information, in total.
-  double cost_total = 0.0, fisher_total = 0.0;
-  for (int v = 0; v < n; ++v) {
-    cost_total += cost_information[v];
-    fisher_total += noise.information[v];
-  }
-  const double temperature =
-      cost_total > 0.0 && fisher_total > 0.0 ? cost_total / fisher_total : 1.0;
+  const double temperature = PosteriorTemperature(cost_information, noise);
   diagnosis->posterior_temperature = temperature;
-  // The smoothness λ_s |r| (r = k Δφ) is a Laplace prior exp(−λ_s k |Δφ| /
-  // T) on each neighbour difference. Its soft-L1 curvature at the mode,
-  // λ_s k² / a (a its scale), is an artefact of the smoothing (2T / (λ_s a)
-  // times that of the next choice, and unbounded as a → 0); the Gaussian of
-  // the prior's own variance 2 T² / (λ_s k)² stands for it. The rows taken
-  // at Δφ = 0 are k √(λ_s / a), hence the factor λ_s a / (2 T²).
-  Eigen::SparseMatrix<double> h(n, n);
-  if (smoothness.rows() > 0) {
-    const Eigen::SparseMatrix<double> st = smoothness.transpose();
-    h = Eigen::SparseMatrix<double>(st * smoothness) *
-        (smoothness_weight * smoothness_scale /
-         (2.0 * temperature * temperature));
-  }
+  Eigen::SparseMatrix<double> h = SmoothnessPrecision(
+      smoothness, smoothness_weight, smoothness_scale, temperature, n);
   // The data's information, plus a vanishing share of the bounds'
   // precision 12 / aperture² so that H factorizes where nothing constrains
   // the mean elevation.
-  // Only an observable pixel (σ_data below the threshold: the verdict's
-  // own test) lends information: the Laplace approximation takes its cost
-  // as quadratic over ±2σ, which for a weakly informed pixel spans most of
-  // the aperture, where the warped texture no longer resembles its
-  // linearization. Pooled, such pixels (all of a degenerate motion's)
-  // claimed a certainty their cost profile does not have. In a frame the
-  // verdict calls degenerate no pixel lends any: its few "observable"
-  // pixels (under 2%, chance texture matches) would otherwise anchor the
-  // whole smooth field (measured: σ 0.016 rad against errors of 0.07 on a
-  // 512x128 t_x triplet with 9 such pixels).
   const double aperture = 2.0 * bound;
   const double regularization = kRegularization * 12.0 / (aperture * aperture);
-  const double min_information =
-      1.0 / (diagnosis->sigma_threshold_rad * diagnosis->sigma_threshold_rad);
-  std::vector<double> information(n, 0.0);
+  const std::vector<double> information =
+      LentInformation(sigma_data, noise, *diagnosis);
   double informed_total = 0.0;
   for (int v = 0; v < n; ++v) {
-    if (!diagnosis->degenerate &&
-        sigma_data[v] < diagnosis->sigma_threshold_rad) {
-      information[v] = noise.information[v];
-    }
     informed_total += information[v];
     h.coeffRef(v, v) += information[v] + regularization;
   }
@@ -162,6 +184,8 @@ bool PosteriorSigma(const Eigen::SparseMatrix<double>& smoothness,
   }
   diagnosis->factor_nonzeros = result.factor_nonzeros;
   const double mean_information = informed_total / n;
+  const double min_information =
+      1.0 / (diagnosis->sigma_threshold_rad * diagnosis->sigma_threshold_rad);
   for (int v = 0; v < n; ++v) {
     // H⁻¹ pools the information of N pixels as if their scores were
     // independent; correlated ones give F(N) times the variance, and
@@ -216,130 +240,141 @@ bool DiagnosisOptions::Check(std::string* error) const {
   return true;
 }
 
-std::string DiagnosisVerdict(const DiagnosisOptions& options,
-                             double observable_fraction) {
-  if (observable_fraction < options.degenerate_below) return "degenerate";
-  if (observable_fraction < options.effective_from) return "weak";
-  return "effective";
+FrameVerdict DiagnosisVerdict(const DiagnosisOptions& options,
+                              double observable_fraction) {
+  if (observable_fraction < options.degenerate_below) {
+    return FrameVerdict::kDegenerate;
+  }
+  if (observable_fraction < options.effective_from) return FrameVerdict::kWeak;
+  return FrameVerdict::kEffective;
 }
 
-bool DiagnoseElevation(const DiagnosisOptions& options,
-                       const ElevationSolverOptions& solver_options,
-                       const ElevationProblemData& data,
-                       const Image& elevation_rad,
-                       ElevationDiagnosis* diagnosis, std::string* error) {
-  const double start = Now();
-  *diagnosis = ElevationDiagnosis();
+namespace {
+
+bool CheckDiagnosisInputs(const DiagnosisOptions& options,
+                          const ElevationSolverOptions& solver_options,
+                          const ElevationProblemData& data,
+                          const Image& elevation_rad, std::string* error) {
   std::string why;
   if (!options.Check(&why)) return Fail(error, "diagnosis options: " + why);
   if (!solver_options.Check(&why)) {
     return Fail(error, "solver options: " + why);
   }
   if (!data.Check(&why)) return Fail(error, "problem data: " + why);
-  const SonarModel& sonar = *data.sonar;
-  const int rows = sonar.rows(), cols = sonar.cols();
+  const int rows = data.sonar->rows(), cols = data.sonar->cols();
   if (elevation_rad.rows() != rows || elevation_rad.cols() != cols) {
     return Fail(error, "elevation is " + std::to_string(elevation_rad.rows()) +
                            "x" + std::to_string(elevation_rad.cols()) +
                            ", the sonar " + std::to_string(rows) + "x" +
                            std::to_string(cols));
   }
-  const double bound = sonar.max_elevation_rad();
-  const double aperture = 2.0 * bound;
-  const size_t n_pixels = static_cast<size_t>(rows) * cols;
-  std::vector<int> index(n_pixels, -1);
-  std::vector<double> phi;
-  for (size_t p = 0; p < n_pixels; ++p) {
+  return true;
+}
+
+// The unknowns: the mask pixels with a finite elevation, clamped to the
+// bounds. Counts the mask's pixels into `diagnosis`.
+void UnknownsAt(const ElevationProblemData& data, const Image& elevation_rad,
+                UnknownIndex* index, std::vector<double>* phi,
+                ElevationDiagnosis* diagnosis) {
+  const double bound = data.sonar->max_elevation_rad();
+  *index = UnknownIndex(elevation_rad.rows(), elevation_rad.cols());
+  phi->clear();
+  for (size_t p = 0; p < index->size(); ++p) {
     if (!data.mask[p]) continue;
     ++diagnosis->num_pixels;
     const double v = elevation_rad.data()[p];
     if (!std::isfinite(v)) continue;
-    index[p] = static_cast<int>(phi.size());
-    phi.push_back(std::min(std::max(v, -bound), bound));
+    index->Add(p);
+    phi->push_back(std::min(std::max(v, -bound), bound));
   }
-  const int n = static_cast<int>(phi.size());
-  diagnosis->num_solved_pixels = n;
-  if (n == 0) {
-    return Fail(error, "no mask pixel has a finite elevation to diagnose");
-  }
+  diagnosis->num_solved_pixels = static_cast<int>(phi->size());
+}
 
-  // The objective at the point, linearized: data rows first.
-  ElevationObjective objective(solver_options, data, index, std::move(phi));
-  if (solver_options.photometric_compensation) objective.FitCompensation();
+// What the data rows of the linearized objective give: H_data's diagonal,
+// and the observed rows' count m and residual sum of squares.
+struct DataLinearization {
+  std::vector<double> information;  // per unknown, Σ J² over data rows
+  int num_observed_rows = 0;
+  double sum_squares = 0.0;
+};
+
+// The objective at the point (the solver's, photometric model included,
+// its gain fields fitted at the point), data rows first, then the
+// smoothness rows; linearized with the robust L1 folded in.
+bool LinearizeData(const ElevationSolverOptions& solver_options,
+                   const ElevationProblemData& data,
+                   ElevationObjective* objective,
+                   DataLinearization* linearization) {
+  if (solver_options.photometric_compensation) objective->FitCompensation();
   if (solver_options.photometric_model) {
-    std::vector<GainField> gain_fields;  // the solver's model at the point
-    FitGainFields(solver_options.gain_field, data, objective.warps(),
-                  &objective.cache(), &gain_fields);
+    std::vector<GainField> gain_fields;
+    FitGainFields(solver_options.gain_field, data, objective->warps(),
+                  &objective->cache(), &gain_fields);
   }
-  objective.cache().Update();
-  ceres::Problem& problem = objective.problem();
+  objective->cache().Update();
   ceres::Problem::EvaluateOptions evaluate;
   evaluate.apply_loss_function = true;
   evaluate.num_threads = solver_options.num_threads;
-  evaluate.residual_blocks = objective.data_blocks();
-  int data_rows = 0;
-  for (ceres::ResidualBlockId block : evaluate.residual_blocks) {
-    data_rows +=
-        problem.GetCostFunctionForResidualBlock(block)->num_residuals();
-  }
+  evaluate.residual_blocks = objective->data_blocks();
   evaluate.residual_blocks.insert(evaluate.residual_blocks.end(),
-                                  objective.smoothness_blocks().begin(),
-                                  objective.smoothness_blocks().end());
-  for (double& v : objective.phi()) evaluate.parameter_blocks.push_back(&v);
+                                  objective->smoothness_blocks().begin(),
+                                  objective->smoothness_blocks().end());
+  for (double& v : objective->phi()) evaluate.parameter_blocks.push_back(&v);
   double cost = 0.0;
   std::vector<double> residuals;
   ceres::CRSMatrix jacobian;
-  if (!problem.Evaluate(evaluate, &cost, &residuals, nullptr, &jacobian)) {
-    return Fail(error, "the cost could not be evaluated at the elevations");
+  if (!objective->problem().Evaluate(evaluate, &cost, &residuals, nullptr,
+                                     &jacobian)) {
+    return false;
   }
-
-  // H_data's diagonal, the non-empty rows and s².
-  std::vector<double> data_information(n, 0.0);
-  int m = 0;
-  double sum_squares = 0.0;
-  for (int row = 0; row < jacobian.num_rows; ++row) {
-    bool empty = residuals[row] == 0.0;
+  const std::vector<uint8_t>& observed = objective->data_row_observed();
+  const int data_rows = static_cast<int>(observed.size());
+  linearization->information.assign(objective->phi().size(), 0.0);
+  for (int row = 0; row < data_rows; ++row) {
     for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
       const double j = jacobian.values[k];
-      if (j != 0.0) empty = false;
-      if (row < data_rows) data_information[jacobian.cols[k]] += j * j;
+      linearization->information[jacobian.cols[k]] += j * j;
     }
-    if (!empty && row < data_rows) {
-      ++m;
-      sum_squares += residuals[row] * residuals[row];
+    if (observed[row]) {
+      ++linearization->num_observed_rows;
+      linearization->sum_squares += residuals[row] * residuals[row];
     }
   }
-  // σ_data (the observability) uses the cost's own residual variance.
-  const double s2 = sum_squares / std::max(1, m - n);
-  diagnosis->num_residuals = m;
-  diagnosis->residual_variance = s2;
-  // The posterior's likelihood: the photometric noise measured at the point.
-  // (Only the posterior needs it: `filter` and the diagnosis at the truth
-  // skip its cost.)
-  ResidualNoise noise;
+  return true;
+}
+
+// The posterior's noise model, measured at the point (only the posterior
+// needs it: `filter` and the diagnosis at the truth skip its cost).
+void MeasureNoise(const DiagnosisOptions& options,
+                  const ElevationProblemData& data,
+                  const ElevationObjective& objective, ResidualNoise* noise,
+                  ElevationDiagnosis* diagnosis) {
   if (options.posterior) {
     MeasureResidualNoise(data, objective.index(), objective.phi(),
-                         objective.cache(), &noise);
+                         objective.cache(), noise);
   }
-  diagnosis->noise_scale = noise.scale;
+  diagnosis->noise_scale = noise->scale;
   for (int axis = 0; axis < 2; ++axis) {
-    diagnosis->residual_correlation[axis] = noise.correlation[axis];
+    diagnosis->residual_correlation[axis] = noise->correlation[axis];
   }
-  diagnosis->score_inflation = noise.score_inflation;
-  diagnosis->evaluate_seconds = Now() - start;
+  diagnosis->score_inflation = noise->score_inflation;
+}
 
-  // The data-only σ and the summaries.
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+// σ_data = sqrt(s² / H_data,pp) per unknown (+inf without information),
+// and the summaries over it: rank, observable fraction, verdict, median.
+std::vector<double> DataSigma(const DiagnosisOptions& options,
+                              const std::vector<double>& information,
+                              double residual_variance, double aperture,
+                              ElevationDiagnosis* diagnosis) {
   const double inf = std::numeric_limits<double>::infinity();
   diagnosis->sigma_threshold_rad = options.observable_sigma_fraction * aperture;
   diagnosis->rank_threshold_rad = aperture / std::sqrt(12.0);
-  diagnosis->sigma_data_rad = Image(rows, cols, nan);
-  diagnosis->sigma_rad = Image(rows, cols, nan);
-  std::vector<double> sigma_data(n);
+  std::vector<double> sigma_data(information.size());
   int observable = 0;
-  for (int v = 0; v < n; ++v) {
-    sigma_data[v] =
-        data_information[v] > 0.0 ? std::sqrt(s2 / data_information[v]) : inf;
+  for (size_t v = 0; v < information.size(); ++v) {
+    sigma_data[v] = information[v] > 0.0
+                        ? std::sqrt(residual_variance / information[v])
+                        : inf;
     if (sigma_data[v] < diagnosis->sigma_threshold_rad) ++observable;
     if (sigma_data[v] < diagnosis->rank_threshold_rad) {
       ++diagnosis->effective_rank;
@@ -349,10 +384,62 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
       static_cast<double>(observable) / diagnosis->num_pixels;
   diagnosis->verdict =
       DiagnosisVerdict(options, diagnosis->observable_fraction);
-  diagnosis->degenerate = diagnosis->verdict == "degenerate";
+  diagnosis->degenerate = diagnosis->verdict == FrameVerdict::kDegenerate;
   diagnosis->median_sigma_data_rad = Median(sigma_data);
+  return sigma_data;
+}
 
+// Per-unknown values into an image (NaN where not solved).
+Image ToImage(const UnknownIndex& index, const std::vector<double>& values) {
+  Image image(index.rows(), index.cols(),
+              std::numeric_limits<float>::quiet_NaN());
+  for (int v = 0; v < index.num_unknowns(); ++v) {
+    image.data()[index.pixel(v)] = static_cast<float>(values[v]);
+  }
+  return image;
+}
+
+}  // namespace
+
+bool DiagnoseElevation(const DiagnosisOptions& options,
+                       const ElevationSolverOptions& solver_options,
+                       const ElevationProblemData& data,
+                       const Image& elevation_rad,
+                       ElevationDiagnosis* diagnosis, std::string* error) {
+  const double start = Now();
+  *diagnosis = ElevationDiagnosis();
+  if (!CheckDiagnosisInputs(options, solver_options, data, elevation_rad,
+                            error)) {
+    return false;
+  }
+  const double bound = data.sonar->max_elevation_rad();
+  UnknownIndex index;
+  std::vector<double> phi;
+  UnknownsAt(data, elevation_rad, &index, &phi, diagnosis);
+  const int n = static_cast<int>(phi.size());
+  if (n == 0) {
+    return Fail(error, "no mask pixel has a finite elevation to diagnose");
+  }
+
+  ElevationObjective objective(solver_options, data, std::move(index),
+                               std::move(phi));
+  DataLinearization linearization;
+  if (!LinearizeData(solver_options, data, &objective, &linearization)) {
+    return Fail(error, "the cost could not be evaluated at the elevations");
+  }
+  // σ_data (the observability) uses the cost's own residual variance s².
+  const int m = linearization.num_observed_rows;
+  const double s2 = linearization.sum_squares / std::max(1, m - n);
+  diagnosis->num_residuals = m;
+  diagnosis->residual_variance = s2;
+  ResidualNoise noise;
+  MeasureNoise(options, data, objective, &noise, diagnosis);
+  diagnosis->evaluate_seconds = Now() - start;
+
+  const std::vector<double> sigma_data =
+      DataSigma(options, linearization.information, s2, 2.0 * bound, diagnosis);
   // The posterior σ (the header's Laplace approximation).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> sigma(n, nan);
   diagnosis->median_sigma_rad = nan;
   if (options.posterior) {
@@ -362,20 +449,16 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
       return Fail(error, "the smoothness could not be evaluated");
     }
     if (!PosteriorSigma(smoothness_at_zero, solver_options.lambda_s,
-                        solver_options.smoothness_l1_scale, data_information,
-                        sigma_data, noise, objective.phi(), bound, diagnosis,
-                        &sigma, error)) {
+                        solver_options.smoothness_l1_scale,
+                        linearization.information, sigma_data, noise,
+                        objective.phi(), bound, diagnosis, &sigma, error)) {
       return false;
     }
     diagnosis->inversion_seconds = Now() - inversion_start;
     diagnosis->median_sigma_rad = Median(sigma);
   }
-  for (size_t p = 0; p < n_pixels; ++p) {
-    const int v = index[p];
-    if (v < 0) continue;
-    diagnosis->sigma_data_rad.data()[p] = static_cast<float>(sigma_data[v]);
-    diagnosis->sigma_rad.data()[p] = static_cast<float>(sigma[v]);
-  }
+  diagnosis->sigma_data_rad = ToImage(objective.index(), sigma_data);
+  diagnosis->sigma_rad = ToImage(objective.index(), sigma);
   diagnosis->total_seconds = Now() - start;
   return true;
 }

@@ -12,7 +12,8 @@
 //     one pixel's φ, so H_data is diagonal and its entries are its eigenvalues;
 //     with 9-parameter windows its diagonal is used. σ_data = sqrt(s² /
 //     H_data,pp) [rad], +inf where the data give no information.
-//   - Scale of σ_data: s² = Σ r² / (m - n) over the m non-empty data rows
+//   - Scale of σ_data: s² = Σ r² / (m - n) over the m observed data rows
+//     (ElevationObjective::data_row_observed: a source that sees the pixel)
 //     and n unknowns (the cost's residual variance at the point).
 //   - Posterior σ: the predicted RMS error of the estimate, from a Laplace
 //     approximation whose likelihood is measured (docs/sigma.md has the
@@ -34,13 +35,13 @@
 //     The bounds then enter as a uniform prior (BoundedMeanSquare): where
 //     the data cannot tell, σ is the RMS distance from φ̂ to a point
 //     uniform in the aperture, up to aperture / √3 at a bound.
-//     Why not the old s² F (JᵀJ)⁻¹ capped at aperture / √12: s² from the
-//     mean square of all rows counted model mismatch (shadows, occlusion
-//     edges) as noise everywhere, and the AR(1) F from one-pixel
-//     correlations (up to 1521 at its clamp) inflated each pixel's own
-//     data, whose error does not depend on neighbours, while the long-range
-//     correlation of a degenerate motion's model error went unseen (a
-//     false, pooled certainty: 18-26% of errors within 2σ on t_x).
+//     Why not s² F (JᵀJ)⁻¹ capped at aperture / √12: s² from the mean
+//     square of all rows counts model mismatch (shadows, occlusion edges)
+//     as noise everywhere, and an AR(1) F from one-pixel correlations
+//     inflates each pixel's own data, whose error does not depend on
+//     neighbours, while the long-range correlation of a degenerate motion's
+//     model error goes unseen (a false, pooled certainty;
+//     docs/solver_defaults.md).
 // Summaries:
 //   - effective_rank: the count of eigenvalues of H_data (pixels) above
 //     12 / aperture², i.e. pixels for which the data alone say more than
@@ -49,12 +50,10 @@
 //     unobservable) with σ_data < observable_sigma_fraction × aperture,
 //     default aperture / 5 (2.8° for a 14° aperture). One pixel's data terms
 //     alone pin φ only coarsely (the smoothness pools them), so the question
-//     is whether the data carry elevation information at all. Measured
-//     (512x128 test triplets, the recipes' noise, two per motion): t_x, t_y,
-//     ω_z and ω_y at the recipes' magnitudes 0.000 (σ_data > aperture / 2
-//     at 99.8% of pixels or more); ω_x 0.59-0.65; t_z 0.53-0.63.
-//   - verdict: "degenerate" below degenerate_below (0.02), "effective" from
-//     effective_from (0.25), "weak" between; degenerate = the first.
+//     is whether the data carry elevation information at all
+//     (docs/solver_defaults.md has the fractions per motion).
+//   - verdict (frame_verdict.h): degenerate below degenerate_below,
+//     effective from effective_from, weak between; degenerate = the first.
 #ifndef FLS3D_SOLVER_ELEVATION_DIAGNOSIS_H_
 #define FLS3D_SOLVER_ELEVATION_DIAGNOSIS_H_
 
@@ -64,6 +63,7 @@
 
 #include "solver/elevation_problem.h"
 #include "solver/elevation_solver.h"
+#include "solver/frame_verdict.h"
 #include "solver/image.h"
 
 namespace fls3d {
@@ -71,8 +71,8 @@ namespace fls3d {
 struct DiagnosisOptions {
   // A pixel is observable when σ_data < this × aperture; in (0, 1].
   double observable_sigma_fraction = 0.2;
-  // Verdicts on observable_fraction: "degenerate" below degenerate_below,
-  // "weak" below effective_from, else "effective"; 0 <= degenerate_below
+  // Verdicts on observable_fraction: degenerate below degenerate_below,
+  // weak below effective_from, else effective; 0 <= degenerate_below
   // <= effective_from <= 1.
   double degenerate_below = 0.02;
   double effective_from = 0.25;
@@ -92,7 +92,8 @@ struct ElevationDiagnosis {
   int effective_rank = 0;
   double observable_fraction = 0.0;
   bool degenerate = true;
-  std::string verdict;  // "degenerate", "weak" or "effective"
+  // Degenerate, weak or effective (kUnexplained only from VerdictWithFit).
+  FrameVerdict verdict = FrameVerdict::kDegenerate;
   // The thresholds used [rad] and the scale.
   double sigma_threshold_rad = 0.0;  // observable below this σ_data
   double rank_threshold_rad = 0.0;   // aperture / √12
@@ -136,9 +137,9 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
 double BoundedMeanSquare(double estimate, double variance, double lo,
                          double hi);
 
-// "degenerate", "weak" or "effective" for an observable fraction.
-std::string DiagnosisVerdict(const DiagnosisOptions& options,
-                             double observable_fraction);
+// Degenerate, weak or effective for an observable fraction.
+FrameVerdict DiagnosisVerdict(const DiagnosisOptions& options,
+                              double observable_fraction);
 
 }  // namespace fls3d
 

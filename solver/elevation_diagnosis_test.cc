@@ -7,8 +7,8 @@
 
 #include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
-#include "solver/residual_noise.h"
 #include "solver/photometric_fit.h"
+#include "solver/residual_noise.h"
 #include "solver/test_scene.h"
 
 namespace fls3d {
@@ -55,7 +55,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
       << error;
   ASSERT_GT(diagnosis.num_solved_pixels, 100);
 
-  std::vector<int> index;
+  UnknownIndex index;
   std::vector<double> phi;
   testing::UnknownsAtTruth(data, truth, &index, &phi);
   ElevationObjective objective(solver_options, data, index, phi);
@@ -219,12 +219,12 @@ TEST(ElevationDiagnosisTest, RollIsObservableSwayIsDegenerate) {
                                 &sway_diagnosis, &error))
       << error;
   EXPECT_FALSE(roll_diagnosis.degenerate);
-  EXPECT_EQ(roll_diagnosis.verdict, "effective");
+  EXPECT_STREQ(ToString(roll_diagnosis.verdict), "effective");
   EXPECT_GT(roll_diagnosis.observable_fraction, 0.3);
   EXPECT_GT(roll_diagnosis.effective_rank,
             10 * sway_diagnosis.effective_rank + 100);
   EXPECT_TRUE(sway_diagnosis.degenerate);
-  EXPECT_EQ(sway_diagnosis.verdict, "degenerate");
+  EXPECT_STREQ(ToString(sway_diagnosis.verdict), "degenerate");
   EXPECT_LT(sway_diagnosis.observable_fraction, 0.01);
   EXPECT_GT(sway_diagnosis.median_sigma_data_rad,
             30.0 * roll_diagnosis.median_sigma_data_rad);
@@ -269,11 +269,72 @@ TEST(ElevationDiagnosisTest, VerdictThresholds) {
   DiagnosisOptions options;
   options.degenerate_below = 0.1;
   options.effective_from = 0.4;
-  EXPECT_EQ(DiagnosisVerdict(options, 0.0), "degenerate");
-  EXPECT_EQ(DiagnosisVerdict(options, 0.099), "degenerate");
-  EXPECT_EQ(DiagnosisVerdict(options, 0.1), "weak");
-  EXPECT_EQ(DiagnosisVerdict(options, 0.399), "weak");
-  EXPECT_EQ(DiagnosisVerdict(options, 0.4), "effective");
+  EXPECT_STREQ(ToString(DiagnosisVerdict(options, 0.0)), "degenerate");
+  EXPECT_STREQ(ToString(DiagnosisVerdict(options, 0.099)), "degenerate");
+  EXPECT_STREQ(ToString(DiagnosisVerdict(options, 0.1)), "weak");
+  EXPECT_STREQ(ToString(DiagnosisVerdict(options, 0.399)), "weak");
+  EXPECT_STREQ(ToString(DiagnosisVerdict(options, 0.4)), "effective");
+}
+
+}  // namespace
+}  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+// The objective marks its padding rows (a source that does not see the
+// pixel, a pixel without a complete window): they are exactly zero, and the
+// per-pixel blocks observe as many rows as the per-term blocks hold.
+TEST(ElevationObjectiveTest, SaysWhichDataRowsAreObserved) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  Twist roll;
+  roll.rotation_rad.x() = DegToRad(8.0);
+  roll.translation_m.x() = 0.05;  // some pixels leave a source's fan
+  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  UnknownIndex index;
+  std::vector<double> phi;
+  testing::UnknownsAtTruth(data, truth, &index, &phi);
+  int observed_rows[2] = {0, 0};
+  for (int per_term = 0; per_term < 2; ++per_term) {
+    ElevationSolverOptions options;
+    options.use_ssim = per_term == 0;  // per-pixel: the SSIM rows too
+    options.use_warp_cache = per_term == 0;
+    options.photometric_model = false;
+    ElevationObjective objective(options, data, index, phi);
+    objective.cache().Update();
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.residual_blocks = objective.data_blocks();
+    double cost;
+    std::vector<double> residuals;
+    ceres::CRSMatrix jacobian;
+    ASSERT_TRUE(objective.problem().Evaluate(evaluate, &cost, &residuals,
+                                             nullptr, &jacobian));
+    const std::vector<uint8_t>& observed = objective.data_row_observed();
+    ASSERT_EQ(observed.size(), residuals.size());
+    int padding = 0;
+    for (size_t row = 0; row < observed.size(); ++row) {
+      if (observed[row]) {
+        ++observed_rows[per_term];
+        continue;
+      }
+      ++padding;
+      EXPECT_EQ(residuals[row], 0.0) << row;
+      for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
+        EXPECT_EQ(jacobian.values[k], 0.0) << row;
+      }
+    }
+    if (per_term == 0) {
+      EXPECT_GT(padding, 0);
+    } else {
+      EXPECT_EQ(padding, 0);
+    }
+  }
+  // Per pixel: a photometric and an SSIM row per seen source (fewer SSIM
+  // rows: border pixels have no window); per term: one photometric row.
+  EXPECT_GT(observed_rows[0], observed_rows[1]);
+  EXPECT_LT(observed_rows[0], 2 * observed_rows[1]);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "solver/elevation_objective.h"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <array>
@@ -35,234 +36,283 @@ double EvaluateCost(const ceres::Problem& problem,
 
 ElevationObjective::ElevationObjective(const ElevationSolverOptions& options,
                                        const ElevationProblemData& data,
-                                       std::vector<int> unknown_index,
+                                       UnknownIndex index,
                                        std::vector<double> start_rad,
                                        const std::vector<Rigid3d>& motion_start)
     : options_(options),
       data_(data),
-      index_(std::move(unknown_index)),
+      index_(std::move(index)),
       phi_(std::move(start_rad)) {
-  const SonarModel& sonar = *data.sonar;
-  const int rows = sonar.rows(), cols = sonar.cols();
-  const double bound = sonar.max_elevation_rad();
-  const double aperture = 2.0 * bound;
-  std::vector<double>& phi = phi_;
-  const std::vector<int>& index = index_;
-  for (size_t s = 0; s < data.sources.size(); ++s) {
-    const bool start = options.refine_motion && !motion_start.empty();
-    warps_.emplace_back(
-        sonar, start ? motion_start[s] : data.sources[s].source_from_target);
+  CHECK_EQ(index_.num_unknowns(), static_cast<int>(phi_.size()));
+  MakeWarpCache(motion_start);
+  MakeProblem();
+  if (options.refine_motion) AddMotionBlocks(motion_start);
+  FindSeenSources();
+  if (UsesPerPixelBlocks()) {
+    AddPerPixelBlocks();
+  } else {
+    AddPerTermBlocks();
   }
-  const int num_sources = static_cast<int>(data.sources.size());
-  for (const ElevationSource& s : data.sources)
-    source_images_.push_back(&s.image);
-  std::vector<WarpCache::Pixel> cache_pixels(phi.size());
-  for (int i = 0; i < rows; ++i) {
-    for (int j = 0; j < cols; ++j) {
-      const int v = index[static_cast<size_t>(i) * cols + j];
-      if (v >= 0) cache_pixels[v] = {i, j, &phi[v]};
-    }
+  Finish();
+}
+
+// One warp per source (at motion_start with refine_motion, when given) and
+// the cache over every unknown.
+void ElevationObjective::MakeWarpCache(
+    const std::vector<Rigid3d>& motion_start) {
+  const bool start = options_.refine_motion && !motion_start.empty();
+  for (size_t s = 0; s < data_.sources.size(); ++s) {
+    warps_.emplace_back(
+        *data_.sonar,
+        start ? motion_start[s] : data_.sources[s].source_from_target);
+    source_images_.push_back(&data_.sources[s].image);
+  }
+  std::vector<WarpCache::Pixel> cache_pixels(phi_.size());
+  for (int v = 0; v < index_.num_unknowns(); ++v) {
+    cache_pixels[v] = {index_.row(v), index_.col(v), &phi_[v]};
   }
   cache_ = std::make_unique<WarpCache>(
-      &warps_, &source_images_, std::move(cache_pixels), options.num_threads);
-  WarpCache& cache = *cache_;
+      &warps_, &source_images_, std::move(cache_pixels), options_.num_threads);
+}
+
+// The problem and its bounded elevation blocks.
+void ElevationObjective::MakeProblem() {
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   // Every block is built here from checked data; Ceres's per-block checks
   // (duplicate and overlapping blocks) cost setup time for nothing.
   problem_options.disable_all_safety_checks = true;
-  if (options.use_warp_cache)
+  if (options_.use_warp_cache) {
     problem_options.evaluation_callback = cache_.get();
-  if (options.context != nullptr) problem_options.context = options.context;
-  problem_ = std::make_unique<ceres::Problem>(problem_options);
-  ceres::Problem& problem = *problem_;
-  for (double& v : phi) {
-    problem.AddParameterBlock(&v, 1);
-    problem.SetParameterLowerBound(&v, 0, -bound);
-    problem.SetParameterUpperBound(&v, 0, bound);
   }
-  if (options.refine_motion) AddMotionBlocks(motion_start);
-  // Losses approximating L1, one per weight (ScaledLoss by w / scale makes
-  // the cost w |r| above the scale). Photometric weights depend on how many
-  // sources see the pixel (the average over sources of Eq. 15).
-  auto l1_loss = [&](double weight, double scale) {
-    losses_.emplace_back(new ceres::ScaledLoss(
-        new ceres::SoftLOneLoss(scale), weight / scale, ceres::TAKE_OWNERSHIP));
-    return losses_.back().get();
-  };
+  if (options_.context != nullptr) problem_options.context = options_.context;
+  problem_ = std::make_unique<ceres::Problem>(problem_options);
+  const double bound = data_.sonar->max_elevation_rad();
+  for (double& v : phi_) {
+    problem_->AddParameterBlock(&v, 1);
+    problem_->SetParameterLowerBound(&v, 0, -bound);
+    problem_->SetParameterUpperBound(&v, 0, bound);
+  }
+}
+
+// Which sources see each unknown at its start elevation.
+void ElevationObjective::FindSeenSources() {
+  seen_by_.assign(phi_.size(), {});
+  for (int v = 0; v < index_.num_unknowns(); ++v) {
+    for (size_t s = 0; s < warps_.size(); ++s) {
+      if (warps_[s].Warp(index_.row(v), index_.col(v), phi_[v]).inside) {
+        seen_by_[v].push_back(static_cast<int>(s));
+      }
+    }
+  }
+}
+
+bool ElevationObjective::SsimOn() const {
+  return options_.use_ssim && options_.beta > 0.0;
+}
+
+bool ElevationObjective::UsesPerPixelBlocks() const {
+  return options_.use_warp_cache &&
+         (!SsimOn() || options_.ssim_constant_elevation_window);
+}
+
+bool ElevationObjective::CompleteWindow(int row, int col,
+                                        Window* window) const {
+  if (row <= 0 || col <= 0 || row >= index_.rows() - 1 ||
+      col >= index_.cols() - 1) {
+    return false;
+  }
+  for (int m = 0; m < 9; ++m) {
+    const int r = row + m / 3 - 1, c = col + m % 3 - 1;
+    window->unknown[m] = index_.at(r, c);
+    if (window->unknown[m] < 0) return false;
+    window->target[m] = data_.target(r, c);
+  }
+  return true;
+}
+
+ceres::LossFunction* ElevationObjective::NewL1Loss(double weight,
+                                                   double scale) {
+  losses_.emplace_back(new ceres::ScaledLoss(
+      new ceres::SoftLOneLoss(scale), weight / scale, ceres::TAKE_OWNERSHIP));
+  return losses_.back().get();
+}
+
+int ElevationObjective::NextUnknown(int v, int row_step, int col_step) const {
+  const int row = index_.row(v) + row_step, col = index_.col(v) + col_step;
+  if (row >= index_.rows() || col >= index_.cols()) {
+    return UnknownIndex::kNotSolved;
+  }
+  return index_.at(row, col);
+}
+
+double ElevationObjective::EdgeWeight(int v, int u) const {
+  const double aperture = 2.0 * data_.sonar->max_elevation_rad();
+  return SmoothnessCost::EdgeWeight(
+             data_.target(index_.row(v), index_.col(v)),
+             data_.target(index_.row(u), index_.col(u))) /
+         aperture;
+}
+
+void ElevationObjective::AddPerPixelBlocks() {
+  for (int v = 0; v < index_.num_unknowns(); ++v) {
+    if (!seen_by_[v].empty()) AddPixelDataBlock(v);
+    if (options_.lambda_s > 0.0) AddSmoothnessStencil(v);
+  }
+}
+
+// All data terms of unknown v in one block (the photometric average over
+// the k sources that see it, Eq. 15).
+void ElevationObjective::AddPixelDataBlock(int v) {
+  const int row = index_.row(v), col = index_.col(v);
+  const int k = static_cast<int>(seen_by_[v].size());
+  PixelDataCost::Weights weights;
+  weights.photometric = options_.lambda_r * (1.0 - options_.beta) / k;
+  weights.photometric_scale = options_.photometric_l1_scale;
+  Window window_of{};
+  int window = -1;
+  if (SsimOn() && CompleteWindow(row, col, &window_of)) {
+    window = static_cast<int>(windows_.size());
+    windows_.push_back(window_of.unknown);
+    weights.ssim = options_.lambda_r * options_.beta / k;
+  }
+  const double target = data_.target(row, col);
+  ceres::CostFunction* cost;
+  std::vector<double*> blocks;
+  if (options_.refine_motion) {
+    cost = NewMotionDataCost(v, seen_by_[v], target, window, window_of.target,
+                             weights, &blocks);
+  } else {
+    auto* pixel_cost = new PixelDataCost(cache_.get(), v, seen_by_[v], target,
+                                         window, window_of.target, weights);
+    data_costs_.push_back(pixel_cost);
+    cost = pixel_cost;
+    blocks.push_back(&phi_[v]);
+  }
+  data_blocks_.push_back(problem_->AddResidualBlock(cost, nullptr, blocks));
+  // Rows [photometric_s, ssim_s] per source (pixel_data_cost.h).
+  std::vector<uint8_t> observed(2 * warps_.size(), 0);
+  for (int s : seen_by_[v]) {
+    observed[2 * s] = weights.photometric > 0.0;
+    observed[2 * s + 1] = window >= 0 && weights.ssim > 0.0;
+  }
+  data_row_observed_.insert(data_row_observed_.end(), observed.begin(),
+                            observed.end());
+}
+
+// Eq. 16 towards the next pixel in range (row) and azimuth (column), one
+// block.
+void ElevationObjective::AddSmoothnessStencil(int v) {
+  std::array<double, 2> edge;
+  std::array<double*, 2> next;
+  int num_next = 0;
+  for (const auto& [row_step, col_step] : {std::pair<int, int>{1, 0}, {0, 1}}) {
+    const int u = NextUnknown(v, row_step, col_step);
+    if (u < 0) continue;
+    edge[num_next] = EdgeWeight(v, u);
+    next[num_next++] = &phi_[u];
+  }
+  if (num_next == 1) {
+    smoothness_blocks_.push_back(problem_->AddResidualBlock(
+        SmoothnessStencilCost<1>::Create({edge[0]}, options_.lambda_s,
+                                         options_.smoothness_l1_scale),
+        nullptr, &phi_[v], next[0]));
+  } else if (num_next == 2) {
+    smoothness_blocks_.push_back(problem_->AddResidualBlock(
+        SmoothnessStencilCost<2>::Create(edge, options_.lambda_s,
+                                         options_.smoothness_l1_scale),
+        nullptr, &phi_[v], next[0], next[1]));
+  }
+}
+
+void ElevationObjective::AddPerTermBlocks() {
+  // Photometric weights depend on how many sources see the pixel (the
+  // average over sources of Eq. 15): one loss per count.
+  const int num_sources = static_cast<int>(warps_.size());
   std::vector<ceres::LossFunction*> photometric_loss(num_sources + 1, nullptr);
   for (int k = 1; k <= num_sources; ++k) {
-    photometric_loss[k] = l1_loss(options.lambda_r * (1.0 - options.beta) / k,
-                                  options.photometric_l1_scale);
+    photometric_loss[k] =
+        NewL1Loss(options_.lambda_r * (1.0 - options_.beta) / k,
+                  options_.photometric_l1_scale);
   }
   ceres::LossFunction* smoothness_loss =
-      l1_loss(options.lambda_s, options.smoothness_l1_scale);
+      NewL1Loss(options_.lambda_s, options_.smoothness_l1_scale);
+  for (int v = 0; v < index_.num_unknowns(); ++v) {
+    const int k = static_cast<int>(seen_by_[v].size());
+    if (options_.beta < 1.0) AddPhotometricTerms(v, photometric_loss[k]);
+    if (SsimOn() && k > 0) AddSsimTerms(v);
+    if (options_.lambda_s > 0.0) AddSmoothnessTerms(v, smoothness_loss);
+  }
+}
 
-  // Which sources see each pixel at its initial elevation.
-  std::vector<std::vector<int>> seen_by(phi.size());
-  for (int i = 0; i < rows; ++i) {
-    for (int j = 0; j < cols; ++j) {
-      const int v = index[static_cast<size_t>(i) * cols + j];
-      if (v < 0) continue;
-      for (int s = 0; s < num_sources; ++s) {
-        if (warps_[s].Warp(i, j, phi[v]).inside) seen_by[v].push_back(s);
-      }
+void ElevationObjective::AddPhotometricTerms(int v, ceres::LossFunction* loss) {
+  const int row = index_.row(v), col = index_.col(v);
+  for (int s : seen_by_[v]) {
+    ceres::CostFunction* cost =
+        options_.use_warp_cache
+            ? static_cast<ceres::CostFunction*>(new CachedPhotometricCost(
+                  cache_.get(), cache_->Slot(v, s), data_.target(row, col)))
+            : PhotometricCost::Create(&warps_[s], &data_.sources[s].image, row,
+                                      col, data_.target(row, col));
+    photometric_blocks_.push_back(
+        problem_->AddResidualBlock(cost, loss, &phi_[v]));
+  }
+}
+
+// SSIM on the 3x3 window centred at unknown v, when all nine are solved,
+// each pixel warped with its own elevation.
+void ElevationObjective::AddSsimTerms(int v) {
+  const int row = index_.row(v), col = index_.col(v);
+  Window window;
+  if (!CompleteWindow(row, col, &window)) return;
+  const double weight =
+      options_.lambda_r * options_.beta / static_cast<int>(seen_by_[v].size());
+  std::array<int, 9> rows, cols;
+  std::array<double*, 9> params;
+  for (int m = 0; m < 9; ++m) {
+    rows[m] = row + m / 3 - 1;
+    cols[m] = col + m % 3 - 1;
+    params[m] = &phi_[window.unknown[m]];
+  }
+  for (int s : seen_by_[v]) {
+    std::array<int, 9> slots;
+    for (int m = 0; m < 9; ++m) slots[m] = cache_->Slot(window.unknown[m], s);
+    ceres::CostFunction* cost =
+        options_.use_warp_cache
+            ? static_cast<ceres::CostFunction*>(new CachedSsimCost(
+                  cache_.get(), slots, window.target, weight))
+            : SsimCost::Create(&warps_[s], &data_.sources[s].image, rows, cols,
+                               window.target, weight);
+    ssim_blocks_.push_back(problem_->AddResidualBlock(
+        cost, nullptr, params[0], params[1], params[2], params[3], params[4],
+        params[5], params[6], params[7], params[8]));
+  }
+}
+
+// Eq. 16 towards the next pixel in range (row) and azimuth (column), one
+// block per neighbour.
+void ElevationObjective::AddSmoothnessTerms(int v, ceres::LossFunction* loss) {
+  for (const auto& [row_step, col_step] : {std::pair<int, int>{1, 0}, {0, 1}}) {
+    const int u = NextUnknown(v, row_step, col_step);
+    if (u < 0) continue;
+    smoothness_blocks_.push_back(problem_->AddResidualBlock(
+        SmoothnessCost::Create(EdgeWeight(v, u)), loss, &phi_[v], &phi_[u]));
+  }
+}
+
+// The cache's windows, and the per-term data blocks after the per-pixel
+// ones in data_blocks() (each of their rows an observation).
+void ElevationObjective::Finish() {
+  if (!windows_.empty()) cache_->EnableWindows(windows_);
+  for (const auto* blocks : {&photometric_blocks_, &ssim_blocks_}) {
+    for (ceres::ResidualBlockId block : *blocks) {
+      data_blocks_.push_back(block);
+      const int rows =
+          problem_->GetCostFunctionForResidualBlock(block)->num_residuals();
+      data_row_observed_.insert(data_row_observed_.end(), rows, 1);
     }
   }
-  const bool ssim = options.use_ssim && options.beta > 0.0;
-  const bool constant_window =
-      options.use_warp_cache && options.ssim_constant_elevation_window;
-  // Constant-elevation SSIM windows: their nine pixels.
-  std::vector<std::array<int, 9>> windows;
-  // The SSIM window centred at (i, j) when all nine pixels are solved: its
-  // pixels' parameter indices and target intensities.
-  auto complete_window = [&](int i, int j, std::array<int, 9>* pixel_of,
-                             std::array<double, 9>* target) {
-    if (i <= 0 || j <= 0 || i >= rows - 1 || j >= cols - 1) return false;
-    for (int m = 0; m < 9; ++m) {
-      const int r = i + m / 3 - 1, c = j + m % 3 - 1;
-      (*pixel_of)[m] = index[static_cast<size_t>(r) * cols + c];
-      if ((*pixel_of)[m] < 0) return false;
-      (*target)[m] = data.target(r, c);
-    }
-    return true;
-  };
-  // One data block and one smoothness block per pixel (pixel_data_cost.h,
-  // SmoothnessStencilCost), the L1 folded into the residuals: the fast
-  // path. The per-term blocks below (one per term, source and neighbour,
-  // with Ceres loss functions) remain for the plain autodiff functors and
-  // the 9-parameter SSIM windows; both minimize the same cost.
-  const bool per_pixel_blocks =
-      options.use_warp_cache && (!ssim || constant_window);
-  if (per_pixel_blocks) {
-    for (int i = 0; i < rows; ++i) {
-      for (int j = 0; j < cols; ++j) {
-        const int v = index[static_cast<size_t>(i) * cols + j];
-        if (v < 0) continue;
-        const int k = static_cast<int>(seen_by[v].size());
-        if (k > 0) {
-          PixelDataCost::Weights weights;
-          weights.photometric = options.lambda_r * (1.0 - options.beta) / k;
-          weights.photometric_scale = options.photometric_l1_scale;
-          std::array<int, 9> pixel_of;
-          std::array<double, 9> target{};
-          int window = -1;
-          if (ssim && complete_window(i, j, &pixel_of, &target)) {
-            window = static_cast<int>(windows.size());
-            windows.push_back(pixel_of);
-            weights.ssim = options.lambda_r * options.beta / k;
-          }
-          if (options.refine_motion) {
-            std::vector<double*> blocks;
-            ceres::CostFunction* cost =
-                NewMotionDataCost(v, seen_by[v], data.target(i, j), window,
-                                  target, weights, &blocks);
-            data_blocks_.push_back(
-                problem.AddResidualBlock(cost, nullptr, blocks));
-          } else {
-            auto* cost =
-                new PixelDataCost(&cache, v, seen_by[v], data.target(i, j),
-                                  window, target, weights);
-            data_costs_.push_back(cost);
-            data_blocks_.push_back(
-                problem.AddResidualBlock(cost, nullptr, &phi[v]));
-          }
-        }
-        if (options.lambda_s <= 0.0) continue;
-        // Eq. 16 towards the next pixel in range (row) and azimuth (column).
-        std::array<double, 2> edge;
-        std::array<double*, 2> next;
-        int num_next = 0;
-        for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}}) {
-          const int ii = i + di, jj = j + dj;
-          if (ii >= rows || jj >= cols) continue;
-          const int u = index[static_cast<size_t>(ii) * cols + jj];
-          if (u < 0) continue;
-          edge[num_next] = SmoothnessCost::EdgeWeight(data.target(i, j),
-                                                      data.target(ii, jj)) /
-                           aperture;
-          next[num_next++] = &phi[u];
-        }
-        if (num_next == 1) {
-          smoothness_blocks_.push_back(problem.AddResidualBlock(
-              SmoothnessStencilCost<1>::Create({edge[0]}, options.lambda_s,
-                                               options.smoothness_l1_scale),
-              nullptr, &phi[v], next[0]));
-        } else if (num_next == 2) {
-          smoothness_blocks_.push_back(problem.AddResidualBlock(
-              SmoothnessStencilCost<2>::Create(edge, options.lambda_s,
-                                               options.smoothness_l1_scale),
-              nullptr, &phi[v], next[0], next[1]));
-        }
-      }
-    }
-  }
-  for (int i = 0; i < rows && !per_pixel_blocks; ++i) {
-    for (int j = 0; j < cols; ++j) {
-      const int v = index[static_cast<size_t>(i) * cols + j];
-      if (v < 0) continue;
-      const int k = static_cast<int>(seen_by[v].size());
-      if (options.beta < 1.0) {
-        for (int s : seen_by[v]) {
-          ceres::CostFunction* cost =
-              options.use_warp_cache
-                  ? static_cast<ceres::CostFunction*>(new CachedPhotometricCost(
-                        &cache, cache.Slot(v, s), data.target(i, j)))
-                  : PhotometricCost::Create(&warps_[s], &data.sources[s].image,
-                                            i, j, data.target(i, j));
-          photometric_blocks_.push_back(
-              problem.AddResidualBlock(cost, photometric_loss[k], &phi[v]));
-        }
-      }
-      // SSIM on the 3x3 window centred here, when all nine are solved.
-      std::array<int, 9> pixel_of;
-      std::array<double, 9> target;
-      if (ssim && k > 0 && complete_window(i, j, &pixel_of, &target)) {
-        const double weight = options.lambda_r * options.beta / k;
-        std::array<int, 9> wr, wc;
-        std::array<double*, 9> params;
-        for (int m = 0; m < 9; ++m) {
-          wr[m] = i + m / 3 - 1;
-          wc[m] = j + m % 3 - 1;
-          params[m] = &phi[pixel_of[m]];
-        }
-        for (int s : seen_by[v]) {
-          std::array<int, 9> slots;
-          for (int m = 0; m < 9; ++m) slots[m] = cache.Slot(pixel_of[m], s);
-          ceres::CostFunction* cost =
-              options.use_warp_cache
-                  ? static_cast<ceres::CostFunction*>(
-                        new CachedSsimCost(&cache, slots, target, weight))
-                  : SsimCost::Create(&warps_[s], &data.sources[s].image, wr, wc,
-                                     target, weight);
-          ssim_blocks_.push_back(problem.AddResidualBlock(
-              cost, nullptr, params[0], params[1], params[2], params[3],
-              params[4], params[5], params[6], params[7], params[8]));
-        }
-      }
-      // Eq. 16 towards the next pixel in range (row) and azimuth (column).
-      if (options.lambda_s > 0.0) {
-        for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}}) {
-          const int ii = i + di, jj = j + dj;
-          if (ii >= rows || jj >= cols) continue;
-          const int u = index[static_cast<size_t>(ii) * cols + jj];
-          if (u < 0) continue;
-          smoothness_blocks_.push_back(problem.AddResidualBlock(
-              SmoothnessCost::Create(
-                  SmoothnessCost::EdgeWeight(data.target(i, j),
-                                             data.target(ii, jj)) /
-                  aperture),
-              smoothness_loss, &phi[v], &phi[u]));
-        }
-      }
-    }
-  }
-  if (!windows.empty()) cache.EnableWindows(windows);
-  data_blocks_.insert(data_blocks_.end(), photometric_blocks_.begin(),
-                      photometric_blocks_.end());
-  data_blocks_.insert(data_blocks_.end(), ssim_blocks_.begin(),
-                      ssim_blocks_.end());
 }
 
 // Gain per source and band of target rows, a = Σ I_t / Σ Ĩ_s over the band's

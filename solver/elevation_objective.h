@@ -8,6 +8,7 @@
 #include <ceres/problem.h>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -17,21 +18,30 @@
 #include "solver/motion_block.h"
 #include "solver/motion_data_cost.h"
 #include "solver/pixel_data_cost.h"
+#include "solver/unknown_index.h"
 #include "solver/warp_cache.h"
 
 namespace fls3d {
 
+// Two layouts of the same cost. Per-pixel blocks (the default): one data
+// block (PixelDataCost, or MotionDataCost with refine_motion) and one
+// smoothness block (SmoothnessStencilCost) per pixel, the L1 folded into the
+// residuals. Per-term blocks: one block per term, source and neighbour, with
+// Ceres loss functions; they hold the plain autodiff functors (without the
+// warp cache, the independent reference the cache is tested against) and the
+// 9-parameter SSIM windows (ssim_constant_elevation_window off), which the
+// per-pixel blocks cannot express.
 class ElevationObjective {
  public:
-  // `index`: per image pixel (row-major), the unknown's index into `phi`, or
-  // -1 for a pixel that is not solved; `phi`: the unknowns' start values,
-  // within ±aperture/2. Which sources see a pixel is decided at these
-  // values. `options` must pass Check() and `data` must outlive this.
+  // `index`: the unknowns (image pixels -> index into `phi`); `phi`: their
+  // start values, within ±aperture/2. Which sources see a pixel is decided
+  // at these values. `options` must pass Check() and `data` must outlive
+  // this.
   // With options.refine_motion, `motion_start` (one per source, or empty =
   // the data's motions) starts the motion blocks; the prior stays centred on
   // the data's motions.
   ElevationObjective(const ElevationSolverOptions& options,
-                     const ElevationProblemData& data, std::vector<int> index,
+                     const ElevationProblemData& data, UnknownIndex index,
                      std::vector<double> phi,
                      const std::vector<Rigid3d>& motion_start = {});
   ElevationObjective(const ElevationObjective&) = delete;
@@ -40,14 +50,24 @@ class ElevationObjective {
   ceres::Problem& problem() { return *problem_; }
   // The unknowns (the parameter blocks, one double each).
   std::vector<double>& phi() { return phi_; }
-  const std::vector<int>& index() const { return index_; }
+  const std::vector<double>& phi() const { return phi_; }
+  const UnknownIndex& index() const { return index_; }
   WarpCache& cache() { return *cache_; }
+  const WarpCache& cache() const { return *cache_; }
   // One per source (the cache's).
   const std::vector<InverseWarp>& warps() const { return warps_; }
 
   // Blocks of the data terms (photometric and SSIM) and of the smoothness.
   const std::vector<ceres::ResidualBlockId>& data_blocks() const {
     return data_blocks_;
+  }
+  // Per residual row of data_blocks() (in their order, as
+  // Problem::Evaluate lays them out): 1 where the row is an observation (a
+  // source that sees the pixel, with a term of non-zero weight), 0 where a
+  // per-pixel block pads its fixed layout (an unseen source, a pixel
+  // without a complete SSIM window) with a zero residual.
+  const std::vector<uint8_t>& data_row_observed() const {
+    return data_row_observed_;
   }
   const std::vector<ceres::ResidualBlockId>& smoothness_blocks() const {
     return smoothness_blocks_;
@@ -74,17 +94,57 @@ class ElevationObjective {
   void TermCosts(double* photometric, double* ssim, double* smoothness);
 
  private:
+  // The SSIM window centred at a pixel, when all nine of its pixels are
+  // unknowns: their unknowns and target intensities (row-major 3x3).
+  struct Window {
+    std::array<int, 9> unknown;
+    std::array<double, 9> target;
+  };
+
+  // Construction stages, in order.
+  void MakeWarpCache(const std::vector<Rigid3d>& motion_start);
+  void MakeProblem();
+  void FindSeenSources();
+  void AddPerPixelBlocks();
+  void AddPerTermBlocks();
+  void Finish();
+
+  bool SsimOn() const;
+  bool UsesPerPixelBlocks() const;
+  bool CompleteWindow(int row, int col, Window* window) const;
+  // A ScaledLoss(SoftLOneLoss(scale), weight / scale), owned here: the cost
+  // w |r| above the scale.
+  ceres::LossFunction* NewL1Loss(double weight, double scale);
+  // Per-pixel blocks of unknown v.
+  void AddPixelDataBlock(int v);
+  void AddSmoothnessStencil(int v);
+  // Per-term blocks of unknown v.
+  void AddPhotometricTerms(int v, ceres::LossFunction* loss);
+  void AddSsimTerms(int v);
+  void AddSmoothnessTerms(int v, ceres::LossFunction* loss);
+  // The unknown of the next pixel in range (row) or azimuth (column) from
+  // unknown v (step (1, 0) or (0, 1)), or kNotSolved.
+  int NextUnknown(int v, int row_step, int col_step) const;
+  // Eq. 16's edge weight between unknown v and u, per aperture.
+  double EdgeWeight(int v, int u) const;
+
   const ElevationSolverOptions options_;
   const ElevationProblemData& data_;
-  std::vector<int> index_;
+  UnknownIndex index_;
   std::vector<double> phi_;
   std::vector<InverseWarp> warps_;
   std::vector<const Image*> source_images_;
   std::unique_ptr<WarpCache> cache_;
   std::vector<std::unique_ptr<ceres::LossFunction>> losses_;
   std::unique_ptr<ceres::Problem> problem_;
+  // Per unknown, the sources that see it at its start elevation.
+  std::vector<std::vector<int>> seen_by_;
+  // Constant-elevation SSIM windows (the cache's EnableWindows): their
+  // nine unknowns.
+  std::vector<std::array<int, 9>> windows_;
   std::vector<ceres::ResidualBlockId> photometric_blocks_, ssim_blocks_,
       smoothness_blocks_, data_blocks_;
+  std::vector<uint8_t> data_row_observed_;
   std::vector<const PixelDataCost*> data_costs_;
   // Motion refinement (elevation_objective_motion.cc).
   void AddMotionBlocks(const std::vector<Rigid3d>& motion_start);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <sstream>
 
+#include "solver/check_error.h"
 #include "solver/elevation_objective.h"
 #include "solver/elevation_pyramid.h"
 #include "solver/inverse_warp.h"
@@ -17,9 +18,14 @@
 #include "solver/pixel_data_cost.h"
 #include "solver/smoothness_cost.h"
 #include "solver/ssim_cost.h"
+#include "solver/unknown_index.h"
 #include "solver/warp_cache.h"
 
 namespace fls3d {
+
+using check::Fail;
+using check::Num;
+
 namespace {
 
 double Now() {
@@ -49,71 +55,119 @@ bool RefinedMotions(ElevationObjective* objective, ElevationSolution* solution,
 
 }  // namespace
 
-bool ElevationSolverOptions::Check(std::string* error) const {
-  std::ostringstream s;
-  if (!(beta >= 0.0 && beta <= 1.0)) {
-    s << "beta = " << beta << " must be in [0, 1]";
-  } else if (!(lambda_r >= 0.0) || !std::isfinite(lambda_r)) {
-    s << "lambda_r = " << lambda_r << " must be >= 0";
-  } else if (!(lambda_s >= 0.0) || !std::isfinite(lambda_s)) {
-    s << "lambda_s = " << lambda_s << " must be >= 0";
-  } else if (!(photometric_l1_scale > 0.0) ||
-             !std::isfinite(photometric_l1_scale)) {
-    s << "photometric_l1_scale = " << photometric_l1_scale << " must be > 0";
-  } else if (!(smoothness_l1_scale > 0.0) ||
-             !std::isfinite(smoothness_l1_scale)) {
-    s << "smoothness_l1_scale = " << smoothness_l1_scale << " must be > 0";
-  } else if (!std::isfinite(initial_elevation_rad)) {
-    s << "initial_elevation_rad = " << initial_elevation_rad
-      << " must be finite";
-  } else if (linear_solver != "sparse_normal_cholesky" &&
-             linear_solver != "eigen_sparse_normal_cholesky" &&
-             linear_solver != "cgnr") {
-    s << "linear_solver = '" << linear_solver
-      << "' must be 'sparse_normal_cholesky', "
-         "'eigen_sparse_normal_cholesky' or 'cgnr'";
-  } else if (max_iterations < 0) {
-    s << "max_iterations = " << max_iterations << " must be >= 0";
-  } else if (!(function_tolerance > 0.0)) {
-    s << "function_tolerance = " << function_tolerance << " must be > 0";
-  } else if (photometric_compensation && !use_warp_cache) {
-    s << "photometric_compensation needs use_warp_cache";
-  } else if (photometric_model && !use_warp_cache) {
-    s << "photometric_model needs use_warp_cache";
-  } else if (compensation_bands < 1) {
-    s << "compensation_bands = " << compensation_bands << " must be >= 1";
-  } else if (pyramid_levels < 1) {
-    s << "pyramid_levels = " << pyramid_levels << " must be >= 1";
-  } else if (refine_motion &&
-             (!use_warp_cache ||
-              (use_ssim && beta > 0.0 && !ssim_constant_elevation_window))) {
-    s << "refine_motion needs use_warp_cache and "
-         "ssim_constant_elevation_window";
-  } else if (!(motion_prior_rotation_rad > 0.0) ||
-             !std::isfinite(motion_prior_rotation_rad)) {
-    s << "motion_prior_rotation_rad = " << motion_prior_rotation_rad
-      << " must be > 0";
-  } else if (!(motion_prior_translation_m > 0.0) ||
-             !std::isfinite(motion_prior_translation_m)) {
-    s << "motion_prior_translation_m = " << motion_prior_translation_m
-      << " must be > 0";
-  } else if (!(motion_prior_weight > 0.0) ||
-             !std::isfinite(motion_prior_weight)) {
-    s << "motion_prior_weight = " << motion_prior_weight << " must be > 0";
-  } else if (num_threads < 1) {
-    s << "num_threads = " << num_threads << " must be >= 1";
-  } else {
-    std::string sub_error;
-    if (!sweep.Check(&sub_error)) {
-      s << "sweep." << sub_error;
-    } else if (!gain_field.Check(&sub_error)) {
-      s << "gain_field." << sub_error;
-    } else if (!fit.Check(&sub_error)) {
-      s << "fit." << sub_error;
+const char* ToString(LinearSolver solver) {
+  switch (solver) {
+    case LinearSolver::kEigenSparseNormalCholesky:
+      return "eigen_sparse_normal_cholesky";
+    case LinearSolver::kSparseNormalCholesky:
+      return "sparse_normal_cholesky";
+    case LinearSolver::kCgnr:
+      return "cgnr";
+  }
+  return "unknown";
+}
+
+bool LinearSolverFromString(const std::string& name, LinearSolver* solver,
+                            std::string* error) {
+  for (LinearSolver s :
+       {LinearSolver::kEigenSparseNormalCholesky,
+        LinearSolver::kSparseNormalCholesky, LinearSolver::kCgnr}) {
+    if (name == ToString(s)) {
+      *solver = s;
+      return true;
     }
   }
-  if (error != nullptr) *error = s.str();
-  return s.str().empty();
+  return Fail(error, "linear_solver = '" + name +
+                         "' must be 'sparse_normal_cholesky', "
+                         "'eigen_sparse_normal_cholesky' or 'cgnr'");
+}
+
+namespace {
+
+// True for a finite value above zero (false for NaN).
+bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
+bool NonNegative(double v) { return v >= 0.0 && std::isfinite(v); }
+
+}  // namespace
+
+bool ElevationSolverOptions::Check(std::string* error) const {
+  if (!(beta >= 0.0 && beta <= 1.0)) {
+    return Fail(error, "beta = " + Num(beta) + " must be in [0, 1]");
+  }
+  if (!NonNegative(lambda_r)) {
+    return Fail(error, "lambda_r = " + Num(lambda_r) + " must be >= 0");
+  }
+  if (!NonNegative(lambda_s)) {
+    return Fail(error, "lambda_s = " + Num(lambda_s) + " must be >= 0");
+  }
+  if (!Positive(photometric_l1_scale)) {
+    return Fail(error, "photometric_l1_scale = " + Num(photometric_l1_scale) +
+                           " must be > 0");
+  }
+  if (!Positive(smoothness_l1_scale)) {
+    return Fail(error, "smoothness_l1_scale = " + Num(smoothness_l1_scale) +
+                           " must be > 0");
+  }
+  if (!std::isfinite(initial_elevation_rad)) {
+    return Fail(error, "initial_elevation_rad = " + Num(initial_elevation_rad) +
+                           " must be finite");
+  }
+  LinearSolver known;
+  if (!LinearSolverFromString(ToString(linear_solver), &known, nullptr)) {
+    return Fail(error, "linear_solver = " +
+                           std::to_string(static_cast<int>(linear_solver)) +
+                           " is not a LinearSolver");
+  }
+  if (max_iterations < 0) {
+    return Fail(error, "max_iterations = " + std::to_string(max_iterations) +
+                           " must be >= 0");
+  }
+  if (!(function_tolerance > 0.0)) {
+    return Fail(error, "function_tolerance = " + Num(function_tolerance) +
+                           " must be > 0");
+  }
+  if (photometric_compensation && !use_warp_cache) {
+    return Fail(error, "photometric_compensation needs use_warp_cache");
+  }
+  if (photometric_model && !use_warp_cache) {
+    return Fail(error, "photometric_model needs use_warp_cache");
+  }
+  if (compensation_bands < 1) {
+    return Fail(error,
+                "compensation_bands = " + std::to_string(compensation_bands) +
+                    " must be >= 1");
+  }
+  if (pyramid_levels < 1) {
+    return Fail(error, "pyramid_levels = " + std::to_string(pyramid_levels) +
+                           " must be >= 1");
+  }
+  if (refine_motion && (!use_warp_cache || (use_ssim && beta > 0.0 &&
+                                            !ssim_constant_elevation_window))) {
+    return Fail(error,
+                "refine_motion needs use_warp_cache and "
+                "ssim_constant_elevation_window");
+  }
+  if (!Positive(motion_prior_rotation_rad)) {
+    return Fail(error, "motion_prior_rotation_rad = " +
+                           Num(motion_prior_rotation_rad) + " must be > 0");
+  }
+  if (!Positive(motion_prior_translation_m)) {
+    return Fail(error, "motion_prior_translation_m = " +
+                           Num(motion_prior_translation_m) + " must be > 0");
+  }
+  if (!Positive(motion_prior_weight)) {
+    return Fail(error, "motion_prior_weight = " + Num(motion_prior_weight) +
+                           " must be > 0");
+  }
+  if (num_threads < 1) {
+    return Fail(error, "num_threads = " + std::to_string(num_threads) +
+                           " must be >= 1");
+  }
+  std::string why;
+  if (!sweep.Check(&why)) return Fail(error, "sweep." + why);
+  if (!gain_field.Check(&why)) return Fail(error, "gain_field." + why);
+  if (!fit.Check(&why)) return Fail(error, "fit." + why);
+  return true;
 }
 
 ElevationSolverOptions PreviousSolverDefaults() {
@@ -133,12 +187,20 @@ std::string SolveSummary::BriefReport() const {
 
 namespace {
 
-// One pyramid level (and, recursively, the coarser ones) of SolveElevation.
+// What the coarser pyramid levels hand this one: a start, empty when there
+// is none (no pyramid, too small to halve, or the coarser level failed).
+struct CoarseStart {
+  Image elevation_rad;
+  std::vector<Rigid3d> motion;  // refine_motion: the coarse level's
+};
+
 bool SolveLevel(const ElevationSolverOptions& options,
                 const ElevationProblemData& data, ElevationSolution* solution,
-                SolveSummary* summary, std::string* error) {
-  const double start = Now();
-  *summary = SolveSummary();
+                SolveSummary* summary, std::string* error);
+
+// The options and data, and whether this Ceres can run the linear solver.
+bool CheckSolveInputs(const ElevationSolverOptions& options,
+                      const ElevationProblemData& data, std::string* error) {
   std::string why;
   if (!options.Check(&why)) {
     *error = "solver options: " + why;
@@ -149,87 +211,237 @@ bool SolveLevel(const ElevationSolverOptions& options,
     return false;
   }
   if (options.use_refinement &&
-      options.linear_solver == "sparse_normal_cholesky" &&
+      options.linear_solver == LinearSolver::kSparseNormalCholesky &&
       !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
     *error =
         "linear_solver 'sparse_normal_cholesky' needs Ceres built with "
         "SuiteSparse, which this Ceres lacks; use linear_solver 'cgnr'";
     return false;
   }
-  const SonarModel& sonar = *data.sonar;
-  const int rows = sonar.rows(), cols = sonar.cols();
-  const size_t n = static_cast<size_t>(rows) * cols;
-  const double bound = sonar.max_elevation_rad();
+  return true;
+}
 
-  // Stage 0: the coarser levels of the pyramid, whose solution starts this
-  // one.
-  Image coarse_start;
-  std::vector<Rigid3d> motion_start;  // refine_motion: the coarse level's
+// Stage 0: the coarser levels of the pyramid (recursively), whose solution,
+// upsampled, starts this level. A failed coarser level is recorded in the
+// summary and logged, and this level starts from the sweep instead.
+// `start`: when this level began (the pyramid's time counts from it).
+CoarseStart SolveCoarserLevels(const ElevationSolverOptions& options,
+                               const ElevationProblemData& data, double start,
+                               SolveSummary* summary) {
+  CoarseStart coarse_start;
   CoarseProblem coarse;
-  if (options.pyramid_levels > 1 && HalveProblem(data, &coarse)) {
-    ElevationSolverOptions coarse_options = options;
-    coarse_options.pyramid_levels = options.pyramid_levels - 1;
-    ElevationSolution coarse_solution;
-    SolveSummary coarse_summary;
-    std::string coarse_error;
-    if (SolveLevel(coarse_options, coarse.data, &coarse_solution,
-                   &coarse_summary, &coarse_error)) {
-      coarse_start =
-          UpsampleElevation(coarse_solution.elevation_rad, rows, cols);
-      motion_start = coarse_solution.source_from_target;
-    }
-    summary->pyramid_seconds = Now() - start;
+  if (options.pyramid_levels <= 1 || !HalveProblem(data, &coarse)) {
+    return coarse_start;
   }
+  ElevationSolverOptions coarse_options = options;
+  coarse_options.pyramid_levels = options.pyramid_levels - 1;
+  ElevationSolution coarse_solution;
+  SolveSummary coarse_summary;
+  std::string coarse_error;
+  const bool solved = SolveLevel(coarse_options, coarse.data, &coarse_solution,
+                                 &coarse_summary, &coarse_error);
+  summary->pyramid_seconds = Now() - start;
+  // The even coarser levels' failures first.
+  summary->failed_pyramid_levels = coarse_summary.failed_pyramid_levels;
+  if (!solved) {
+    const std::string failure =
+        std::to_string(coarse.data.target.rows()) + "x" +
+        std::to_string(coarse.data.target.cols()) + ": " + coarse_error;
+    LOG(WARNING) << "pyramid level " << failure
+                 << "; the finer level starts from the sweep";
+    summary->failed_pyramid_levels.push_back(failure);
+    return coarse_start;
+  }
+  coarse_start.elevation_rad = UpsampleElevation(
+      coarse_solution.elevation_rad, data.target.rows(), data.target.cols());
+  coarse_start.motion = coarse_solution.source_from_target;
+  return coarse_start;
+}
 
-  // Stage 1: initial elevations, and which pixels any source sees.
-  const double sweep_start = Now();
+// Stage 1: the sweep's initial elevations (without a coarse start), and
+// which mask pixels any source sees.
+ElevationSweepResult InitialSweep(const ElevationSolverOptions& options,
+                                  const ElevationProblemData& data,
+                                  const CoarseStart& coarse) {
   ElevationSweepResult sweep;
   ElevationSweepOptions sweep_options = options.sweep;
   sweep_options.num_threads = options.num_threads;
-  if (coarse_start.empty()) {
+  if (coarse.elevation_rad.empty()) {
     SweepElevation(sweep_options, data, &sweep);
   } else {
     FindSeenPixels(sweep_options, data, &sweep.seen);
   }
-  summary->sweep_seconds = Now() - sweep_start;
+  return sweep;
+}
 
-  // Stage 2: the Ceres problem over the seen mask pixels.
-  const double setup_start = Now();
-  std::vector<int> index(n, -1);
-  std::vector<double> phi;
+// Stage 2: the unknowns, the seen mask pixels, and their starts: the coarse
+// solution where it exists, else the sweep (when on), else the constant
+// start. Counts the mask's pixels into `solution`.
+void ChooseUnknowns(const ElevationSolverOptions& options,
+                    const ElevationProblemData& data,
+                    const ElevationSweepResult& sweep,
+                    const CoarseStart& coarse, UnknownIndex* index,
+                    std::vector<double>* phi, ElevationSolution* solution) {
+  const double bound = data.sonar->max_elevation_rad();
+  *index = UnknownIndex(data.target.rows(), data.target.cols());
+  phi->clear();
   int num_mask = 0, num_unseen = 0;
-  for (size_t p = 0; p < n; ++p) {
+  for (size_t p = 0; p < index->size(); ++p) {
     if (!data.mask[p]) continue;
     ++num_mask;
     if (!sweep.seen[p]) {
       ++num_unseen;
       continue;
     }
-    index[p] = static_cast<int>(phi.size());
-    // The coarse solution where it exists, else the sweep (when on), else
-    // the constant start.
+    index->Add(p);
     double start_phi = options.initial_elevation_rad;
-    if (!coarse_start.empty()) {
-      if (std::isfinite(coarse_start.data()[p]))
-        start_phi = coarse_start.data()[p];
+    if (!coarse.elevation_rad.empty()) {
+      if (std::isfinite(coarse.elevation_rad.data()[p]))
+        start_phi = coarse.elevation_rad.data()[p];
     } else if (options.use_sweep) {
       start_phi = sweep.elevation_rad.data()[p];
     }
-    phi.push_back(std::min(std::max(start_phi, -bound), bound));
+    phi->push_back(std::min(std::max(start_phi, -bound), bound));
   }
   solution->num_mask_pixels = num_mask;
   solution->num_unseen_pixels = num_unseen;
-  solution->num_solved_pixels = static_cast<int>(phi.size());
+  solution->num_solved_pixels = static_cast<int>(phi->size());
+}
+
+ceres::Solver::Options CeresOptions(const ElevationSolverOptions& options) {
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  switch (options.linear_solver) {
+    case LinearSolver::kEigenSparseNormalCholesky:
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      solver_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      break;
+    case LinearSolver::kCgnr:
+      solver_options.linear_solver_type = ceres::CGNR;
+      solver_options.preconditioner_type = ceres::JACOBI;
+      break;
+    case LinearSolver::kSparseNormalCholesky:
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      solver_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      break;
+  }
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.num_threads = options.num_threads;
+  solver_options.minimizer_progress_to_stdout = options.verbose;
+  solver_options.logging_type =
+      options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  return solver_options;
+}
+
+// Stage 3: the Ceres refinement. With compensation, a second round refits
+// the gains at the first round's elevations (the sweep's are biased by the
+// very brightness change being compensated) and refines again; so does the
+// photometric model when this level starts from the sweep.
+void Refine(const ElevationSolverOptions& options,
+            const ElevationProblemData& data, bool from_sweep,
+            ElevationObjective* objective, std::vector<GainField>* gain_fields,
+            SolveSummary* summary) {
+  ceres::Solver::Options solver_options = CeresOptions(options);
+  const double refine_start = Now();
+  const int rounds = options.photometric_compensation ||
+                             (options.photometric_model && from_sweep)
+                         ? 2
+                         : 1;
+  // The photometric model's two rounds share the level's iterations (the
+  // error settles long before the cost), so the refit costs no extra Ceres
+  // iterations.
+  const bool split = rounds == 2 && !options.photometric_compensation;
+  const int second = options.max_iterations / 2;
+  for (int round = 0; round < rounds; ++round) {
+    if (split) {
+      solver_options.max_num_iterations =
+          round == 0 ? options.max_iterations - second : second;
+      if (round > 0 && solver_options.max_num_iterations == 0) break;
+    }
+    if (round > 0 && options.photometric_compensation) {
+      objective->FitCompensation();
+    }
+    if (round > 0 && options.photometric_model) {
+      FitGainFields(options.gain_field, data, objective->warps(),
+                    &objective->cache(), gain_fields);
+    }
+    ceres::Solver::Summary ceres_summary;
+    ceres::Solve(solver_options, &objective->problem(), &ceres_summary);
+    summary->termination =
+        ceres::TerminationTypeToString(ceres_summary.termination_type);
+    summary->message = ceres_summary.message;
+    if (round == 0) summary->initial_cost = ceres_summary.initial_cost;
+    summary->final_cost = ceres_summary.final_cost;
+    summary->iterations += static_cast<int>(ceres_summary.iterations.size());
+    summary->jacobian_seconds +=
+        ceres_summary.jacobian_evaluation_time_in_seconds +
+        ceres_summary.residual_evaluation_time_in_seconds;
+    summary->linear_solver_seconds +=
+        ceres_summary.linear_solver_time_in_seconds;
+    summary->usable = ceres_summary.IsSolutionUsable();
+  }
+  summary->refine_seconds = Now() - refine_start;
+}
+
+// The total cost as Ceres counts it (SSIM's constants included), for a
+// level without refinement.
+double TotalCost(ElevationObjective* objective) {
+  objective->cache().Update();
+  double total = 0.0;
+  objective->problem().Evaluate(ceres::Problem::EvaluateOptions(), &total,
+                                nullptr, nullptr, nullptr);
+  return total;
+}
+
+// Stage 4: the elevation map from the unknowns (clamped to the bounds); a
+// non-finite unknown makes the solve unusable.
+void ExtractElevation(const ElevationObjective& objective,
+                      ElevationSolution* solution, SolveSummary* summary) {
+  const UnknownIndex& index = objective.index();
+  const double bound = objective.data().sonar->max_elevation_rad();
+  solution->elevation_rad = Image(index.rows(), index.cols(),
+                                  std::numeric_limits<float>::quiet_NaN());
+  solution->solved.assign(index.size(), 0);
+  for (int v = 0; v < index.num_unknowns(); ++v) {
+    const double phi = objective.phi()[v];
+    if (!std::isfinite(phi)) {
+      summary->usable = false;
+      continue;
+    }
+    const size_t p = index.pixel(v);
+    solution->elevation_rad.data()[p] =
+        static_cast<float>(std::min(std::max(phi, -bound), bound));
+    solution->solved[p] = 1;
+  }
+}
+
+// One pyramid level (and, recursively, the coarser ones) of SolveElevation.
+bool SolveLevel(const ElevationSolverOptions& options,
+                const ElevationProblemData& data, ElevationSolution* solution,
+                SolveSummary* summary, std::string* error) {
+  const double start = Now();
+  *summary = SolveSummary();
+  if (!CheckSolveInputs(options, data, error)) return false;
+  const CoarseStart coarse = SolveCoarserLevels(options, data, start, summary);
+
+  const double sweep_start = Now();
+  const ElevationSweepResult sweep = InitialSweep(options, data, coarse);
+  summary->sweep_seconds = Now() - sweep_start;
+
+  const double setup_start = Now();
+  UnknownIndex index;
+  std::vector<double> phi;
+  ChooseUnknowns(options, data, sweep, coarse, &index, &phi, solution);
   if (phi.empty()) {
     *error =
         "no mask pixel is seen by any source at any elevation: the "
         "sources do not overlap the target view";
     return false;
   }
-
   ElevationObjective objective(options, data, std::move(index), std::move(phi),
-                               motion_start);
-  ceres::Problem& problem = objective.problem();
+                               coarse.motion);
   if (options.photometric_compensation) objective.FitCompensation();
   std::vector<GainField> gain_fields;
   if (options.photometric_model) {
@@ -237,102 +449,20 @@ bool SolveLevel(const ElevationSolverOptions& options,
                   &objective.cache(), &gain_fields);
   }
   summary->num_parameters = static_cast<int>(objective.phi().size());
-  summary->num_residual_blocks = problem.NumResidualBlocks();
+  summary->num_residual_blocks = objective.problem().NumResidualBlocks();
   summary->setup_seconds = Now() - setup_start;
 
   summary->termination = "NO_REFINEMENT";
   summary->usable = true;
-  const bool refine = options.use_refinement && problem.NumResidualBlocks() > 0;
-  if (!refine) {
-    // The total as Ceres counts it, with SSIM's constants.
-    objective.cache().Update();
-    double total = 0.0;
-    problem.Evaluate(ceres::Problem::EvaluateOptions(), &total, nullptr,
-                     nullptr, nullptr);
-    summary->initial_cost = summary->final_cost = total;
-  }
-  if (refine) {
-    ceres::Solver::Options solver_options;
-    solver_options.minimizer_type = ceres::TRUST_REGION;
-    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    if (options.linear_solver == "eigen_sparse_normal_cholesky") {
-      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      solver_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-    } else if (options.linear_solver == "cgnr") {
-      solver_options.linear_solver_type = ceres::CGNR;
-      solver_options.preconditioner_type = ceres::JACOBI;
-    } else {
-      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      solver_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-    }
-    solver_options.max_num_iterations = options.max_iterations;
-    solver_options.function_tolerance = options.function_tolerance;
-    solver_options.num_threads = options.num_threads;
-    solver_options.minimizer_progress_to_stdout = options.verbose;
-    solver_options.logging_type =
-        options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
-    const double refine_start = Now();
-    // With compensation, a second round refits the gains at the first
-    // round's elevations (the sweep's are biased by the very brightness
-    // change being compensated) and refines again.
-    const bool from_sweep = coarse_start.empty();
-    const int rounds = options.photometric_compensation ||
-                               (options.photometric_model && from_sweep)
-                           ? 2
-                           : 1;
-    // The photometric model's two rounds share the level's iterations (the
-    // error settles long before the cost, max_iterations above), so the
-    // refit costs no extra Ceres iterations.
-    const bool split = rounds == 2 && !options.photometric_compensation;
-    const int second = options.max_iterations / 2;
-    for (int round = 0; round < rounds; ++round) {
-      if (split) {
-        solver_options.max_num_iterations =
-            round == 0 ? options.max_iterations - second : second;
-        if (round > 0 && solver_options.max_num_iterations == 0) break;
-      }
-      if (round > 0 && options.photometric_compensation) {
-        objective.FitCompensation();
-      }
-      if (round > 0 && options.photometric_model) {
-        FitGainFields(options.gain_field, data, objective.warps(),
-                      &objective.cache(), &gain_fields);
-      }
-      ceres::Solver::Summary ceres_summary;
-      ceres::Solve(solver_options, &problem, &ceres_summary);
-      summary->termination =
-          ceres::TerminationTypeToString(ceres_summary.termination_type);
-      summary->message = ceres_summary.message;
-      if (round == 0) summary->initial_cost = ceres_summary.initial_cost;
-      summary->final_cost = ceres_summary.final_cost;
-      summary->iterations += static_cast<int>(ceres_summary.iterations.size());
-      summary->jacobian_seconds +=
-          ceres_summary.jacobian_evaluation_time_in_seconds +
-          ceres_summary.residual_evaluation_time_in_seconds;
-      summary->linear_solver_seconds +=
-          ceres_summary.linear_solver_time_in_seconds;
-      summary->usable = ceres_summary.IsSolutionUsable();
-    }
-    summary->refine_seconds = Now() - refine_start;
+  if (options.use_refinement && summary->num_residual_blocks > 0) {
+    Refine(options, data, coarse.elevation_rad.empty(), &objective,
+           &gain_fields, summary);
+  } else {
+    summary->initial_cost = summary->final_cost = TotalCost(&objective);
   }
   objective.TermCosts(&summary->photometric_cost, &summary->ssim_cost,
                       &summary->smoothness_cost);
-
-  solution->elevation_rad =
-      Image(rows, cols, std::numeric_limits<float>::quiet_NaN());
-  solution->solved.assign(n, 0);
-  const std::vector<int>& unknown = objective.index();
-  for (size_t p = 0; p < n; ++p) {
-    if (unknown[p] < 0) continue;
-    const double v = objective.phi()[unknown[p]];
-    if (!std::isfinite(v)) {
-      summary->usable = false;
-      continue;
-    }
-    solution->elevation_rad.data()[p] =
-        static_cast<float>(std::min(std::max(v, -bound), bound));
-    solution->solved[p] = 1;
-  }
+  ExtractElevation(objective, solution, summary);
   if (options.refine_motion &&
       !RefinedMotions(&objective, solution, summary, error)) {
     return false;

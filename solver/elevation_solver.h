@@ -26,11 +26,32 @@
 
 #include "solver/elevation_problem.h"
 #include "solver/elevation_sweep.h"
-#include "solver/motion_block.h"
 #include "solver/gain_field.h"
+#include "solver/motion_block.h"
 #include "solver/photometric_fit.h"
 
 namespace fls3d {
+
+// The normal equations' solver of the refinement, each one of Ceres's
+// SPARSE_NORMAL_CHOLESKY or CGNR:
+// clang-format off
+//   kEigenSparseNormalCholesky  "eigen_sparse_normal_cholesky": Eigen's
+//                               simplicial LLT, AMD ordering
+//   kSparseNormalCholesky       "sparse_normal_cholesky": SuiteSparse's
+//                               CHOLMOD (supernodal)
+//   kCgnr                       "cgnr": conjugate gradients, Jacobi
+//                               preconditioner (inexact steps)
+// clang-format on
+enum class LinearSolver {
+  kEigenSparseNormalCholesky,
+  kSparseNormalCholesky,
+  kCgnr,
+};
+// The names above.
+const char* ToString(LinearSolver solver);
+// False, naming the bad value and the valid ones, for any other name.
+bool LinearSolverFromString(const std::string& name, LinearSolver* solver,
+                            std::string* error);
 
 struct ElevationSolverOptions {
   // Loss weights (paper defaults, Eq. 15 and 17).
@@ -49,21 +70,20 @@ struct ElevationSolverOptions {
   // The SSIM window: true = the nine pixels are warped with the centre's
   // elevation (locally constant elevation, as patch-based stereo assumes
   // fronto-parallel windows), one parameter per residual; false = each pixel
-  // with its own elevation, nine parameters per residual, which multiplies
-  // the Cholesky fill about 4x. Needs use_warp_cache.
+  // with its own elevation, nine parameters per residual (per-term blocks,
+  // elevation_objective.h), which multiplies the Cholesky fill. True takes
+  // effect with use_warp_cache only (without it, windows have nine).
   bool ssim_constant_elevation_window = true;
   // Photometric compensation: real sonar brightness changes between views
-  // (ensonified area and incidence depend on the pose; a 10 cm heave changes
-  // it by ~17%). Each source's warped intensity is scaled by a gain per band
-  // of target range rows, Ĩ' = a Ĩ (as direct visual odometry fits affine
-  // brightness; the sonar's change is multiplicative), a = Σ I_t / Σ Ĩ over
-  // the band at the initial elevations, then held fixed during refinement.
-  // Needs use_warp_cache (the cache applies it). With it, the refinement runs
-  // in two rounds, refitting the gains at the first round's elevations.
-  // Measured on 3 simulated 512x128 triplets (median MAE): noise-free t_z
-  // 0.0081 -> 0.0049 rad. Off by default: where brightness is constant it
-  // costs accuracy (analytic plane, L1 only: 0.0040 -> 0.0050), because
-  // pixels warped outside a source's signal bias the band gains.
+  // (ensonified area and incidence depend on the pose). Each source's warped
+  // intensity is scaled by a gain per band of target range rows, Ĩ' = a Ĩ (as
+  // direct visual odometry fits affine brightness; the sonar's change is
+  // multiplicative), a = Σ I_t / Σ Ĩ over the band at the initial elevations,
+  // then held fixed during refinement. Needs use_warp_cache (the cache applies
+  // it). With it, the refinement runs in two rounds, refitting the gains at the
+  // first round's elevations. Off by default: where brightness is constant it
+  // costs accuracy, because pixels warped outside a source's signal bias the
+  // band gains (docs/solver_defaults.md has the measurements).
   bool photometric_compensation = false;
   int compensation_bands = 8;  // >= 1 bands of range rows
   // The photometric model (solver/gain_field.h), on by default: a smooth
@@ -72,9 +92,8 @@ struct ElevationSolverOptions {
   // pyramid level and held fixed in the refinement; at the coarsest level,
   // whose start is the sweep's (biased by the very brightness change), a
   // second round refits it at the first round's elevations (the two rounds
-  // share that level's max_iterations). Needs
-  // use_warp_cache. Measured in benchmarks/robustness_matrix.cc
-  // (docs/photometric_model.md).
+  // share that level's max_iterations). Needs use_warp_cache. Measured in
+  // benchmarks/robustness_matrix.cc (docs/photometric_model.md).
   bool photometric_model = true;
   GainFieldOptions gain_field;
   PhotometricFitOptions fit;  // the self-check's thresholds
@@ -90,25 +109,14 @@ struct ElevationSolverOptions {
   bool use_refinement = true;          // off: the sweep's map is the answer
 
   // Ceres refinement.
-  // The normal equations' solver, all three Ceres's SPARSE_NORMAL_CHOLESKY
-  // or CGNR:
-  //   "eigen_sparse_normal_cholesky"  Eigen's simplicial LLT, AMD ordering
-  //   "sparse_normal_cholesky"        SuiteSparse's CHOLMOD (supernodal)
-  //   "cgnr"                          conjugate gradients, Jacobi
-  //                                   preconditioner (inexact steps)
-  // Eigen's is the default by measurement: Debian's CHOLMOD (SuiteSparse
-  // 5.12) opens an OpenMP parallel region per supernode, ~330k futex
-  // wake-ups per 512x128 solve even with num_threads = 1 and
-  // OMP_NUM_THREADS=1, and its idle team competes with Ceres's evaluation
-  // threads. 512x128 w_x triplet, `fls3d solve` end to end on 2 cores,
-  // median of 3: Eigen 2.19 s, CHOLMOD 2.88 s, CGNR 2.45 s; linear solve
-  // 0.44 / 0.92 / 0.29 s; same MAE for both Cholesky (CGNR 2% better).
-  std::string linear_solver = "eigen_sparse_normal_cholesky";
+  // The normal equations' solver (LinearSolver above). Eigen's is the
+  // default by measurement (docs/solver_defaults.md): Debian's CHOLMOD opens
+  // an OpenMP parallel region per supernode, whose idle team competes with
+  // Ceres's evaluation threads.
+  LinearSolver linear_solver = LinearSolver::kEigenSparseNormalCholesky;
   // Iterations per pyramid level, >= 0. The error stops improving long
-  // before the cost does: median MAE over 6 simulated 512x128 triplets
-  // (w_x, t_z, w_x with speckle 0.2; two each) moved by < 5% either way
-  // between 4, 5, 6 and 10 iterations (10 converged at 8-10), at half the
-  // refinement time.
+  // before the cost does, so a few iterations suffice
+  // (docs/solver_defaults.md).
   int max_iterations = 5;
   double function_tolerance = 1e-4;  // > 0, relative cost change
   int num_threads = 2;               // >= 1
@@ -169,6 +177,9 @@ struct SolveSummary {
   double linear_solver_seconds = 0.0;  // Ceres: linear solves
   double motion_posterior_seconds = 0.0;  // refine_motion's σ
   double total_seconds = 0.0;
+  // Coarser pyramid levels that failed, coarsest first, one line each
+  // ("ROWSxCOLS: why"); the level above a failed one starts from the sweep.
+  std::vector<std::string> failed_pyramid_levels;
   // How well the photometric model explains the data at the solution.
   PhotometricFit fit;
 

@@ -100,7 +100,11 @@ TEST(ElevationSolverTest, BadOptionsAndDataNameTheField) {
   EXPECT_FALSE(SolveElevation(options, data, &solution, &summary, &error));
   EXPECT_NE(error.find("sweep.num_hypotheses"), std::string::npos) << error;
   options = ElevationSolverOptions();
-  options.linear_solver = "dense_qr";
+  EXPECT_FALSE(
+      LinearSolverFromString("dense_qr", &options.linear_solver, &error));
+  EXPECT_NE(error.find("linear_solver"), std::string::npos) << error;
+  EXPECT_NE(error.find("'dense_qr'"), std::string::npos) << error;
+  options.linear_solver = static_cast<LinearSolver>(7);
   EXPECT_FALSE(SolveElevation(options, data, &solution, &summary, &error));
   EXPECT_NE(error.find("linear_solver"), std::string::npos) << error;
   data.sources[1].image = Image(3, 3);
@@ -148,11 +152,14 @@ TEST(ElevationSolverTest, EveryLinearSolverReachesTheSameSolution) {
   for (const char* linear_solver :
        {"cgnr", "eigen_sparse_normal_cholesky", "sparse_normal_cholesky"}) {
     ElevationSolverOptions options;
-    options.linear_solver = linear_solver;
+    std::string error;
+    ASSERT_TRUE(
+        LinearSolverFromString(linear_solver, &options.linear_solver, &error))
+        << error;
+    EXPECT_STREQ(ToString(options.linear_solver), linear_solver);
     options.use_ssim = false;
     ElevationSolution solution;
     SolveSummary summary;
-    std::string error;
     ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error));
     int count;
     EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004)
@@ -282,6 +289,61 @@ TEST(ElevationSolverTest, CompensationNeedsTheWarpCache) {
   std::string error;
   EXPECT_FALSE(options.Check(&error));
   EXPECT_NE(error.find("use_warp_cache"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+// A checkerboard mask has no complete 2x2 block, so the halved problem's
+// mask is empty and the coarse level fails: the solve goes on from the
+// sweep, and says so.
+TEST(ElevationSolverTest, AFailedCoarseLevelIsRecorded) {
+  const SonarModel sonar(testing::SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  testing::MakePlaneTriplet(sonar, testing::Roll(8.0), &data, &truth);
+  const int cols = data.target.cols();
+  for (size_t p = 0; p < data.mask.size(); ++p) {
+    data.mask[p] = (p / cols + p % cols) % 2 == 0;
+  }
+  ElevationSolverOptions options;
+  options.pyramid_levels = 2;
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error))
+      << error;
+  ASSERT_EQ(summary.failed_pyramid_levels.size(), 1u);
+  const std::string& failure = summary.failed_pyramid_levels[0];
+  EXPECT_EQ(failure.rfind(std::to_string(data.target.rows() / 2) + "x" +
+                              std::to_string(cols / 2) + ": ",
+                          0),
+            0u)
+      << failure;
+  EXPECT_NE(failure.find("mask"), std::string::npos) << failure;
+  EXPECT_GT(solution.num_solved_pixels, 0);
+  // Without a pyramid nothing fails.
+  options.pyramid_levels = 1;
+  ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error));
+  EXPECT_TRUE(summary.failed_pyramid_levels.empty());
+}
+
+TEST(ElevationSolverTest, LinearSolverNamesRoundTrip) {
+  for (LinearSolver solver :
+       {LinearSolver::kEigenSparseNormalCholesky,
+        LinearSolver::kSparseNormalCholesky, LinearSolver::kCgnr}) {
+    LinearSolver parsed = LinearSolver::kCgnr;
+    std::string error;
+    ASSERT_TRUE(LinearSolverFromString(ToString(solver), &parsed, &error));
+    EXPECT_EQ(parsed, solver);
+  }
+  std::string error;
+  LinearSolver parsed;
+  EXPECT_FALSE(LinearSolverFromString("CGNR", &parsed, &error));
+  EXPECT_NE(error.find("'CGNR'"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ SensitivitySummary Summarize(const SonarModel& sonar, const Twist& twist,
 
 }  // namespace
 
-const char* MotionVerdictName(MotionVerdict verdict) {
+const char* ToString(MotionVerdict verdict) {
   switch (verdict) {
     case MotionVerdict::kDegenerate:
       return "degenerate";
@@ -129,6 +129,19 @@ const char* MotionVerdictName(MotionVerdict verdict) {
       return "effective";
   }
   return "unknown";
+}
+
+bool MotionVerdictFromString(const std::string& name, MotionVerdict* verdict,
+                             std::string* error) {
+  for (MotionVerdict v : {MotionVerdict::kDegenerate, MotionVerdict::kWeak,
+                          MotionVerdict::kEffective}) {
+    if (name == ToString(v)) {
+      *verdict = v;
+      return true;
+    }
+  }
+  return Fail(error, "verdict = '" + name +
+                         "' must be 'degenerate', 'weak' or 'effective'");
 }
 
 const char* TwistComponentName(int component) {

@@ -19,11 +19,15 @@
 // of `elevation_samples` equal slices; equals s(+a/2) − s(−a/2) to O(h²)).
 // Worked numbers for the default ARIS-like sonar (Δr = 3 mm, Δθ = 0.234°,
 // aperture 14° = 0.244 rad), from Eq. 12-14:
-//   ω_x: col sensitivity ω_x cosθ / (Δθ cos²φ)  -> D ≈ 5.2 px at 5°, 10.4 at
-//   10° t_z: row sensitivity −t_z cosφ / Δr         -> D ≈ 6.5 px at 8 cm ω_y:
-//   col sensitivity ω_y sinθ / (Δθ cos²φ)  -> D ≈ 2.1 |sinθ| px at 2°:
-//        zero on the boresight, 0.54 px at the fan edge
-//   t_x, t_y, ω_z: D = 0 (Eq. 11).
+// clang-format off
+//   motion         sensitivity                    D
+//   ω_x            col  ω_x cosθ / (Δθ cos²φ)     5.2 px at 5°, 10.4 px at 10°
+//   t_z            row  −t_z cosφ / Δr            6.5 px at 8 cm
+//   ω_y            col  ω_y sinθ / (Δθ cos²φ)     2.1 |sinθ| px at 2°: zero on
+//                                                 the boresight, 0.54 px at
+//                                                 the fan edge
+//   t_x, t_y, ω_z  none (Eq. 11)                  0
+// clang-format on
 // Why the signed mean and not |∂s/∂φ| pointwise: the exact Eq. 9 keeps an
 // even-in-φ dependence for t_x and t_y (the true range rate is
 // −t_x cosφ cosθ, so 12 cm of t_x moves a pixel at φ = ±7° by 0.3 range bins
@@ -66,7 +70,10 @@ namespace fls3d {
 
 enum class MotionVerdict { kDegenerate, kWeak, kEffective };
 // "degenerate", "weak", "effective".
-const char* MotionVerdictName(MotionVerdict verdict);
+const char* ToString(MotionVerdict verdict);
+// False, naming the bad value and the valid ones, for any other name.
+bool MotionVerdictFromString(const std::string& name, MotionVerdict* verdict,
+                             std::string* error);
 
 // The six components of a Twist, in this order: t_x, t_y, t_z, ω_x, ω_y, ω_z.
 constexpr int kNumTwistComponents = 6;

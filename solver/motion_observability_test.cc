@@ -300,9 +300,15 @@ TEST(MotionObservabilityTest, RejectsBadOptionsAndMotions) {
 }
 
 TEST(MotionObservabilityTest, Names) {
-  EXPECT_STREQ(MotionVerdictName(MotionVerdict::kDegenerate), "degenerate");
-  EXPECT_STREQ(MotionVerdictName(MotionVerdict::kWeak), "weak");
-  EXPECT_STREQ(MotionVerdictName(MotionVerdict::kEffective), "effective");
+  EXPECT_STREQ(ToString(MotionVerdict::kDegenerate), "degenerate");
+  EXPECT_STREQ(ToString(MotionVerdict::kWeak), "weak");
+  EXPECT_STREQ(ToString(MotionVerdict::kEffective), "effective");
+  MotionVerdict verdict = MotionVerdict::kDegenerate;
+  std::string error;
+  EXPECT_TRUE(MotionVerdictFromString("weak", &verdict, &error)) << error;
+  EXPECT_EQ(verdict, MotionVerdict::kWeak);
+  EXPECT_FALSE(MotionVerdictFromString("unexplained", &verdict, &error));
+  EXPECT_NE(error.find("'unexplained'"), std::string::npos) << error;
   EXPECT_STREQ(TwistComponentName(0), "tx");
   EXPECT_STREQ(TwistComponentName(5), "wz");
   EXPECT_STREQ(TwistComponentName(6), "none");

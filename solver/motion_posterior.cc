@@ -17,26 +17,18 @@ double Now() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
 
-}  // namespace
-
-bool MotionPosteriorOf(ElevationObjective* objective, double variance_inflation,
-                       MotionPosterior* posterior, std::string* error) {
-  const double start = Now();
-  *posterior = MotionPosterior();
-  ceres::Problem& problem = objective->problem();
+// The Jacobian of the data and smoothness rows in (φ, ξ) at the objective's
+// current values, and s² over the observed data rows
+// (ElevationObjective::data_row_observed).
+bool JointJacobian(ElevationObjective* objective,
+                   Eigen::SparseMatrix<double>* j, double* residual_variance) {
   std::vector<MotionBlock>& motions = objective->motion_blocks();
-  const int num_sources = static_cast<int>(motions.size());
   const int n = static_cast<int>(objective->phi().size());
-  const int q = 6 * num_sources;
+  const int q = 6 * static_cast<int>(motions.size());
   objective->cache().Update();
   ceres::Problem::EvaluateOptions evaluate;
   evaluate.apply_loss_function = true;
   evaluate.residual_blocks = objective->data_blocks();
-  int data_rows = 0;
-  for (ceres::ResidualBlockId block : evaluate.residual_blocks) {
-    data_rows +=
-        problem.GetCostFunctionForResidualBlock(block)->num_residuals();
-  }
   evaluate.residual_blocks.insert(evaluate.residual_blocks.end(),
                                   objective->smoothness_blocks().begin(),
                                   objective->smoothness_blocks().end());
@@ -45,36 +37,44 @@ bool MotionPosteriorOf(ElevationObjective* objective, double variance_inflation,
   double cost = 0.0;
   std::vector<double> residuals;
   ceres::CRSMatrix jacobian;
-  if (!problem.Evaluate(evaluate, &cost, &residuals, nullptr, &jacobian)) {
-    *error = "the cost could not be evaluated at the solution";
+  if (!objective->problem().Evaluate(evaluate, &cost, &residuals, nullptr,
+                                     &jacobian)) {
     return false;
   }
+  const std::vector<uint8_t>& observed = objective->data_row_observed();
+  const int data_rows = static_cast<int>(observed.size());
   // J in (φ, ξ): the rotation's tangent δ is ω / 2, so dr/dω = (dr/dδ) / 2.
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(jacobian.values.size());
   int m = 0;
   double sum_squares = 0.0;
   for (int row = 0; row < jacobian.num_rows; ++row) {
-    bool empty = residuals[row] == 0.0;
     for (int e = jacobian.rows[row]; e < jacobian.rows[row + 1]; ++e) {
       const int col = jacobian.cols[e];
       double v = jacobian.values[e];
-      if (v != 0.0) empty = false;
       if (col >= n && (col - n) % 6 < 3) v *= 0.5;
       entries.emplace_back(row, col, v);
     }
-    if (!empty && row < data_rows) {
+    if (row < data_rows && observed[row]) {
       ++m;
       sum_squares += residuals[row] * residuals[row];
     }
   }
-  Eigen::SparseMatrix<double> j(jacobian.num_rows, n + q);
-  j.setFromTriplets(entries.begin(), entries.end());
-  const double s2 = sum_squares / std::max(1, m - n - q);
-  posterior->residual_variance = s2;
-  const Eigen::SparseMatrix<double> h =
-      (Eigen::SparseMatrix<double>(j.transpose()) * j) /
-      (variance_inflation * s2);
+  *j = Eigen::SparseMatrix<double>(jacobian.num_rows, n + q);
+  j->setFromTriplets(entries.begin(), entries.end());
+  *residual_variance = sum_squares / std::max(1, m - n - q);
+  return true;
+}
+
+// Each source's σ from the joint precision `h` (n elevations, then 6 per
+// source) with its navigation prior added: marginal (by the Schur
+// complement of H_φφ), given the elevation, and the correlation between.
+bool MotionSigmas(const Eigen::SparseMatrix<double>& h,
+                  ElevationObjective* objective, MotionPosterior* posterior,
+                  std::string* error) {
+  const int n = static_cast<int>(objective->phi().size());
+  const int num_sources = static_cast<int>(objective->motion_blocks().size());
+  const int q = 6 * num_sources;
   // H_φφ with a 1e-6 share of the bounds' uniform precision (12 /
   // aperture², as the diagnosis): unseen directions stay factorizable.
   Eigen::SparseMatrix<double> h_phi = h.topLeftCorner(n, n);
@@ -114,6 +114,26 @@ bool MotionPosteriorOf(ElevationObjective* objective, double variance_inflation,
           source.posterior_sigma[k] < kMotionFixedRatio * source.prior_sigma[k];
     }
   }
+  return true;
+}
+
+}  // namespace
+
+bool MotionPosteriorOf(ElevationObjective* objective, double variance_inflation,
+                       MotionPosterior* posterior, std::string* error) {
+  const double start = Now();
+  *posterior = MotionPosterior();
+  Eigen::SparseMatrix<double> j;
+  double s2 = 0.0;
+  if (!JointJacobian(objective, &j, &s2)) {
+    *error = "the cost could not be evaluated at the solution";
+    return false;
+  }
+  posterior->residual_variance = s2;
+  const Eigen::SparseMatrix<double> h =
+      (Eigen::SparseMatrix<double>(j.transpose()) * j) /
+      (variance_inflation * s2);
+  if (!MotionSigmas(h, objective, posterior, error)) return false;
   posterior->seconds = Now() - start;
   return true;
 }

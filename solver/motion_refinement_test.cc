@@ -113,11 +113,11 @@ TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
   ElevationSolverOptions options;
   options.refine_motion = true;
   options.num_threads = 1;
-  std::vector<int> index(data.target.size(), -1);
+  UnknownIndex index(data.target.rows(), data.target.cols());
   std::vector<double> phi;
   for (size_t p = 0; p < index.size(); ++p) {
     if (!data.mask[p]) continue;
-    index[p] = static_cast<int>(phi.size());
+    index.Add(p);
     // Equal elevations: the windows' expansion is exact.
     phi.push_back(0.03);
   }

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include "solver/check_error.h"
 
 namespace fls3d {
 
@@ -38,16 +39,21 @@ void FitGainFields(const GainFieldOptions& options,
 }
 
 bool PhotometricFitOptions::Check(std::string* error) const {
-  std::ostringstream s;
+  using check::Fail;
+  using check::Num;
   if (!(max_scale_ratio > 0.0) || !std::isfinite(max_scale_ratio)) {
-    s << "max_scale_ratio = " << max_scale_ratio << " must be > 0";
-  } else if (!(max_flat_share > 0.0 && max_flat_share <= 1.0)) {
-    s << "max_flat_share = " << max_flat_share << " must be in (0, 1]";
-  } else if (window_radius < 0 || window_radius > 64) {
-    s << "window_radius = " << window_radius << " must be in [0, 64]";
+    return Fail(error,
+                "max_scale_ratio = " + Num(max_scale_ratio) + " must be > 0");
   }
-  if (error != nullptr) *error = s.str();
-  return s.str().empty();
+  if (!(max_flat_share > 0.0 && max_flat_share <= 1.0)) {
+    return Fail(error, "max_flat_share = " + Num(max_flat_share) +
+                           " must be in (0, 1]");
+  }
+  if (window_radius < 0 || window_radius > 64) {
+    return Fail(error, "window_radius = " + std::to_string(window_radius) +
+                           " must be in [0, 64]");
+  }
+  return true;
 }
 
 namespace {
@@ -179,10 +185,10 @@ PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
   return fit;
 }
 
-std::string VerdictWithFit(const std::string& verdict,
-                           const PhotometricFit& fit) {
-  if (fit.poor && (verdict == "effective" || verdict == "weak")) {
-    return "unexplained";
+FrameVerdict VerdictWithFit(FrameVerdict verdict, const PhotometricFit& fit) {
+  if (fit.poor &&
+      (verdict == FrameVerdict::kEffective || verdict == FrameVerdict::kWeak)) {
+    return FrameVerdict::kUnexplained;
   }
   return verdict;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "solver/elevation_problem.h"
+#include "solver/frame_verdict.h"
 #include "solver/gain_field.h"
 #include "solver/inverse_warp.h"
 #include "solver/warp_cache.h"
@@ -66,8 +67,7 @@ PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
 // model cannot explain (fit.poor) is "unexplained" instead of "effective"
 // or "weak" (its elevation is not to be trusted however well the motion
 // observes it); "degenerate" stays (a flat map then fits as well).
-std::string VerdictWithFit(const std::string& verdict,
-                           const PhotometricFit& fit);
+FrameVerdict VerdictWithFit(FrameVerdict verdict, const PhotometricFit& fit);
 
 }  // namespace fls3d
 

@@ -45,11 +45,15 @@ TEST(PhotometricFitTest, TruthFitsAndForeignSourcesDoNot) {
 TEST(PhotometricFitTest, VerdictNeverEffectiveWhenPoor) {
   PhotometricFit fit;
   fit.poor = true;
-  EXPECT_EQ(VerdictWithFit("effective", fit), "unexplained");
-  EXPECT_EQ(VerdictWithFit("weak", fit), "unexplained");
-  EXPECT_EQ(VerdictWithFit("degenerate", fit), "degenerate");
+  EXPECT_EQ(VerdictWithFit(FrameVerdict::kEffective, fit),
+            FrameVerdict::kUnexplained);
+  EXPECT_EQ(VerdictWithFit(FrameVerdict::kWeak, fit),
+            FrameVerdict::kUnexplained);
+  EXPECT_EQ(VerdictWithFit(FrameVerdict::kDegenerate, fit),
+            FrameVerdict::kDegenerate);
   fit.poor = false;
-  EXPECT_EQ(VerdictWithFit("effective", fit), "effective");
+  EXPECT_EQ(VerdictWithFit(FrameVerdict::kEffective, fit),
+            FrameVerdict::kEffective);
 }
 
 TEST(PhotometricFitTest, CheckNamesTheField) {

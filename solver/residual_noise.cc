@@ -117,7 +117,7 @@ double PoolingInflation(const ResidualNoise& noise, double num_pooled) {
 }
 
 void MeasureResidualNoise(const ElevationProblemData& data,
-                          const std::vector<int>& index,
+                          const UnknownIndex& index,
                           const std::vector<double>& phi,
                           const WarpCache& cache, ResidualNoise* noise) {
   const SonarModel& sonar = *data.sonar;

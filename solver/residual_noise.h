@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "solver/elevation_problem.h"
+#include "solver/unknown_index.h"
 #include "solver/warp_cache.h"
 
 namespace fls3d {
@@ -56,10 +57,10 @@ struct ResidualNoise {
 // the largest block, and kept in [1, B²].
 double PoolingInflation(const ResidualNoise& noise, double num_pooled);
 
-// `index` maps image pixels (row-major) to unknowns (-1: not solved), `phi`
-// holds the unknowns [rad] and `cache` their current warps (Update()d).
+// `index` maps image pixels to unknowns, `phi` holds the unknowns [rad]
+// and `cache` their current warps (Update()d).
 void MeasureResidualNoise(const ElevationProblemData& data,
-                          const std::vector<int>& index,
+                          const UnknownIndex& index,
                           const std::vector<double>& phi,
                           const WarpCache& cache, ResidualNoise* noise);
 

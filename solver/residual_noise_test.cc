@@ -38,7 +38,7 @@ class ResidualNoiseTest : public ::testing::Test {
         }
       }
     }
-    std::vector<int> index;
+    UnknownIndex index;
     std::vector<double> phi;
     testing::UnknownsAtTruth(data_, truth, &index, &phi);
     ElevationObjective objective(ElevationSolverOptions(), data_, index, phi);

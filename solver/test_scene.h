@@ -13,6 +13,7 @@
 #include "solver/motion_field.h"
 #include "solver/rigid_motion.h"
 #include "solver/sonar_model.h"
+#include "solver/unknown_index.h"
 
 namespace fls3d {
 namespace testing {
@@ -97,16 +98,16 @@ inline void MakePlaneTriplet(const SonarModel& sonar, const Twist& twist,
   }
 }
 
-// The unknowns of a diagnosis at the truth: `index` (row-major, -1 = not
-// solved) over the mask pixels with a finite truth, `phi` their truth.
+// The unknowns of a diagnosis at the truth: `index` over the mask pixels
+// with a finite truth, `phi` their truth.
 inline void UnknownsAtTruth(const ElevationProblemData& data,
-                            const Image& truth, std::vector<int>* index,
+                            const Image& truth, UnknownIndex* index,
                             std::vector<double>* phi) {
-  index->assign(truth.size(), -1);
+  *index = UnknownIndex(truth.rows(), truth.cols());
   phi->clear();
   for (size_t p = 0; p < truth.size(); ++p) {
     if (!data.mask[p] || !std::isfinite(truth.data()[p])) continue;
-    (*index)[p] = static_cast<int>(phi->size());
+    index->Add(p);
     phi->push_back(truth.data()[p]);
   }
 }
