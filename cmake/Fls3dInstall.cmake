@@ -36,6 +36,7 @@ fls3d_public_library(fls3d_solver solver HEADERS
   solver/elevation_problem.h
   solver/elevation_solver.h
   solver/elevation_sweep.h
+  solver/frame_verdict.h
   solver/image.h
   solver/motion_field.h
   solver/motion_field_sweep.h

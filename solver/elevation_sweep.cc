@@ -74,9 +74,15 @@ void FindSeenPixels(const ElevationSweepOptions& options,
   });
 }
 
-void SweepElevation(const ElevationSweepOptions& options,
-                    const ElevationProblemData& data,
-                    ElevationSweepResult* result) {
+namespace {
+
+// Per mask pixel p and hypothesis k, cost[p * K + k]: the mean photometric
+// L1 error over the sources that see the pixel at φ_k; a hypothesis no
+// source sees costs the largest possible error, so that it loses against
+// any seen one but the pixel is still defined. Counts the seen hypotheses.
+std::vector<float> HypothesisCosts(const ElevationSweepOptions& options,
+                                   const ElevationProblemData& data,
+                                   std::vector<int>* num_valid_hypotheses) {
   const SonarModel& sonar = *data.sonar;
   const int rows = sonar.rows(), cols = sonar.cols();
   const int k_count = options.num_hypotheses;
@@ -86,12 +92,10 @@ void SweepElevation(const ElevationSweepOptions& options,
   for (const ElevationSource& s : data.sources) {
     warps.emplace_back(sonar, s.source_from_target);
   }
-  // A hypothesis no source sees costs the largest possible L1 error, so that
-  // it loses against any seen one but the pixel is still defined.
   constexpr float kUnseenCost = 1.0f;
   const size_t n = static_cast<size_t>(rows) * cols;
   std::vector<float> cost(n * k_count, kUnseenCost);
-  result->num_valid_hypotheses.assign(n, 0);
+  num_valid_hypotheses->assign(n, 0);
   ParallelRows(rows, options.num_threads, [&](int i) {
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;
@@ -111,14 +115,23 @@ void SweepElevation(const ElevationSweepOptions& options,
         }
         if (seen > 0) {
           cost[p * k_count + k] = static_cast<float>(sum / seen);
-          ++result->num_valid_hypotheses[p];
+          ++(*num_valid_hypotheses)[p];
         }
       }
     }
   });
-  // Box aggregation over mask pixels: separable sums, rows then columns.
+  return cost;
+}
+
+// The costs summed along each row over the window's columns (mask pixels
+// only): the first pass of the separable box aggregation.
+std::vector<float> SumAlongRows(const ElevationSweepOptions& options,
+                                const ElevationProblemData& data,
+                                const std::vector<float>& cost) {
+  const int rows = data.sonar->rows(), cols = data.sonar->cols();
+  const int k_count = options.num_hypotheses;
   const int radius = options.window_radius;
-  std::vector<float> horizontal(n * k_count, 0.0f);
+  std::vector<float> horizontal(cost.size(), 0.0f);
   ParallelRows(rows, options.num_threads, [&](int i) {
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;
@@ -133,9 +146,42 @@ void SweepElevation(const ElevationSweepOptions& options,
       }
     }
   });
+  return horizontal;
+}
+
+// The hypothesis of least window cost, refined by the parabola through its
+// neighbours' costs: its index in hypothesis steps, fractional.
+double SubStepMinimum(const std::vector<float>& window) {
+  const int k_count = static_cast<int>(window.size());
+  const int best = static_cast<int>(
+      std::min_element(window.begin(), window.end()) - window.begin());
+  double offset = 0.0;
+  if (best > 0 && best < k_count - 1) {
+    const double a = window[best - 1], b = window[best], c = window[best + 1];
+    const double curvature = a - 2.0 * b + c;
+    if (curvature > 0.0) offset = 0.5 * (a - c) / curvature;
+  }
+  return best + offset;
+}
+
+}  // namespace
+
+void SweepElevation(const ElevationSweepOptions& options,
+                    const ElevationProblemData& data,
+                    ElevationSweepResult* result) {
+  const SonarModel& sonar = *data.sonar;
+  const int rows = sonar.rows(), cols = sonar.cols();
+  const int k_count = options.num_hypotheses;
+  const double bound = sonar.max_elevation_rad();
+  const double step = 2.0 * bound / (k_count - 1);
+  const std::vector<float> cost =
+      HypothesisCosts(options, data, &result->num_valid_hypotheses);
+  // Box aggregation over mask pixels: separable sums, rows then columns.
+  const std::vector<float> horizontal = SumAlongRows(options, data, cost);
+  const int radius = options.window_radius;
   result->elevation_rad =
       Image(rows, cols, std::numeric_limits<float>::quiet_NaN());
-  result->seen.assign(n, 0);
+  result->seen.assign(static_cast<size_t>(rows) * cols, 0);
   ParallelRows(rows, options.num_threads, [&](int i) {
     std::vector<float> window(k_count);
     for (int j = 0; j < cols; ++j) {
@@ -150,16 +196,7 @@ void SweepElevation(const ElevationSweepOptions& options,
           window[k] += horizontal[q * k_count + k];
         }
       }
-      const int best = static_cast<int>(
-          std::min_element(window.begin(), window.end()) - window.begin());
-      double offset = 0.0;
-      if (best > 0 && best < k_count - 1) {
-        const double a = window[best - 1], b = window[best],
-                     c = window[best + 1];
-        const double curvature = a - 2.0 * b + c;
-        if (curvature > 0.0) offset = 0.5 * (a - c) / curvature;
-      }
-      const double phi = -bound + (best + offset) * step;
+      const double phi = -bound + SubStepMinimum(window) * step;
       result->elevation_rad(i, j) =
           static_cast<float>(std::min(std::max(phi, -bound), bound));
       result->seen[p] = 1;
