@@ -12,6 +12,7 @@
 #include "solver/check_error.h"
 #include "solver/elevation_objective.h"
 #include "solver/elevation_pyramid.h"
+#include "solver/enum_names.h"
 #include "solver/inverse_warp.h"
 #include "solver/motion_posterior.h"
 #include "solver/photometric_cost.h"
@@ -55,31 +56,24 @@ bool RefinedMotions(ElevationObjective* objective, ElevationSolution* solution,
 
 }  // namespace
 
+namespace {
+
+// In the order of the Check() message before the enum (sparse first).
+constexpr EnumNames<LinearSolver, 3> kLinearSolverNames = {{
+    {LinearSolver::kSparseNormalCholesky, "sparse_normal_cholesky"},
+    {LinearSolver::kEigenSparseNormalCholesky, "eigen_sparse_normal_cholesky"},
+    {LinearSolver::kCgnr, "cgnr"},
+}};
+
+}  // namespace
+
 const char* ToString(LinearSolver solver) {
-  switch (solver) {
-    case LinearSolver::kEigenSparseNormalCholesky:
-      return "eigen_sparse_normal_cholesky";
-    case LinearSolver::kSparseNormalCholesky:
-      return "sparse_normal_cholesky";
-    case LinearSolver::kCgnr:
-      return "cgnr";
-  }
-  return "unknown";
+  return NameOf(kLinearSolverNames, solver);
 }
 
 bool LinearSolverFromString(const std::string& name, LinearSolver* solver,
                             std::string* error) {
-  for (LinearSolver s :
-       {LinearSolver::kEigenSparseNormalCholesky,
-        LinearSolver::kSparseNormalCholesky, LinearSolver::kCgnr}) {
-    if (name == ToString(s)) {
-      *solver = s;
-      return true;
-    }
-  }
-  return Fail(error, "linear_solver = '" + name +
-                         "' must be 'sparse_normal_cholesky', "
-                         "'eigen_sparse_normal_cholesky' or 'cgnr'");
+  return ValueOf(kLinearSolverNames, "linear_solver", name, solver, error);
 }
 
 namespace {

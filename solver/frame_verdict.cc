@@ -1,36 +1,24 @@
 #include "solver/frame_verdict.h"
 
-#include "solver/check_error.h"
+#include "solver/enum_names.h"
 
 namespace fls3d {
+namespace {
 
-const char* ToString(FrameVerdict verdict) {
-  switch (verdict) {
-    case FrameVerdict::kDegenerate:
-      return "degenerate";
-    case FrameVerdict::kWeak:
-      return "weak";
-    case FrameVerdict::kEffective:
-      return "effective";
-    case FrameVerdict::kUnexplained:
-      return "unexplained";
-  }
-  return "unknown";
-}
+constexpr EnumNames<FrameVerdict, 4> kNames = {{
+    {FrameVerdict::kDegenerate, "degenerate"},
+    {FrameVerdict::kWeak, "weak"},
+    {FrameVerdict::kEffective, "effective"},
+    {FrameVerdict::kUnexplained, "unexplained"},
+}};
+
+}  // namespace
+
+const char* ToString(FrameVerdict verdict) { return NameOf(kNames, verdict); }
 
 bool FrameVerdictFromString(const std::string& name, FrameVerdict* verdict,
                             std::string* error) {
-  for (FrameVerdict v :
-       {FrameVerdict::kDegenerate, FrameVerdict::kWeak,
-        FrameVerdict::kEffective, FrameVerdict::kUnexplained}) {
-    if (name == ToString(v)) {
-      *verdict = v;
-      return true;
-    }
-  }
-  return check::Fail(error, "verdict = '" + name +
-                                "' must be 'degenerate', 'weak', 'effective' "
-                                "or 'unexplained'");
+  return ValueOf(kNames, "verdict", name, verdict, error);
 }
 
 }  // namespace fls3d

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solver/check_error.h"
+#include "solver/enum_names.h"
 
 namespace fls3d {
 namespace {
@@ -119,29 +120,23 @@ SensitivitySummary Summarize(const SonarModel& sonar, const Twist& twist,
 
 }  // namespace
 
+namespace {
+
+constexpr EnumNames<MotionVerdict, 3> kVerdictNames = {{
+    {MotionVerdict::kDegenerate, "degenerate"},
+    {MotionVerdict::kWeak, "weak"},
+    {MotionVerdict::kEffective, "effective"},
+}};
+
+}  // namespace
+
 const char* ToString(MotionVerdict verdict) {
-  switch (verdict) {
-    case MotionVerdict::kDegenerate:
-      return "degenerate";
-    case MotionVerdict::kWeak:
-      return "weak";
-    case MotionVerdict::kEffective:
-      return "effective";
-  }
-  return "unknown";
+  return NameOf(kVerdictNames, verdict);
 }
 
 bool MotionVerdictFromString(const std::string& name, MotionVerdict* verdict,
                              std::string* error) {
-  for (MotionVerdict v : {MotionVerdict::kDegenerate, MotionVerdict::kWeak,
-                          MotionVerdict::kEffective}) {
-    if (name == ToString(v)) {
-      *verdict = v;
-      return true;
-    }
-  }
-  return Fail(error, "verdict = '" + name +
-                         "' must be 'degenerate', 'weak' or 'effective'");
+  return ValueOf(kVerdictNames, "verdict", name, verdict, error);
 }
 
 const char* TwistComponentName(int component) {
