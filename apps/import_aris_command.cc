@@ -1,6 +1,6 @@
 // fls3d import-aris: converts a Sound Metrics ARIS recording into a sequence
 // folder (FORMAT.md; mapping and extensions in docs/aris_import.md). The work
-// lives in io/aris_import.h; this file parses flags and reports.
+// lives in aris/aris_import.h; this file parses flags and reports.
 #include <gflags/gflags.h>
 
 #include <charconv>
@@ -10,7 +10,7 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/model_flag.h"
-#include "io/aris_import.h"
+#include "aris/aris_import.h"
 
 DEFINE_string(input, "", "The .aris recording to import.");
 DEFINE_int32(range_bins, 0,

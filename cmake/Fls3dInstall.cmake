@@ -76,10 +76,10 @@ fls3d_public_library(fls3d_io io HEADERS
   io/triplet_problem.h
   io/triplets_csv.h)
 fls3d_public_library(fls3d_aris aris HEADERS
-  io/aris_beam_table.h
-  io/aris_file.h
-  io/aris_import.h
-  io/tum_poses.h)
+  aris/aris_beam_table.h
+  aris/aris_file.h
+  aris/aris_import.h
+  aris/tum_poses.h)
 fls3d_public_library(fls3d_datasets datasets HEADERS
   datasets/albedo.h
   datasets/dataset_generator.h

@@ -23,7 +23,7 @@ set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
 # The code under test, with the coverage libFuzzer steers by.
 add_library(fuzz_parsers STATIC
-  ${ROOT}/io/aris_file.cc
+  ${ROOT}/aris/aris_file.cc
   ${ROOT}/io/atomic_file.cc
   ${ROOT}/io/frames_csv.cc
   ${ROOT}/io/label_manifest.cc
@@ -32,7 +32,7 @@ add_library(fuzz_parsers STATIC
   ${ROOT}/io/png_image.cc
   ${ROOT}/io/sonar_json.cc
   ${ROOT}/io/triplets_csv.cc
-  ${ROOT}/io/tum_poses.cc
+  ${ROOT}/aris/tum_poses.cc
   ${ROOT}/solver/rigid_motion.cc
   ${ROOT}/solver/sonar_model.cc
   ${ROOT}/datasets/recipe.cc

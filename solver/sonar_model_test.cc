@@ -137,7 +137,7 @@ TEST(SonarModelTest, PixelRoundTripAris3000BeamTable) {
   SonarGeometry g;
   g.beam_angles_deg = ReadBeamCentres("beam_angles_ARIS3000_128.csv");
   ASSERT_EQ(g.beam_angles_deg.size(), 128u);
-  // The table's outer beam edges (io/aris_beam_table_test.cc): its outer
+  // The table's outer beam edges (aris/aris_beam_table_test.cc): its outer
   // centres (+-15.007 deg) lie outside the nominal 30 deg field of view.
   g.azimuth_fov_deg = 15.1306 + 15.1218;
   const SonarModel sonar(g);

@@ -1,4 +1,4 @@
-#include "io/aris_import.h"
+#include "aris/aris_import.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "io/tum_poses.h"
+#include "aris/tum_poses.h"
 
 namespace fls3d {
 namespace {

@@ -1,4 +1,4 @@
-#include "io/aris_import.h"
+#include "aris/aris_import.h"
 
 #include <charconv>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "io/csv_table.h"
 #include "io/pictures.h"
 #include "io/sequence.h"
-#include "io/tum_poses.h"
+#include "aris/tum_poses.h"
 #include "solver/bilinear_sampler.h"
 
 namespace fls3d {

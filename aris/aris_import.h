@@ -4,15 +4,15 @@
 //   PlanArisImport   reads the file layout and every selected frame header,
 //                    the beam table and the poses; writes nothing.
 //   WriteArisImport  reads the samples frame by frame and writes the folder.
-#ifndef FLS3D_IO_ARIS_IMPORT_H_
-#define FLS3D_IO_ARIS_IMPORT_H_
+#ifndef FLS3D_ARIS_ARIS_IMPORT_H_
+#define FLS3D_ARIS_ARIS_IMPORT_H_
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "io/aris_beam_table.h"
-#include "io/aris_file.h"
+#include "aris/aris_beam_table.h"
+#include "aris/aris_file.h"
 #include "io/frames_csv.h"
 #include "solver/image.h"
 #include "solver/sonar_model.h"
@@ -76,4 +76,4 @@ bool WriteArisImport(const ArisImportPlan& plan,
 
 }  // namespace fls3d
 
-#endif  // FLS3D_IO_ARIS_IMPORT_H_
+#endif  // FLS3D_ARIS_ARIS_IMPORT_H_

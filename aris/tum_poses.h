@@ -2,8 +2,8 @@
 // whitespace-separated, '#' comments), used to give imported recordings real
 // poses. Each pose is taken as world_from_sonar (FORMAT.md): it must describe
 // the sonar's own frame, not a vehicle's.
-#ifndef FLS3D_IO_TUM_POSES_H_
-#define FLS3D_IO_TUM_POSES_H_
+#ifndef FLS3D_ARIS_TUM_POSES_H_
+#define FLS3D_ARIS_TUM_POSES_H_
 
 #include <string>
 #include <vector>
@@ -31,4 +31,4 @@ int NearestPose(const std::vector<TimedPose>& poses, double time_s,
 
 }  // namespace fls3d
 
-#endif  // FLS3D_IO_TUM_POSES_H_
+#endif  // FLS3D_ARIS_TUM_POSES_H_

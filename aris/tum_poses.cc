@@ -1,4 +1,4 @@
-#include "io/tum_poses.h"
+#include "aris/tum_poses.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "io/aris_beam_table.h"
+#include "aris/aris_beam_table.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "io/aris_file.h"
+#include "aris/aris_file.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -11,8 +11,8 @@
 // Beam order in our images (docs/aris_import.md): column j holds ARIS beam
 // (beams − 1 − j), so the right-most beam is the right-most column and a fan
 // view (x up, positive azimuth to the right) shows the scene unmirrored.
-#ifndef FLS3D_IO_ARIS_FILE_H_
-#define FLS3D_IO_ARIS_FILE_H_
+#ifndef FLS3D_ARIS_ARIS_FILE_H_
+#define FLS3D_ARIS_ARIS_FILE_H_
 
 #include <cstdint>
 #include <string>
@@ -103,4 +103,4 @@ bool ReadArisFrameImage(const ArisFile& file, int64_t position, Image* image,
 
 }  // namespace fls3d
 
-#endif  // FLS3D_IO_ARIS_FILE_H_
+#endif  // FLS3D_ARIS_ARIS_FILE_H_

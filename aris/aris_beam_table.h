@@ -11,8 +11,8 @@
 //   beam_angles_deg[j] = −center_deg[beams − 1 − j],
 // strictly increasing in j. With +y to the right and z = x × y, +z points
 // down: a positive elevation is below the sonar's horizontal plane.
-#ifndef FLS3D_IO_ARIS_BEAM_TABLE_H_
-#define FLS3D_IO_ARIS_BEAM_TABLE_H_
+#ifndef FLS3D_ARIS_ARIS_BEAM_TABLE_H_
+#define FLS3D_ARIS_ARIS_BEAM_TABLE_H_
 
 #include <string>
 #include <vector>
@@ -77,4 +77,4 @@ bool ApplyArisBeamTable(const ArisBeamTable& table, int num_beams,
 
 }  // namespace fls3d
 
-#endif  // FLS3D_IO_ARIS_BEAM_TABLE_H_
+#endif  // FLS3D_ARIS_ARIS_BEAM_TABLE_H_

@@ -5,7 +5,7 @@
 // Regenerate by pasting each file between the R"csv( )csv" delimiters.
 #include <string>
 
-#include "io/aris_beam_table.h"
+#include "aris/aris_beam_table.h"
 
 namespace fls3d {
 namespace {
