@@ -59,10 +59,12 @@ endif()
 # testdata/README.md), so that the tests need nothing beside the clone.
 set(FLS3D_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/testdata")
 
+add_subdirectory(util)
 add_subdirectory(solver)
 add_subdirectory(eval)
 add_subdirectory(io)
 add_subdirectory(aris)
+add_subdirectory(writers)
 add_subdirectory(datasets)
 add_subdirectory(label)
 if(FLS3D_WITH_TORCH)
@@ -74,8 +76,9 @@ if(FLS3D_WITH_TORCH)
     message(FATAL_ERROR "FLS3D_WITH_TORCH and FLS3D_SANITIZE: Debian's "
                         "libtorch is not built for AddressSanitizer")
   endif()
-  add_subdirectory(distill)
 endif()
+# Always: distill/'s training state builds (and is tested) without LibTorch.
+add_subdirectory(distill)
 add_subdirectory(apps)
 if(FLS3D_WITH_PYTHON)
   add_subdirectory(python)

@@ -17,7 +17,7 @@ add_executable(fls3d
   solve_command.cc
   eval_command.cc
 )
-target_link_libraries(fls3d PRIVATE fls3d_datasets fls3d_aris fls3d_io fls3d_solver gflags)
+target_link_libraries(fls3d PRIVATE fls3d_datasets fls3d_aris fls3d_writers fls3d_io fls3d_solver gflags)
 target_link_libraries(fls3d PRIVATE fls3d_eval)
 target_link_libraries(fls3d PRIVATE fls3d_label)
 if(FLS3D_WITH_TORCH)

@@ -11,12 +11,12 @@
 #include "apps/frame_solution.h"
 #include "apps/motion_flags.h"
 #include "io/atomic_file.h"
-#include "io/diagnosis_outputs.h"
 #include "io/elevation_map.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_diagnosis.h"
 #include "solver/motion_observability.h"
+#include "writers/diagnosis_outputs.h"
 
 DEFINE_string(solution, "",
               "Folder of an earlier `fls3d solve` (NAME.elevation.npy); "

@@ -14,8 +14,8 @@
 #include "eval/frame_metrics.h"
 #include "io/atomic_file.h"
 #include "io/elevation_map.h"
-#include "io/eval_outputs.h"
 #include "io/sequence.h"
+#include "writers/eval_outputs.h"
 
 DEFINE_string(predictions, "",
               "Folder of predicted NAME.elevation.npy maps (fls3d solve "

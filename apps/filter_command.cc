@@ -13,6 +13,7 @@
 #include "apps/common_flags.h"
 #include "apps/frame_solution.h"
 #include "io/atomic_file.h"
+#include "io/csv_table.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_diagnosis.h"
@@ -79,11 +80,9 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
                            &diagnosis, &error)) {
       std::cerr << "fls3d filter: error: frame " << triplet.target << ": "
                 << error << std::endl;
-      // Kept in the table with its error (quoted; no commas inside).
-      for (char& c : error) {
-        if (c == ',' || c == '\n' || c == '"') c = ' ';
-      }
-      csv << triplet.target << ",,failed,,,,," << error << "\n";
+      // Kept in the table with its error (an RFC 4180 field).
+      csv << csv::CsvField(triplet.target) << ",,failed,,,,,"
+          << csv::CsvField(error) << "\n";
       ++counts["failed"];
       ++failures;
       continue;
@@ -93,7 +92,7 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
     std::string component, motion_verdict;
     DominantMotion(AnalyzeSourceMotions(data.problem), &component,
                    &motion_verdict);
-    csv << triplet.target << "," << std::setprecision(6)
+    csv << csv::CsvField(triplet.target) << "," << std::setprecision(6)
         << diagnosis.observable_fraction << "," << ToString(diagnosis.verdict)
         << "," << component << "," << motion_verdict << ","
         << diagnosis.effective_rank << "," << diagnosis.num_pixels << ",\n";

@@ -15,9 +15,9 @@
 #include "distill/eae_net.h"
 #include "distill/network_inference.h"
 #include "io/atomic_file.h"
-#include "io/network_outputs.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
+#include "writers/network_outputs.h"
 
 namespace fls3d {
 

@@ -14,13 +14,13 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "io/atomic_file.h"
-#include "io/motion_verdict.h"
 #include "io/pictures.h"
 #include "io/sonar_json.h"
 #include "solver/motion_field.h"
 #include "solver/motion_field_sweep.h"
 #include "solver/motion_observability.h"
 #include "solver/sonar_model.h"
+#include "writers/motion_verdict.h"
 
 DEFINE_string(sonar, "",
               "sonar.json for ρ and γ; empty = the built-in ARIS Explorer "

@@ -12,9 +12,9 @@
 #include "apps/solver_flags.h"
 #include "io/atomic_file.h"
 #include "io/sequence.h"
-#include "io/solve_outputs.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_solver.h"
+#include "writers/solve_outputs.h"
 
 DEFINE_double(beta, 0.3, "SSIM share of the reconstruction loss (Eq. 15).");
 DEFINE_double(lambda_r, 2.0, "Reconstruction weight λ_r (Eq. 17).");

@@ -10,7 +10,6 @@ namespace fls3d {
 
 bool ParseArisBeamTable(const std::string& text, const std::string& source,
                         ArisBeamTable* table, std::string* error) {
-  namespace csv = csv_internal;
   const std::vector<std::string> columns = {"beam", "center_deg", "left_deg",
                                             "right_deg"};
   csv::CsvTable csv_table;

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "aris/tum_poses.h"
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
 #include "io/pictures.h"
 #include "io/sequence.h"
-#include "aris/tum_poses.h"
 #include "solver/bilinear_sampler.h"
 
 namespace fls3d {
@@ -130,13 +130,14 @@ std::string FormatFloat(float value) {
 }
 
 std::string ArisFramesCsv(const ArisImportPlan& plan) {
-  using csv_internal::FormatDouble;
+  using csv::FormatDouble;
   std::string text =
       "name,frame_index,time_s,depth_m,pitch_deg,roll_deg,heading_deg,"
       "sonar_pan_deg,sonar_tilt_deg,sonar_roll_deg\n";
   for (size_t k = 0; k < plan.frames.size(); ++k) {
     const ArisFrameHeader& h = plan.frames[k];
-    text += plan.poses[k].name + "," + std::to_string(h.frame_index) + "," +
+    text += csv::CsvField(plan.poses[k].name) + "," +
+            std::to_string(h.frame_index) + "," +
             FormatDouble(h.frame_time_s());
     for (float v : {h.depth_m, h.pitch_deg, h.roll_deg, h.heading_deg,
                     h.sonar_pan_deg, h.sonar_tilt_deg, h.sonar_roll_deg}) {

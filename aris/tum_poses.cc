@@ -36,8 +36,8 @@ bool ReadTumPoses(const std::string& path, std::vector<TimedPose>* poses,
     }
     double v[8];
     for (int i = 0; i < 8; ++i) {
-      if (!csv_internal::ParseFiniteDouble(fields[i], path, line_number,
-                                           kFields[i], &v[i], error)) {
+      if (!csv::ParseFiniteDouble(fields[i], path, line_number, kFields[i],
+                                  &v[i], error)) {
         return false;
       }
     }

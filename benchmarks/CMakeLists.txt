@@ -5,7 +5,7 @@ fls3d_add_benchmark(NAME bench_simulator
 
 fls3d_add_benchmark(NAME bench_solver
   SOURCES solver_benchmark.cc
-  LIBS fls3d_datasets fls3d_io fls3d_solver)
+  LIBS fls3d_datasets fls3d_writers fls3d_io fls3d_solver)
 target_compile_definitions(bench_solver PRIVATE
   FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -23,7 +23,7 @@ target_compile_definitions(bench_micro PRIVATE
 # The paper's Table II: simulate, solve and evaluate the six basic motions
 # (a plain program: one timed run of the pipeline, a table as its result).
 add_executable(table2 table2.cc)
-target_link_libraries(table2 PRIVATE fls3d_datasets fls3d_io fls3d_eval
+target_link_libraries(table2 PRIVATE fls3d_datasets fls3d_writers fls3d_io fls3d_eval
   fls3d_solver gflags)
 target_compile_definitions(table2 PRIVATE
   FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -44,7 +44,7 @@ target_compile_definitions(robustness_matrix PRIVATE
 # fls3d diagnose's speed goal (issue 5): <= 3 s at 512x128.
 fls3d_add_benchmark(NAME bench_diagnosis
   SOURCES diagnosis_benchmark.cc
-  LIBS fls3d_datasets fls3d_io fls3d_solver)
+  LIBS fls3d_datasets fls3d_writers fls3d_io fls3d_solver)
 target_compile_definitions(bench_diagnosis PRIVATE
   FLS3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

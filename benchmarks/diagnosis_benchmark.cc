@@ -13,9 +13,9 @@
 #include <filesystem>
 
 #include "benchmarks/bench_sequence.h"
-#include "io/diagnosis_outputs.h"
 #include "solver/elevation_diagnosis.h"
 #include "solver/elevation_solver.h"
+#include "writers/diagnosis_outputs.h"
 
 namespace fls3d {
 namespace {
@@ -48,9 +48,9 @@ void BM_DiagnoseTriplet(benchmark::State& state) {
                             loaded->data.truth_elevation_rad, &at_truth,
                             &error))
         << error;
-    calibration = CalibrateSigma(solution.elevation_rad,
-                                 loaded->data.truth_elevation_rad,
-                                 diagnosis.sigma_rad);
+    calibration =
+        CalibrateSigma(solution.elevation_rad, loaded->data.truth_elevation_rad,
+                       diagnosis.sigma_rad);
     DiagnosisContext context;
     context.at_truth = &at_truth;
     context.calibration = &calibration;

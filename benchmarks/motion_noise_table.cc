@@ -30,6 +30,7 @@
 #include "io/triplet_problem.h"
 #include "solver/elevation_solver.h"
 #include "solver/motion_block.h"
+#include "util/statistics.h"
 
 DEFINE_int32(triplets, 5, "Test triplets per motion.");
 DEFINE_string(motions, "wx,tz", "Comma-separated recipe names.");
@@ -51,12 +52,6 @@ double Now() {
   return std::chrono::duration<double>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::vector<std::string> Split(const std::string& s, char by) {
@@ -157,10 +152,11 @@ void RunMotion(const std::string& motion, const std::string& folder) {
     };
     std::printf("| %s | %s°, %s m | %.4f | %.4f | %s | %s | %.2f | %.2f |\n",
                 motion.c_str(), parts[0].c_str(), parts[1].c_str(),
-                Median(plain.mae), Median(refined.mae),
+                MedianWithoutNaN(plain.mae), MedianWithoutNaN(refined.mae),
                 components(before_sum, plain.motions).c_str(),
                 components(refined.error_sum, refined.motions).c_str(),
-                Median(plain.seconds), Median(refined.seconds));
+                MedianWithoutNaN(plain.seconds),
+                MedianWithoutNaN(refined.seconds));
     std::fflush(stdout);
   }
 }

@@ -33,6 +33,7 @@
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_solver.h"
+#include "util/statistics.h"
 
 DEFINE_int32(triplets, 5, "Test triplets per case.");
 DEFINE_string(motions, "wx,tz", "Comma-separated recipe names.");

@@ -38,11 +38,11 @@
 #include "datasets/recipe.h"
 #include "eval/frame_metrics.h"
 #include "io/atomic_file.h"
-#include "io/eval_outputs.h"
 #include "io/npy_file.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_solver.h"
+#include "writers/eval_outputs.h"
 
 DEFINE_int32(triplets, 3, "Test triplets per motion (ignored with --table1).");
 DEFINE_bool(table1, false,

@@ -31,6 +31,9 @@ function(fls3d_public_library target component)
   endforeach()
 endfunction()
 
+# util/ has no public header: exported only because the static libraries
+# above it link it.
+fls3d_public_library(fls3d_util util)
 fls3d_public_library(fls3d_solver solver HEADERS
   solver/elevation_diagnosis.h
   solver/elevation_problem.h
@@ -60,17 +63,11 @@ fls3d_public_library(fls3d_eval eval HEADERS
   eval/surface_polylines.h)
 fls3d_public_library(fls3d_io io HEADERS
   io/atomic_file.h
-  io/diagnosis_outputs.h
-  io/eval_outputs.h
   io/frames_csv.h
-  io/label_manifest.h
-  io/label_outputs.h
-  io/motion_verdict.h
   io/npy_file.h
   io/pictures.h
   io/png_image.h
   io/sequence.h
-  io/solve_outputs.h
   io/sonar_json.h
   io/surface_ply.h
   io/triplet_problem.h
@@ -80,6 +77,11 @@ fls3d_public_library(fls3d_aris aris HEADERS
   aris/aris_file.h
   aris/aris_import.h
   aris/tum_poses.h)
+fls3d_public_library(fls3d_writers writers HEADERS
+  writers/diagnosis_outputs.h
+  writers/eval_outputs.h
+  writers/motion_verdict.h
+  writers/solve_outputs.h)
 fls3d_public_library(fls3d_datasets datasets HEADERS
   datasets/albedo.h
   datasets/dataset_generator.h
@@ -94,8 +96,9 @@ fls3d_public_library(fls3d_datasets datasets HEADERS
   datasets/terrain.h)
 fls3d_public_library(fls3d_label label HEADERS
   label/label_frame.h
+  label/label_manifest.h
   label/label_merge.h
-  label/label_progress.h
+  label/label_outputs.h
   label/label_run.h
   label/shard.h)
 

@@ -5,7 +5,6 @@ add_library(fls3d_datasets
   motion_sampler.cc
   mount.cc
   noise.cc
-  parallel.cc
   random.cc
   recipe.cc
   scene.cc
@@ -17,7 +16,7 @@ add_library(fls3d_datasets
 target_include_directories(fls3d_datasets PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(fls3d_datasets
-  PUBLIC fls3d_solver fls3d_io Threads::Threads
+  PUBLIC fls3d_io fls3d_solver fls3d_util
   PRIVATE nlohmann_json::nlohmann_json)
 
 if(BUILD_TESTING)

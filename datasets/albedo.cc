@@ -6,7 +6,7 @@
 
 #include "datasets/noise.h"
 #include "datasets/random.h"
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

@@ -16,6 +16,7 @@
 #include "io/pictures.h"
 #include "io/sequence.h"
 #include "io/surface_ply.h"
+#include "util/timer.h"
 
 namespace fls3d {
 namespace {
@@ -142,6 +143,85 @@ bool WriteOneFrame(const Recipe& recipe, const SonarModel& sonar,
   return true;
 }
 
+// Refuses a folder that already holds a sequence, then makes the folders a
+// sequence needs (preview/ only when the recipe asks for previews).
+bool PrepareSequenceFolder(const Recipe& recipe, const std::string& output_dir,
+                           std::string* error) {
+  for (const char* file : {"sonar.json", "frames.csv", "images"}) {
+    if (Exists(JoinPath(output_dir, file))) {
+      *error = JoinPath(output_dir, file) +
+               ": already exists; refusing to overwrite a sequence (choose an "
+               "empty --output folder)";
+      return false;
+    }
+  }
+  for (const char* folder :
+       {"", "images", "masks", "elevation", "elevation_spread", "hits",
+        "surface", "preview"}) {
+    if (std::string(folder) == "preview" && recipe.preview_width_px == 0)
+      continue;
+    if (!MakeDirectories(JoinPath(output_dir, folder), error)) return false;
+  }
+  return true;
+}
+
+// What every triplet of one sequence shares.
+struct SequenceContext {
+  const Recipe& recipe;
+  const SonarModel& sonar;
+  const RendererOptions& renderer;
+  const std::string& output_dir;
+  uint64_t split_seed;
+  // Horizontal distance from the sonar to the middle of the imaged range on
+  // a flat seabed: the seabed is put at mount height below the sonar there.
+  double d_mid;
+};
+
+// Samples triplet i's pose and motions over `scene`, renders and writes its
+// three frames (and the target's sensed surface), and records their poses
+// in frames[3i..3i+2] and the triplet in *triplet.
+bool RenderTriplet(const SequenceContext& c, const Scene& scene, int i,
+                   std::vector<FramePose>* frames, Triplet* triplet,
+                   GenerateSummary* summary, std::string* error) {
+  const Recipe& recipe = c.recipe;
+  const double lo = recipe.pose_margin_m;
+  const double hi = recipe.terrain.extent_m - recipe.pose_margin_m;
+  const uint64_t sample_seed = DeriveSeed(c.split_seed, i);
+  Random random(sample_seed);
+  const double x = random.Uniform(lo, hi), y = random.Uniform(lo, hi);
+  const double yaw = random.Uniform(0.0, 2.0 * kPi);
+  const double ground = scene.terrain().Height(x + c.d_mid * std::cos(yaw),
+                                               y + c.d_mid * std::sin(yaw));
+  const Rigid3d world_from_target =
+      MountedPose(recipe.mount, x, y, yaw, ground);
+  const MotionSpec& motion = recipe.motions[i % recipe.motions.size()];
+  const Rigid3d prev_delta = SampleMotion(motion, &random);
+  const Rigid3d next_delta = SampleMotion(motion, &random);
+  const std::string base = IndexName(i);
+  const FrameOutput outputs[3] = {
+      {base + "_prev", world_from_target * prev_delta,
+       recipe.ground_truth_for_sources},
+      {base, world_from_target, true, true},
+      {base + "_next", world_from_target * next_delta,
+       recipe.ground_truth_for_sources}};
+  for (int f = 0; f < 3; ++f) {
+    RenderedFrame frame;
+    RenderSonarFrame(scene, c.sonar, outputs[f].world_from_sonar, c.renderer,
+                     &frame);
+    if (!WriteOneFrame(recipe, c.sonar, c.output_dir, outputs[f], frame,
+                       DeriveSeed(sample_seed, 100 + f), summary, error) ||
+        (outputs[f].surface &&
+         !WriteSensedSurface(scene, c.sonar, c.renderer, c.output_dir,
+                             outputs[f], error))) {
+      return false;
+    }
+    (*frames)[3 * i + f] =
+        FramePose{outputs[f].name, outputs[f].world_from_sonar};
+  }
+  *triplet = Triplet{base, base + "_prev", base + "_next"};
+  return true;
+}
+
 }  // namespace
 
 bool GenerateOptions::Check(std::string* error) const {
@@ -164,7 +244,7 @@ bool GenerateOptions::Check(std::string* error) const {
 bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
                       const std::string& output_dir, GenerateSummary* summary,
                       std::string* error) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   if (!options.Check(error) || !recipe.Check(error)) return false;
   const SplitSpec* split = recipe.FindSplit(options.split);
   if (split == nullptr) {
@@ -172,78 +252,37 @@ bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
              " is not defined in this recipe";
     return false;
   }
-  for (const char* file : {"sonar.json", "frames.csv", "images"}) {
-    if (Exists(JoinPath(output_dir, file))) {
-      *error = JoinPath(output_dir, file) +
-               ": already exists; refusing to overwrite a sequence (choose an "
-               "empty --output folder)";
-      return false;
-    }
-  }
-  for (const char* folder :
-       {"", "images", "masks", "elevation", "elevation_spread", "hits",
-        "surface", "preview"}) {
-    if (std::string(folder) == "preview" && recipe.preview_width_px == 0)
-      continue;
-    if (!MakeDirectories(JoinPath(output_dir, folder), error)) return false;
-  }
+  if (!PrepareSequenceFolder(recipe, output_dir, error)) return false;
   const int num_triplets = options.triplets > 0  ? options.triplets
                            : options.table1_size ? split->table1_triplets
                                                  : split->triplets;
   const SonarModel sonar(recipe.sonar);
   RendererOptions renderer = recipe.renderer;
   renderer.num_threads = options.num_threads;
-  // The seabed is put at mount height below the sonar under the middle of
-  // the imaged range (horizontal distance of that range on a flat seabed).
   const double r_mid =
       0.5 * (recipe.sonar.range_min_m + recipe.sonar.range_max_m);
-  const double d_mid = std::sqrt(std::max(
-      0.0, r_mid * r_mid - recipe.mount.height_m * recipe.mount.height_m));
+  const SequenceContext context{
+      recipe,
+      sonar,
+      renderer,
+      output_dir,
+      DeriveSeed(recipe.seed, SplitIndex(split->name)),
+      std::sqrt(std::max(
+          0.0, r_mid * r_mid - recipe.mount.height_m * recipe.mount.height_m))};
 
   std::vector<FramePose> frames(3 * num_triplets);
   std::vector<Triplet> triplets(num_triplets);
   *summary = GenerateSummary();
-  const uint64_t split_seed = DeriveSeed(recipe.seed, SplitIndex(split->name));
+  // Triplets take the split's terrains in turn; each terrain is built once.
   const int num_terrains = static_cast<int>(split->terrain_seeds.size());
   for (int t = 0; t < num_terrains && t < num_triplets; ++t) {
     const Scene scene =
         BuildScene(recipe, split->terrain_seeds[t], options.num_threads);
-    const double lo = recipe.pose_margin_m;
-    const double hi = recipe.terrain.extent_m - recipe.pose_margin_m;
     for (int i = t; i < num_triplets; i += num_terrains) {
-      const uint64_t sample_seed = DeriveSeed(split_seed, i);
-      Random random(sample_seed);
-      const double x = random.Uniform(lo, hi), y = random.Uniform(lo, hi);
-      const double yaw = random.Uniform(0.0, 2.0 * kPi);
-      const double ground = scene.terrain().Height(x + d_mid * std::cos(yaw),
-                                                   y + d_mid * std::sin(yaw));
-      const Rigid3d world_from_target =
-          MountedPose(recipe.mount, x, y, yaw, ground);
-      const MotionSpec& motion = recipe.motions[i % recipe.motions.size()];
-      const Rigid3d prev_delta = SampleMotion(motion, &random);
-      const Rigid3d next_delta = SampleMotion(motion, &random);
-      const std::string base = IndexName(i);
-      const FrameOutput outputs[3] = {
-          {base + "_prev", world_from_target * prev_delta,
-           recipe.ground_truth_for_sources},
-          {base, world_from_target, true, true},
-          {base + "_next", world_from_target * next_delta,
-           recipe.ground_truth_for_sources}};
-      for (int f = 0; f < 3; ++f) {
-        RenderedFrame frame;
-        RenderSonarFrame(scene, sonar, outputs[f].world_from_sonar, renderer,
-                         &frame);
-        if (!WriteOneFrame(recipe, sonar, output_dir, outputs[f], frame,
-                           DeriveSeed(sample_seed, 100 + f), summary, error) ||
-            (outputs[f].surface &&
-             !WriteSensedSurface(scene, sonar, renderer, output_dir, outputs[f],
-                                 error))) {
-          return false;
-        }
-        frames[3 * i + f] =
-            FramePose{outputs[f].name, outputs[f].world_from_sonar};
+      if (!RenderTriplet(context, scene, i, &frames, &triplets[i], summary,
+                         error)) {
+        return false;
       }
-      triplets[i] = Triplet{base, base + "_prev", base + "_next"};
     }
   }
   if (!WriteSequenceMetadata(output_dir, recipe.sonar, frames, triplets,
@@ -256,9 +295,7 @@ bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
     summary->signal_fraction /= summary->frames;
     summary->non_bijective_fraction /= summary->frames;
   }
-  summary->seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+  summary->seconds = stopwatch.ElapsedSeconds();
   return true;
 }
 

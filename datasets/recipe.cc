@@ -7,7 +7,7 @@
 
 #include "io/atomic_file.h"
 #include "io/sonar_json.h"
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "datasets/parallel.h"
-#include "solver/check_error.h"
+#include "util/check_error.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 namespace {

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <vector>
 
-#include "datasets/parallel.h"
-#include "solver/check_error.h"
+#include "util/check_error.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 namespace {
@@ -128,6 +128,113 @@ bool RendererOptions::Check(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// What every ray of a frame shares: the sonar's pose, the elevation fan and
+// the echo model's constants (sonar_renderer.h).
+struct RayFan {
+  RayFan(const SonarModel& sonar, const Rigid3d& world_from_sonar,
+         const RendererOptions& options)
+      : rotation(world_from_sonar.rotation.normalized().toRotationMatrix()),
+        origin(world_from_sonar.translation),
+        n(options.elevation_rays),
+        half_aperture(sonar.max_elevation_rad()),
+        d_phi(2.0 * half_aperture / n),
+        max_trace_m(sonar.geometry().range_max_m +
+                    2.0 * sonar.range_resolution_m()),
+        join_factor(d_phi / std::tan(DegToRad(options.min_graze_deg))),
+        absorption(-0.2 * options.absorption_db_per_m * std::log(10.0)),
+        n_minus_1(options.lambert_exponent - 1.0),
+        range_power(options.tvg_exponent - 2.0),
+        beam_sigma_rad(DegToRad(options.vertical_beam_sigma_deg)) {}
+
+  double BeamPattern(double elevation_rad) const {
+    if (!(beam_sigma_rad > 0.0)) return 1.0;
+    const double u = elevation_rad / beam_sigma_rad;
+    return std::exp(-0.5 * u * u);
+  }
+
+  // Traces the fan's n rays at `azimuth`: hit, range, surface and echo
+  // weight of each.
+  void Trace(const Scene& scene, double azimuth,
+             std::vector<RaySample>* rays) const {
+    for (int k = 0; k < n; ++k) {
+      RaySample& ray = (*rays)[k];
+      ray.elevation_rad = -half_aperture + (k + 0.5) * d_phi;
+      const Eigen::Vector3d dir =
+          rotation * PointFromPolar(1.0, azimuth, ray.elevation_rad);
+      RayHit hit;
+      ray.hit = scene.Intersect(origin, dir, max_trace_m, &hit);
+      if (!ray.hit) continue;
+      ray.surface_id = hit.surface_id;
+      ray.range_m = hit.range_m;
+      const double cos_incidence = std::max(0.0, -hit.normal.dot(dir));
+      ray.weight = hit.reflectivity * std::pow(cos_incidence, n_minus_1) *
+                   std::pow(hit.range_m, range_power) *
+                   std::exp(absorption * hit.range_m) *
+                   BeamPattern(ray.elevation_rad);
+    }
+  }
+
+  // Whether rays a and b hit one surface close enough to be one segment.
+  bool Joined(const RaySample& a, const RaySample& b) const {
+    return b.hit && b.surface_id == a.surface_id &&
+           std::abs(a.range_m - b.range_m) <=
+               0.5 * (a.range_m + b.range_m) * join_factor;
+  }
+
+  // Deposits one azimuth's traced rays: joined neighbours share their cells
+  // as a segment; the rest keep half a cell at their own range.
+  void Deposit(const std::vector<RaySample>& rays, double d_theta,
+               ColumnDepositor* depositor) const {
+    for (int k = 0; k < n; ++k) {
+      const RaySample& a = rays[k];
+      if (!a.hit) continue;
+      const double cell = d_theta * std::cos(a.elevation_rad) * d_phi;
+      const bool joined_below = k > 0 && Joined(a, rays[k - 1]);
+      const bool joined_above = k + 1 < n && Joined(a, rays[k + 1]);
+      if (joined_above) {
+        const RaySample& b = rays[k + 1];
+        const double mean_phi = 0.5 * (a.elevation_rad + b.elevation_rad);
+        const double energy =
+            0.5 * (a.weight + b.weight) * d_theta * std::cos(mean_phi) * d_phi;
+        depositor->Segment(a.range_m, a.elevation_rad, b.range_m,
+                           b.elevation_rad, energy);
+      } else {
+        depositor->Point(a.range_m, a.elevation_rad, 0.5 * a.weight * cell);
+      }
+      if (!joined_below) {
+        depositor->Point(a.range_m, a.elevation_rad, 0.5 * a.weight * cell);
+      }
+    }
+  }
+
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d origin;
+  int n;
+  double half_aperture, d_phi, max_trace_m, join_factor, absorption;
+  double n_minus_1, range_power, beam_sigma_rad;
+};
+
+// Column j of the frame from its bins: hit counts, intensity (energy times
+// `scale`, clipped at 1) and the energy-weighted elevation mean and spread.
+void WriteColumn(const ColumnBins& bins, int j, double gain, double scale,
+                 RenderedFrame* frame) {
+  for (int i = 0; i < frame->intensity.rows(); ++i) {
+    frame->hits(i, j) = static_cast<float>(bins.count[i]);
+    const double e = bins.energy[i];
+    if (!(e > 0.0)) continue;
+    frame->intensity(i, j) =
+        static_cast<float>(std::min(1.0, gain > 0 ? scale * e : 0.0));
+    const double mean = bins.phi[i] / e;
+    const double var = std::max(0.0, bins.phi2[i] / e - mean * mean);
+    frame->elevation_rad(i, j) = static_cast<float>(mean);
+    frame->elevation_spread_rad(i, j) = static_cast<float>(std::sqrt(var));
+  }
+}
+
+}  // namespace
+
 void RenderSonarFrame(const Scene& scene, const SonarModel& sonar,
                       const Rigid3d& world_from_sonar,
                       const RendererOptions& options, RenderedFrame* frame) {
@@ -139,99 +246,23 @@ void RenderSonarFrame(const Scene& scene, const SonarModel& sonar,
   frame->elevation_rad = Image(rows, cols, static_cast<float>(nan));
   frame->elevation_spread_rad = Image(rows, cols, static_cast<float>(nan));
   frame->hits = Image(rows, cols, 0.0f);
-
-  const Eigen::Matrix3d rotation =
-      world_from_sonar.rotation.normalized().toRotationMatrix();
-  const Eigen::Vector3d origin = world_from_sonar.translation;
-  const int n = options.elevation_rays;
-  const double half_aperture = sonar.max_elevation_rad();
-  const double d_phi = 2.0 * half_aperture / n;
-  const double max_trace_m =
-      sonar.geometry().range_max_m + 2.0 * sonar.range_resolution_m();
-  const double join_factor = d_phi / std::tan(DegToRad(options.min_graze_deg));
-  const double absorption = -0.2 * options.absorption_db_per_m * std::log(10.0);
-  const double n_minus_1 = options.lambert_exponent - 1.0;
-  const double range_power = options.tvg_exponent - 2.0;
+  const RayFan fan(sonar, world_from_sonar, options);
   const double d_r = sonar.range_resolution_m();
-  const double beam_sigma_rad = DegToRad(options.vertical_beam_sigma_deg);
-  auto beam_pattern = [&](double elevation_rad) {
-    if (!(beam_sigma_rad > 0.0)) return 1.0;
-    const double u = elevation_rad / beam_sigma_rad;
-    return std::exp(-0.5 * u * u);
-  };
 
   ParallelFor(cols, options.num_threads, [&](int j) {
     ColumnBins bins(rows);
     ColumnDepositor depositor(sonar, &bins);
-    std::vector<RaySample> rays(n);
+    std::vector<RaySample> rays(fan.n);
     const double az_lo = sonar.AzimuthOfCol(j - 0.5);
     const double az_hi = sonar.AzimuthOfCol(j + 0.5);
     const int subsamples = options.azimuth_subsamples;
     const double d_theta = (az_hi - az_lo) / subsamples;
     for (int s = 0; s < subsamples; ++s) {
-      const double azimuth = az_lo + (s + 0.5) * d_theta;
-      for (int k = 0; k < n; ++k) {
-        RaySample& ray = rays[k];
-        ray.elevation_rad = -half_aperture + (k + 0.5) * d_phi;
-        const Eigen::Vector3d dir =
-            rotation * PointFromPolar(1.0, azimuth, ray.elevation_rad);
-        RayHit hit;
-        ray.hit = scene.Intersect(origin, dir, max_trace_m, &hit);
-        if (!ray.hit) continue;
-        ray.surface_id = hit.surface_id;
-        ray.range_m = hit.range_m;
-        const double cos_incidence = std::max(0.0, -hit.normal.dot(dir));
-        ray.weight = hit.reflectivity * std::pow(cos_incidence, n_minus_1) *
-                     std::pow(hit.range_m, range_power) *
-                     std::exp(absorption * hit.range_m) *
-                     beam_pattern(ray.elevation_rad);
-      }
-      // Joined neighbours share their cells as a segment; the rest keep half
-      // a cell at their own range.
-      for (int k = 0; k < n; ++k) {
-        const RaySample& a = rays[k];
-        if (!a.hit) continue;
-        const double cell = d_theta * std::cos(a.elevation_rad) * d_phi;
-        bool joined_below = false, joined_above = false;
-        if (k > 0) {
-          const RaySample& b = rays[k - 1];
-          joined_below = b.hit && b.surface_id == a.surface_id &&
-                         std::abs(a.range_m - b.range_m) <=
-                             0.5 * (a.range_m + b.range_m) * join_factor;
-        }
-        if (k + 1 < n) {
-          const RaySample& b = rays[k + 1];
-          joined_above = b.hit && b.surface_id == a.surface_id &&
-                         std::abs(a.range_m - b.range_m) <=
-                             0.5 * (a.range_m + b.range_m) * join_factor;
-        }
-        if (joined_above) {
-          const RaySample& b = rays[k + 1];
-          const double mean_phi = 0.5 * (a.elevation_rad + b.elevation_rad);
-          const double energy = 0.5 * (a.weight + b.weight) * d_theta *
-                                std::cos(mean_phi) * d_phi;
-          depositor.Segment(a.range_m, a.elevation_rad, b.range_m,
-                            b.elevation_rad, energy);
-        } else {
-          depositor.Point(a.range_m, a.elevation_rad, 0.5 * a.weight * cell);
-        }
-        if (!joined_below) {
-          depositor.Point(a.range_m, a.elevation_rad, 0.5 * a.weight * cell);
-        }
-      }
+      fan.Trace(scene, az_lo + (s + 0.5) * d_theta, &rays);
+      fan.Deposit(rays, d_theta, &depositor);
     }
     const double scale = options.gain / (d_r * (az_hi - az_lo));
-    for (int i = 0; i < rows; ++i) {
-      frame->hits(i, j) = static_cast<float>(bins.count[i]);
-      const double e = bins.energy[i];
-      if (!(e > 0.0)) continue;
-      frame->intensity(i, j) =
-          static_cast<float>(std::min(1.0, options.gain > 0 ? scale * e : 0.0));
-      const double mean = bins.phi[i] / e;
-      const double var = std::max(0.0, bins.phi2[i] / e - mean * mean);
-      frame->elevation_rad(i, j) = static_cast<float>(mean);
-      frame->elevation_spread_rad(i, j) = static_cast<float>(std::sqrt(var));
-    }
+    WriteColumn(bins, j, options.gain, scale, frame);
   });
 }
 

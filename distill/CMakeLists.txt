@@ -1,5 +1,20 @@
 # distill/: the optional LibTorch network distilled from the solver's
-# pseudo-labels (issue 9). Built only with -DFLS3D_WITH_TORCH=ON.
+# pseudo-labels (issue 9). Only the training state (no LibTorch) builds
+# without -DFLS3D_WITH_TORCH=ON.
+
+# The training state file (distill_state.h): plain C++, tested in every build.
+add_library(fls3d_distill_state distill_state.cc)
+target_include_directories(fls3d_distill_state PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(fls3d_distill_state PRIVATE fls3d_io)
+if(BUILD_TESTING)
+  fls3d_add_test(NAME distill_state_test
+    SOURCES distill_state_test.cc
+    LIBS fls3d_distill_state)
+endif()
+if(NOT FLS3D_WITH_TORCH)
+  return()
+endif()
 
 # The network, its training on `fls3d label` outputs and its inference.
 add_library(fls3d_distill
@@ -10,7 +25,8 @@ add_library(fls3d_distill
 )
 target_include_directories(fls3d_distill PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fls3d_distill
-  PUBLIC fls3d_torch_warp fls3d_io fls3d_solver ${TORCH_LIBRARIES}
+  PUBLIC fls3d_torch_warp fls3d_distill_state fls3d_io fls3d_solver
+         ${TORCH_LIBRARIES}
   PRIVATE fls3d_label)
 
 if(BUILD_TESTING)

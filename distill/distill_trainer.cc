@@ -12,18 +12,14 @@
 
 #include "distill/torch_warp.h"
 #include "io/atomic_file.h"
-#include "label/label_progress.h"
+#include "util/progress.h"
+#include "util/timer.h"
 
 namespace fls3d {
 namespace {
 
 constexpr char kDistill[] = "distill";
 constexpr char kFinetune[] = "finetune";
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
-      .count();
-}
 
 // What a checkpoint must have been made with to be resumed.
 std::string Fingerprint(const DistillOptions& o, const LabelSet& set) {
@@ -354,7 +350,7 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
       loss_sum += loss.item<double>();
       ++num_batches;
       if (options.progress != nullptr && options.progress_terminal) {
-        const double elapsed = Seconds(epoch_start);
+        const double elapsed = SecondsSince(epoch_start);
         *options.progress << "\r[distill] epoch " << epoch << "/" << total
                           << " " << phase << ", batch " << num_batches << "/"
                           << batches_per_epoch << ", "
@@ -368,7 +364,7 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
     net.eval();
     Validate(set, net, val, options.batch_size, &record);
     net.train();
-    record.seconds = Seconds(epoch_start);
+    record.seconds = SecondsSince(epoch_start);
     const double score =
         val.empty() ? record.train_loss : record.val_mae_label_rad;
     state.history.push_back(record);
@@ -395,7 +391,7 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
   }
   summary->history = state.history;
   summary->best_epoch = state.best_epoch;
-  summary->seconds = Seconds(start);
+  summary->seconds = SecondsSince(start);
   if (state.epochs_done == total) {
     return CopyFile(best_path, model_path, error);
   }

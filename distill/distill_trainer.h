@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
+#include "distill/distill_state.h"
 #include "distill/eae_net.h"
 #include "distill/label_set.h"
 #include "distill/self_supervised_loss.h"
-#include "io/distill_state.h"
 
 namespace fls3d {
 

@@ -4,11 +4,11 @@
 
 #include <filesystem>
 
+#include "distill/distill_state.h"
 #include "distill/label_set.h"
 #include "io/atomic_file.h"
-#include "io/distill_state.h"
 #include "label/label_run.h"
-#include "label/label_test_util.h"
+#include "test_support/label_test_util.h"
 
 namespace fls3d {
 namespace {

@@ -5,12 +5,12 @@
 #include <filesystem>
 
 #include "distill/triplet_tensors.h"
-#include "io/label_manifest.h"
-#include "io/label_outputs.h"
 #include "io/npy_file.h"
 #include "io/png_image.h"
 #include "io/sequence.h"
 #include "io/triplet_problem.h"
+#include "label/label_manifest.h"
+#include "label/label_outputs.h"
 
 namespace fls3d {
 namespace {

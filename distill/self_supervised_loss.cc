@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "solver/check_error.h"
 #include "solver/ssim.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

@@ -1,5 +1,5 @@
 # eval/: the paper's evaluation metrics (Eq. 18-19, f-score). Eigen,
-# nanoflann and solver/ only: no file I/O (io/eval_outputs.h writes them).
+# nanoflann and solver/ only: no file I/O (writers/eval_outputs.h writes them).
 add_library(fls3d_eval
   cloud_metrics.cc
   elevation_error.cc

@@ -6,7 +6,7 @@
 #include <limits>
 #include <nanoflann.hpp>
 
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

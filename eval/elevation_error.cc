@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "util/statistics.h"
+
 namespace fls3d {
 
 ElevationErrorStats CompareElevation(const Image& estimate,
@@ -26,17 +28,6 @@ ElevationErrorStats CompareElevation(const Image& estimate,
   stats.mae_rad = sum / errors.size();
   stats.median_abs_error_rad = Median(&errors);
   return stats;
-}
-
-double Median(std::vector<double>* values) {
-  const size_t n = values->size();
-  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
-  const auto middle = values->begin() + n / 2;
-  std::nth_element(values->begin(), middle, values->end());
-  if (n % 2 == 1) return *middle;
-  // The lower middle is the largest value before `middle`.
-  const double lower = *std::max_element(values->begin(), middle);
-  return 0.5 * (lower + *middle);
 }
 
 }  // namespace fls3d

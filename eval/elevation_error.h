@@ -30,10 +30,6 @@ struct ElevationErrorStats {
 // Maps of different sizes compare no pixel (all counts 0).
 ElevationErrorStats CompareElevation(const Image& estimate, const Image& truth);
 
-// The median of `values` (the mean of the two middle ones for an even
-// count); NaN when empty. Reorders `values`.
-double Median(std::vector<double>* values);
-
 }  // namespace fls3d
 
 #endif  // FLS3D_EVAL_ELEVATION_ERROR_H_

@@ -53,14 +53,5 @@ TEST(ElevationErrorTest, NoComparablePixelsGivesZeroCounts) {
   EXPECT_EQ(CompareElevation(Image(2, 3), Image(3, 2)).num_truth_pixels, 0);
 }
 
-TEST(ElevationErrorTest, MedianOfOddEvenAndEmptySets) {
-  std::vector<double> odd = {5.0, 1.0, 3.0};
-  EXPECT_EQ(Median(&odd), 3.0);
-  std::vector<double> even = {4.0, 1.0, 3.0, 10.0};
-  EXPECT_EQ(Median(&even), 3.5);
-  std::vector<double> empty;
-  EXPECT_TRUE(std::isnan(Median(&empty)));
-}
-
 }  // namespace
 }  // namespace fls3d

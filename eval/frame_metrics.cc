@@ -5,7 +5,8 @@
 #include <sstream>
 
 #include "eval/point_cloud.h"
-#include "solver/check_error.h"
+#include "util/check_error.h"
+#include "util/statistics.h"
 
 namespace fls3d {
 namespace {

@@ -25,9 +25,10 @@ set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined
 add_library(fuzz_parsers STATIC
   ${ROOT}/aris/aris_file.cc
   ${ROOT}/io/atomic_file.cc
+  ${ROOT}/io/csv_table.cc
   ${ROOT}/io/frames_csv.cc
-  ${ROOT}/io/label_manifest.cc
-  ${ROOT}/io/label_outputs.cc
+  ${ROOT}/label/label_manifest.cc
+  ${ROOT}/label/label_outputs.cc
   ${ROOT}/io/npy_file.cc
   ${ROOT}/io/png_image.cc
   ${ROOT}/io/sonar_json.cc
@@ -40,12 +41,12 @@ add_library(fuzz_parsers STATIC
   ${ROOT}/datasets/motion_sampler.cc
   ${ROOT}/datasets/mount.cc
   ${ROOT}/datasets/noise.cc
-  ${ROOT}/datasets/parallel.cc
   ${ROOT}/datasets/random.cc
   ${ROOT}/datasets/sensor_noise.cc
   ${ROOT}/datasets/sonar_renderer.cc
   ${ROOT}/datasets/scene.cc
   ${ROOT}/datasets/terrain.cc
+  ${ROOT}/util/thread_pool.cc
 )
 target_include_directories(fuzz_parsers PUBLIC ${ROOT})
 target_include_directories(fuzz_parsers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

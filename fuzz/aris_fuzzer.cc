@@ -1,7 +1,7 @@
 // .aris recordings (aris/aris_file.h): file header, every frame header, and
 // the samples of the first and last frame.
-#include "fuzz/fuzz_file.h"
 #include "aris/aris_file.h"
+#include "fuzz/fuzz_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace fls3d;

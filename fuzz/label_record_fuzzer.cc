@@ -1,8 +1,8 @@
 // `fls3d label`'s records: the completion record NAME.done (JSON) and
 // manifest.csv (RFC 4180), both read back on every resume and merge.
 #include "fuzz/fuzz_file.h"
-#include "io/label_manifest.h"
-#include "io/label_outputs.h"
+#include "label/label_manifest.h"
+#include "label/label_outputs.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace fls3d;

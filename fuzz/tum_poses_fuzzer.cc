@@ -1,6 +1,6 @@
 // TUM trajectories (aris/tum_poses.h), then the nearest-pose lookup.
-#include "fuzz/fuzz_file.h"
 #include "aris/tum_poses.h"
+#include "fuzz/fuzz_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace fls3d;

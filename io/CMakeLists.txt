@@ -1,25 +1,19 @@
-# io/: every file format of fls3d (OpenCV, nlohmann-json live here).
+# io/: the file formats of fls3d: sonar.json, the CSVs, PNG, npy, PLY,
+# sequence folders, atomic writes (OpenCV, libpng, nlohmann-json live here).
 add_library(fls3d_io
   atomic_file.cc
+  csv_table.cc
   surface_ply.cc
-  distill_state.cc
   elevation_map.cc
-  diagnosis_outputs.cc
   motion_json.cc
-  eval_outputs.cc
   frames_csv.cc
-  label_manifest.cc
-  label_outputs.cc
-  network_outputs.cc
   npy_file.cc
   pictures.cc
   png_image.cc
   sequence.cc
-  solve_outputs.cc
   sonar_json.cc
   triplet_problem.cc
   triplets_csv.cc
-  motion_verdict.cc
 )
 target_include_directories(fls3d_io PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
@@ -35,19 +29,14 @@ if(BUILD_TESTING)
   fls3d_add_test(NAME io_test
     SOURCES
       atomic_file_test.cc
-      distill_state_test.cc
-      eval_outputs_test.cc
+      csv_table_test.cc
       frames_csv_test.cc
-      label_manifest_test.cc
-      label_outputs_test.cc
       npy_file_test.cc
       pictures_test.cc
       png_image_test.cc
       sequence_test.cc
       surface_ply_test.cc
-      solve_outputs_test.cc
       sonar_json_test.cc
       triplets_csv_test.cc
-      motion_verdict_test.cc
     LIBS fls3d_io)
 endif()

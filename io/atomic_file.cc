@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

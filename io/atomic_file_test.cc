@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <future>
 
-#include "io/test_temp_dir.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

@@ -1,24 +1,25 @@
-// Internal to io/: the small CSV dialect of frames.csv and triplets.csv
-// (FORMAT.md). Comma-separated, no quoting, a header line naming the columns;
-// fields are trimmed of spaces, CRLF line endings, a UTF-8 byte order mark
-// and blank lines are tolerated. Columns are found by name, so extra columns
-// are ignored. Errors read "path:line: ...".
+// The one CSV module of fls3d (RFC 4180): frames.csv and triplets.csv
+// (FORMAT.md), the label manifest, the ARIS beam tables and frame list,
+// filter.csv and the eval tables all read and write through it.
+//
+// Reading: fields are separated by commas; a field may be quoted ("a,b",
+// "say ""hi""", line breaks inside), CRLF line endings, a UTF-8 byte order
+// mark and blank lines are tolerated. ParseCsvTable adds a header line naming
+// the columns (found by name, so extra columns are ignored) and trims
+// unquoted fields of spaces. Errors read "path:line: ...".
+// Writing: CsvField quotes a field only when it must (a comma, a quote or a
+// line break in it), so that plain fields stay as they were.
 #ifndef FLS3D_IO_CSV_TABLE_H_
 #define FLS3D_IO_CSV_TABLE_H_
 
-#include <charconv>
-#include <cmath>
 #include <string>
-#include <system_error>
 #include <vector>
 
-#include "io/excerpt.h"
-
 namespace fls3d {
-namespace csv_internal {
+namespace csv {
 
 struct CsvRow {
-  int line = 0;  // 1-based line number in the file
+  int line = 0;  // 1-based line number in the file where the record starts
   std::vector<std::string> fields;
 };
 
@@ -28,132 +29,42 @@ struct CsvTable {
   std::vector<CsvRow> rows;
 };
 
-inline std::string Trim(const std::string& s) {
-  const char* space = " \t";
-  const size_t begin = s.find_first_not_of(space);
-  if (begin == std::string::npos) return std::string();
-  const size_t end = s.find_last_not_of(space);
-  return s.substr(begin, end - begin + 1);
-}
+// Spaces and tabs off both ends.
+std::string Trim(const std::string& s);
 
-inline std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  size_t begin = 0;
-  while (true) {
-    const size_t comma = line.find(',', begin);
-    fields.push_back(Trim(line.substr(begin, comma - begin)));
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
-  }
-  return fields;
-}
+// The names joined by commas (for messages and unquoted headers).
+std::string JoinNames(const std::vector<std::string>& names);
 
-inline std::string JoinNames(const std::vector<std::string>& names) {
-  std::string joined;
-  for (size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) joined += ",";
-    joined += names[i];
-  }
-  return joined;
-}
+// Splits RFC 4180 `text` (the contents of `path`) into records; blank lines
+// are skipped. With `trim`, unquoted fields lose surrounding spaces. False
+// with "path:line: unterminated quoted field" on a quote left open.
+bool SplitCsvRecords(const std::string& text, const std::string& path,
+                     bool trim, std::vector<CsvRow>* rows, std::string* error);
 
 // Parses `text` (the contents of `path`) into a header and rows, checking
 // that every name of `required` is a header column (once) and that every row
 // has as many fields as the header.
-inline bool ParseCsvTable(const std::string& text, const std::string& path,
-                          const std::vector<std::string>& required,
-                          CsvTable* table, std::string* error) {
-  table->header.clear();
-  table->column.clear();
-  table->rows.clear();
-  bool have_header = false;
-  int line_number = 0;
-  size_t begin = 0;
-  while (begin < text.size()) {
-    size_t end = text.find('\n', begin);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(begin, end - begin);
-    begin = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line_number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) {
-      line.erase(0, 3);
-    }
-    if (Trim(line).empty()) continue;
-    std::vector<std::string> fields = SplitFields(line);
-    if (!have_header) {
-      have_header = true;
-      table->header = fields;
-      for (const std::string& name : required) {
-        int found = -1;
-        for (size_t i = 0; i < fields.size(); ++i) {
-          if (fields[i] != name) continue;
-          if (found >= 0) {
-            *error = path + ":" + std::to_string(line_number) +
-                     ": header names column '" + name + "' twice";
-            return false;
-          }
-          found = static_cast<int>(i);
-        }
-        if (found < 0) {
-          *error = path + ":" + std::to_string(line_number) +
-                   ": header is missing column '" + name + "' (expected " +
-                   JoinNames(required) + ", got '" + Excerpt(Trim(line)) + "')";
-          return false;
-        }
-        table->column.push_back(found);
-      }
-      continue;
-    }
-    if (fields.size() != table->header.size()) {
-      *error = path + ":" + std::to_string(line_number) + ": expected " +
-               std::to_string(table->header.size()) + " fields (" +
-               JoinNames(table->header) + "), got " +
-               std::to_string(fields.size()) + ": '" + Excerpt(line) + "'";
-      return false;
-    }
-    table->rows.push_back(CsvRow{line_number, std::move(fields)});
-  }
-  if (!have_header) {
-    *error = path + ": empty file, expected the header " + JoinNames(required);
-    return false;
-  }
-  return true;
-}
+bool ParseCsvTable(const std::string& text, const std::string& path,
+                   const std::vector<std::string>& required, CsvTable* table,
+                   std::string* error);
 
 // A finite double, locale-independent; errors read
 // "path:line: column 'c': 'v' is not a number" (or "is not finite").
-inline bool ParseFiniteDouble(const std::string& field, const std::string& path,
-                              int line, const std::string& column,
-                              double* value, std::string* error) {
-  const std::string prefix = path + ":" + std::to_string(line) + ": column '" +
-                             column + "': '" + Excerpt(field) + "'";
-  // from_chars rejects a leading '+', which some writers emit.
-  const char* first = field.data();
-  const char* last = field.data() + field.size();
-  if (first != last && *first == '+') ++first;
-  const std::from_chars_result result = std::from_chars(first, last, *value);
-  if (field.empty() || result.ec == std::errc::invalid_argument ||
-      result.ptr != last) {
-    *error = prefix + " is not a number";
-    return false;
-  }
-  if (result.ec == std::errc::result_out_of_range || !std::isfinite(*value)) {
-    *error = prefix + " is not finite";
-    return false;
-  }
-  return true;
-}
+bool ParseFiniteDouble(const std::string& field, const std::string& path,
+                       int line, const std::string& column, double* value,
+                       std::string* error);
 
 // The shortest decimal text that reads back as exactly `value`.
-inline std::string FormatDouble(double value) {
-  char buffer[64];
-  const std::to_chars_result result =
-      std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
+std::string FormatDouble(double value);
 
-}  // namespace csv_internal
+// `field` as one CSV field: unchanged unless it holds a comma, a quote or a
+// line break, then quoted with its quotes doubled.
+std::string CsvField(const std::string& field);
+
+// The fields as one CSV line (each through CsvField), without a line break.
+std::string CsvLine(const std::vector<std::string>& fields);
+
+}  // namespace csv
 }  // namespace fls3d
 
 #endif  // FLS3D_IO_CSV_TABLE_H_

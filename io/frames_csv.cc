@@ -11,11 +11,11 @@
 namespace fls3d {
 namespace {
 
-using csv_internal::CsvRow;
-using csv_internal::CsvTable;
-using csv_internal::FormatDouble;
-using csv_internal::ParseCsvTable;
-using csv_internal::ParseFiniteDouble;
+using csv::CsvRow;
+using csv::CsvTable;
+using csv::FormatDouble;
+using csv::ParseCsvTable;
+using csv::ParseFiniteDouble;
 
 // FORMAT.md's header, in the order the columns are written.
 const std::vector<std::string>& FrameColumns() {
@@ -116,7 +116,7 @@ bool ReadFramesCsv(const std::string& path, std::vector<FramePose>* frames,
 
 bool WriteFramesCsv(const std::string& path,
                     const std::vector<FramePose>& frames, std::string* error) {
-  std::string text = csv_internal::JoinNames(FrameColumns()) + "\n";
+  std::string text = csv::JoinNames(FrameColumns()) + "\n";
   for (size_t i = 0; i < frames.size(); ++i) {
     const FramePose& frame = frames[i];
     std::string name_error;
@@ -127,7 +127,7 @@ bool WriteFramesCsv(const std::string& path,
     const Eigen::Vector3d& t = frame.world_from_sonar.translation;
     const Eigen::Quaterniond& q = frame.world_from_sonar.rotation;
     const double values[7] = {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
-    text += frame.name;
+    text += csv::CsvField(frame.name);
     for (const double value : values) {
       if (!std::isfinite(value)) {
         *error = path + ": frame '" + frame.name + "': non-finite pose value " +

@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "io/test_temp_dir.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

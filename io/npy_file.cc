@@ -168,10 +168,13 @@ std::string ShapeText(int64_t rows, int64_t cols) {
 
 }  // namespace
 
-bool ReadNpyFloat32(const std::string& path, int expected_rows,
-                    int expected_cols, Image* array, std::string* error) {
-  std::string bytes;
-  if (!ReadFileToString(path, &bytes, error)) return false;
+namespace {
+
+// The magic, the version and the header length: `*header` gets the header's
+// text and `*data_start` the offset of the array's bytes.
+bool ReadNpyPreamble(const std::string& bytes, const std::string& path,
+                     std::string* header, size_t* data_start,
+                     std::string* error) {
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   if (bytes.size() < kMagicSize + 2 ||
       bytes.compare(0, kMagicSize, kMagic, kMagicSize) != 0) {
@@ -199,13 +202,16 @@ bool ReadNpyFloat32(const std::string& path, int expected_rows,
              std::to_string(bytes.size() - header_start) + " present)";
     return false;
   }
-  const std::string header = bytes.substr(header_start, header_length);
-  std::map<std::string, PyValue> dict;
-  std::string parse_error;
-  if (!HeaderParser(header).ParseDict(&dict, &parse_error)) {
-    *error = path + ": malformed .npy header: " + parse_error;
-    return false;
-  }
+  *header = bytes.substr(header_start, header_length);
+  *data_start = header_start + header_length;
+  return true;
+}
+
+// The header dictionary's keys: little-endian float32, C order, a 2-D shape
+// small enough that its byte count fits in 64 bits.
+bool CheckNpyHeader(std::map<std::string, PyValue>& dict,
+                    const std::string& path, int64_t* rows, int64_t* cols,
+                    std::string* error) {
   for (const char* key : {"descr", "fortran_order", "shape"}) {
     if (dict.count(key) == 0) {
       *error = path + ": .npy header is missing key '" + key + "'";
@@ -235,22 +241,56 @@ bool ReadNpyFloat32(const std::string& path, int expected_rows,
              " is not 2-D (rows, cols)";
     return false;
   }
-  const int64_t rows = shape.items[0].integer;
-  const int64_t cols = shape.items[1].integer;
+  *rows = shape.items[0].integer;
+  *cols = shape.items[1].integer;
   const int64_t kMaxSide = std::numeric_limits<int>::max();
-  if (rows < 0 || cols < 0 || rows > kMaxSide || cols > kMaxSide ||
-      (rows > 0 && cols > (std::numeric_limits<int64_t>::max() / 4) / rows)) {
+  if (*rows < 0 || *cols < 0 || *rows > kMaxSide || *cols > kMaxSide ||
+      (*rows > 0 &&
+       *cols > (std::numeric_limits<int64_t>::max() / 4) / *rows)) {
     *error =
         path + ": key 'shape': " + Excerpt(shape.text) + " is out of range";
     return false;
   }
+  return true;
+}
+
+// rows × cols little-endian float32 values from `values`.
+Image DecodeFloat32(const unsigned char* values, int rows, int cols) {
+  Image result(rows, cols);
+  for (size_t i = 0; i < result.size(); ++i) {
+    const uint32_t word = ReadLittleEndian(values + 4 * i, 4);
+    float value;
+    std::memcpy(&value, &word, sizeof(value));
+    result.data()[i] = value;
+  }
+  return result;
+}
+
+}  // namespace
+
+bool ReadNpyFloat32(const std::string& path, int expected_rows,
+                    int expected_cols, Image* array, std::string* error) {
+  std::string bytes;
+  if (!ReadFileToString(path, &bytes, error)) return false;
+  std::string header;
+  size_t data_start = 0;
+  if (!ReadNpyPreamble(bytes, path, &header, &data_start, error)) {
+    return false;
+  }
+  std::map<std::string, PyValue> dict;
+  std::string parse_error;
+  if (!HeaderParser(header).ParseDict(&dict, &parse_error)) {
+    *error = path + ": malformed .npy header: " + parse_error;
+    return false;
+  }
+  int64_t rows = 0, cols = 0;
+  if (!CheckNpyHeader(dict, path, &rows, &cols, error)) return false;
   if (expected_rows > 0 && expected_cols > 0 &&
       (rows != expected_rows || cols != expected_cols)) {
     *error = path + ": key 'shape': " + ShapeText(rows, cols) + ", expected " +
              ShapeText(expected_rows, expected_cols);
     return false;
   }
-  const size_t data_start = header_start + header_length;
   const size_t data_size = static_cast<size_t>(rows * cols * 4);
   const size_t present = bytes.size() - data_start;
   if (present != data_size) {
@@ -260,15 +300,9 @@ bool ReadNpyFloat32(const std::string& path, int expected_rows,
              ShapeText(rows, cols) + " needs " + std::to_string(data_size);
     return false;
   }
-  Image result(static_cast<int>(rows), static_cast<int>(cols));
-  const unsigned char* values = data + data_start;
-  for (size_t i = 0; i < result.size(); ++i) {
-    const uint32_t word = ReadLittleEndian(values + 4 * i, 4);
-    float value;
-    std::memcpy(&value, &word, sizeof(value));
-    result.data()[i] = value;
-  }
-  *array = std::move(result);
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  *array = DecodeFloat32(data + data_start, static_cast<int>(rows),
+                         static_cast<int>(cols));
   return true;
 }
 

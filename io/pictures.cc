@@ -158,13 +158,30 @@ Picture Montage(const std::vector<Picture>& pictures,
   return FromMat(mat);
 }
 
-Picture LinePlot(const std::string& title, const std::string& x_label,
-                 const std::string& y_label,
-                 const std::vector<PlotSeries>& series,
-                 const std::vector<PlotLine>& lines) {
-  const int width = 720, height = 480;
-  const int left = 90, right = 200, top = 50, bottom = 60;
-  cv::Mat mat(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+namespace {
+
+// The plot area inside a LinePlot picture and the data ranges it shows.
+struct PlotFrame {
+  static constexpr int kWidth = 720, kHeight = 480;
+  static constexpr int kLeft = 90, kRight = 200, kTop = 50, kBottom = 60;
+  static constexpr int kPlotWidth = kWidth - kLeft - kRight;
+  static constexpr int kPlotHeight = kHeight - kTop - kBottom;
+  double x_lo = 0.0, x_hi = 1.0, y_lo = 0.0, y_hi = 1.0;
+
+  int px(double x) const {
+    return kLeft + static_cast<int>(
+                       std::lround((x - x_lo) / (x_hi - x_lo) * kPlotWidth));
+  }
+  int py(double y) const {
+    return kTop + kPlotHeight -
+           static_cast<int>(
+               std::lround((y - y_lo) / (y_hi - y_lo) * kPlotHeight));
+  }
+};
+
+// Ranges holding every point and horizontal line, y padded by 8 %.
+PlotFrame FitPlotFrame(const std::vector<PlotSeries>& series,
+                       const std::vector<PlotLine>& lines) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
   double y_lo = x_lo, y_hi = -x_lo;
   for (const PlotSeries& s : series) {
@@ -182,67 +199,94 @@ Picture LinePlot(const std::string& title, const std::string& x_label,
   if (!std::isfinite(x_lo)) x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
   if (x_hi <= x_lo) x_hi = x_lo + 1;
   const double pad = (y_hi > y_lo ? y_hi - y_lo : 1.0) * 0.08;
-  y_lo -= pad;
-  y_hi += pad;
-  const int pw = width - left - right, ph = height - top - bottom;
-  auto px = [&](double x) {
-    return left +
-           static_cast<int>(std::lround((x - x_lo) / (x_hi - x_lo) * pw));
-  };
-  auto py = [&](double y) {
-    return top + ph -
-           static_cast<int>(std::lround((y - y_lo) / (y_hi - y_lo) * ph));
-  };
-  const cv::Scalar black(0, 0, 0), grid(225, 225, 225);
+  PlotFrame frame;
+  frame.x_lo = x_lo;
+  frame.x_hi = x_hi;
+  frame.y_lo = y_lo - pad;
+  frame.y_hi = y_hi + pad;
+  return frame;
+}
+
+const cv::Scalar kBlack(0, 0, 0);
+
+// Grid, tick labels, the frame and the y = 0 line.
+void DrawPlotAxes(const PlotFrame& f, cv::Mat* mat) {
+  constexpr int left = PlotFrame::kLeft, top = PlotFrame::kTop;
+  constexpr int pw = PlotFrame::kPlotWidth, ph = PlotFrame::kPlotHeight;
+  const cv::Scalar grid(225, 225, 225);
   for (int k = 0; k <= 6; ++k) {
-    const double x = x_lo + (x_hi - x_lo) * k / 6.0;
-    const double y = y_lo + (y_hi - y_lo) * k / 6.0;
-    cv::line(mat, {px(x), top}, {px(x), top + ph}, grid);
-    cv::line(mat, {left, py(y)}, {left + pw, py(y)}, grid);
-    cv::putText(mat, Format(x), {px(x) - 14, top + ph + 18}, kFont, 0.4, black);
-    cv::putText(mat, Format(y), {8, py(y) + 4}, kFont, 0.4, black);
+    const double x = f.x_lo + (f.x_hi - f.x_lo) * k / 6.0;
+    const double y = f.y_lo + (f.y_hi - f.y_lo) * k / 6.0;
+    cv::line(*mat, {f.px(x), top}, {f.px(x), top + ph}, grid);
+    cv::line(*mat, {left, f.py(y)}, {left + pw, f.py(y)}, grid);
+    cv::putText(*mat, Format(x), {f.px(x) - 14, top + ph + 18}, kFont, 0.4,
+                kBlack);
+    cv::putText(*mat, Format(y), {8, f.py(y) + 4}, kFont, 0.4, kBlack);
   }
-  cv::rectangle(mat, {left, top}, {left + pw, top + ph}, black);
-  if (y_lo < 0 && y_hi > 0)
-    cv::line(mat, {left, py(0)}, {left + pw, py(0)}, black);
-  const cv::Scalar palette[] = {{200, 80, 20},  {30, 30, 220},  {40, 160, 40},
-                                {160, 40, 160}, {20, 140, 220}, {90, 90, 90}};
-  int legend_y = top + 10;
-  auto legend = [&](const std::string& label, const cv::Scalar& colour,
-                    bool dashed) {
-    const int x0 = left + pw + 12;
+  cv::rectangle(*mat, {left, top}, {left + pw, top + ph}, kBlack);
+  if (f.y_lo < 0 && f.y_hi > 0) {
+    cv::line(*mat, {left, f.py(0)}, {left + pw, f.py(0)}, kBlack);
+  }
+}
+
+// The legend right of the plot, one entry below the other.
+class PlotLegend {
+ public:
+  explicit PlotLegend(cv::Mat* mat) : mat_(mat) {}
+  void Add(const std::string& label, const cv::Scalar& colour, bool dashed) {
+    const int x0 = PlotFrame::kLeft + PlotFrame::kPlotWidth + 12;
     if (dashed) {
       for (int x = x0; x < x0 + 24; x += 8) {
-        cv::line(mat, {x, legend_y}, {x + 4, legend_y}, colour, 2);
+        cv::line(*mat_, {x, y_}, {x + 4, y_}, colour, 2);
       }
     } else {
-      cv::line(mat, {x0, legend_y}, {x0 + 24, legend_y}, colour, 2);
+      cv::line(*mat_, {x0, y_}, {x0 + 24, y_}, colour, 2);
     }
-    cv::putText(mat, label, {x0 + 30, legend_y + 4}, kFont, 0.4, black);
-    legend_y += 18;
-  };
+    cv::putText(*mat_, label, {x0 + 30, y_ + 4}, kFont, 0.4, kBlack);
+    y_ += 18;
+  }
+
+ private:
+  cv::Mat* mat_;
+  int y_ = PlotFrame::kTop + 10;
+};
+
+}  // namespace
+
+Picture LinePlot(const std::string& title, const std::string& x_label,
+                 const std::string& y_label,
+                 const std::vector<PlotSeries>& series,
+                 const std::vector<PlotLine>& lines) {
+  constexpr int left = PlotFrame::kLeft, pw = PlotFrame::kPlotWidth;
+  cv::Mat mat(PlotFrame::kHeight, PlotFrame::kWidth, CV_8UC3,
+              cv::Scalar(255, 255, 255));
+  const PlotFrame f = FitPlotFrame(series, lines);
+  DrawPlotAxes(f, &mat);
+  const cv::Scalar palette[] = {{200, 80, 20},  {30, 30, 220},  {40, 160, 40},
+                                {160, 40, 160}, {20, 140, 220}, {90, 90, 90}};
+  PlotLegend legend(&mat);
   for (size_t k = 0; k < series.size(); ++k) {
     const PlotSeries& s = series[k];
     const cv::Scalar colour = palette[k % 6];
     for (size_t i = 1; i < s.x.size() && i < s.y.size(); ++i) {
       if (s.dashed && i % 2 == 0) continue;
-      cv::line(mat, {px(s.x[i - 1]), py(s.y[i - 1])}, {px(s.x[i]), py(s.y[i])},
-               colour, 2, cv::LINE_AA);
+      cv::line(mat, {f.px(s.x[i - 1]), f.py(s.y[i - 1])},
+               {f.px(s.x[i]), f.py(s.y[i])}, colour, 2, cv::LINE_AA);
     }
-    legend(s.label, colour, s.dashed);
+    legend.Add(s.label, colour, s.dashed);
   }
   for (size_t k = 0; k < lines.size(); ++k) {
     const cv::Scalar colour = palette[(series.size() + k) % 6];
     for (int x = left; x < left + pw; x += 10) {
-      cv::line(mat, {x, py(lines[k].y)},
-               {std::min(x + 5, left + pw), py(lines[k].y)}, colour, 1);
+      cv::line(mat, {x, f.py(lines[k].y)},
+               {std::min(x + 5, left + pw), f.py(lines[k].y)}, colour, 1);
     }
-    legend(lines[k].label, colour, true);
+    legend.Add(lines[k].label, colour, true);
   }
-  cv::putText(mat, title, {left, 16}, kFont, 0.55, black, 1, cv::LINE_AA);
-  cv::putText(mat, x_label, {left + pw / 2 - 40, height - 15}, kFont, 0.45,
-              black);
-  cv::putText(mat, y_label, {8, top - 8}, kFont, 0.4, black);
+  cv::putText(mat, title, {left, 16}, kFont, 0.55, kBlack, 1, cv::LINE_AA);
+  cv::putText(mat, x_label, {left + pw / 2 - 40, PlotFrame::kHeight - 15},
+              kFont, 0.45, kBlack);
+  cv::putText(mat, y_label, {8, PlotFrame::kTop - 8}, kFont, 0.4, kBlack);
   return FromMat(mat);
 }
 

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "io/atomic_file.h"
-#include "io/test_temp_dir.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

@@ -107,13 +107,12 @@ std::string CheckErrorToKeyError(const std::string& source,
   return source + ": key '" + key + "': " + check_error;
 }
 
-}  // namespace
-
-bool ParseSonarJson(const std::string& text, const std::string& source_name,
-                    SonarGeometry* geometry, std::string* error) {
-  Json root;
-  // nlohmann keeps the last of duplicated keys; a sonar.json that says
-  // num_beams twice is ambiguous, so it is refused (issue 21, case 18).
+// Parses `text` into `*root`, refusing a key given twice in one object:
+// nlohmann keeps the last of duplicated keys, and a sonar.json that says
+// num_beams twice is ambiguous (issue 21, case 18).
+bool ParseJsonWithoutDuplicateKeys(const std::string& text,
+                                   const std::string& source_name, Json* root,
+                                   std::string* error) {
   std::vector<std::set<std::string>> keys;  // of each open object
   std::string duplicate;
   const Json::parser_callback_t note_keys =
@@ -130,7 +129,7 @@ bool ParseSonarJson(const std::string& text, const std::string& source_name,
         return true;
       };
   try {
-    root = Json::parse(text, note_keys);
+    *root = Json::parse(text, note_keys);
   } catch (const Json::exception& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line L,
     // column C: ...", one line.
@@ -140,6 +139,46 @@ bool ParseSonarJson(const std::string& text, const std::string& source_name,
   if (!duplicate.empty()) {
     return KeyError(source_name, Excerpt(duplicate),
                     "appears twice (which one is meant?)", error);
+  }
+  return true;
+}
+
+// The optional key beam_angles_deg: a non-empty list of numbers.
+bool GetBeamAngles(const Json& root, const std::string& source_name,
+                   std::vector<double>* angles_deg, std::string* error) {
+  const auto beams = root.find("beam_angles_deg");
+  if (beams == root.end()) return true;
+  if (!beams->is_array()) {
+    return KeyError(source_name, "beam_angles_deg",
+                    "value " + Quote(*beams) + " is a " + TypeName(*beams) +
+                        ", expected a list of numbers",
+                    error);
+  }
+  if (beams->empty()) {
+    return KeyError(source_name, "beam_angles_deg",
+                    "empty list; omit the key for uniformly spaced beams",
+                    error);
+  }
+  for (size_t j = 0; j < beams->size(); ++j) {
+    const Json& angle = (*beams)[j];
+    if (!angle.is_number()) {
+      return KeyError(source_name, "beam_angles_deg[" + std::to_string(j) + "]",
+                      "value " + Quote(angle) + " is a " + TypeName(angle) +
+                          ", expected a number",
+                      error);
+    }
+    angles_deg->push_back(angle.get<double>());
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ParseSonarJson(const std::string& text, const std::string& source_name,
+                    SonarGeometry* geometry, std::string* error) {
+  Json root;
+  if (!ParseJsonWithoutDuplicateKeys(text, source_name, &root, error)) {
+    return false;
   }
   if (!root.is_object()) {
     *error = source_name + ": expected a JSON object, got a " + TypeName(root);
@@ -156,33 +195,9 @@ bool ParseSonarJson(const std::string& text, const std::string& source_name,
       !GetNumber(root, source_name, "azimuth_fov_deg", &result.azimuth_fov_deg,
                  error) ||
       !GetNumber(root, source_name, "elevation_aperture_deg",
-                 &result.elevation_aperture_deg, error)) {
+                 &result.elevation_aperture_deg, error) ||
+      !GetBeamAngles(root, source_name, &result.beam_angles_deg, error)) {
     return false;
-  }
-  const auto beams = root.find("beam_angles_deg");
-  if (beams != root.end()) {
-    if (!beams->is_array()) {
-      return KeyError(source_name, "beam_angles_deg",
-                      "value " + Quote(*beams) + " is a " + TypeName(*beams) +
-                          ", expected a list of numbers",
-                      error);
-    }
-    if (beams->empty()) {
-      return KeyError(source_name, "beam_angles_deg",
-                      "empty list; omit the key for uniformly spaced beams",
-                      error);
-    }
-    for (size_t j = 0; j < beams->size(); ++j) {
-      const Json& angle = (*beams)[j];
-      if (!angle.is_number()) {
-        return KeyError(source_name,
-                        "beam_angles_deg[" + std::to_string(j) + "]",
-                        "value " + Quote(angle) + " is a " + TypeName(angle) +
-                            ", expected a number",
-                        error);
-      }
-      result.beam_angles_deg.push_back(angle.get<double>());
-    }
   }
   std::string check_error;
   if (!result.Check(&check_error)) {

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/test_temp_dir.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

@@ -22,9 +22,8 @@ bool ReadTripletsCsv(const std::string& path,
                      std::vector<Triplet>* triplets, std::string* error) {
   std::string text;
   if (!ReadFileToString(path, &text, error)) return false;
-  csv_internal::CsvTable table;
-  if (!csv_internal::ParseCsvTable(text, path, TripletColumns(), &table,
-                                   error)) {
+  csv::CsvTable table;
+  if (!csv::ParseCsvTable(text, path, TripletColumns(), &table, error)) {
     return false;
   }
   std::set<std::string> known;
@@ -32,7 +31,7 @@ bool ReadTripletsCsv(const std::string& path,
 
   std::vector<Triplet> result;
   std::map<std::string, int> line_of_target;
-  for (const csv_internal::CsvRow& row : table.rows) {
+  for (const csv::CsvRow& row : table.rows) {
     const std::string where = path + ":" + std::to_string(row.line) + ": ";
     std::string names[3];
     for (int k = 0; k < 3; ++k) {
@@ -68,7 +67,7 @@ bool ReadTripletsCsv(const std::string& path,
 bool WriteTripletsCsv(const std::string& path,
                       const std::vector<Triplet>& triplets,
                       std::string* error) {
-  std::string text = csv_internal::JoinNames(TripletColumns()) + "\n";
+  std::string text = csv::JoinNames(TripletColumns()) + "\n";
   for (const Triplet& triplet : triplets) {
     for (const std::string* name :
          {&triplet.target, &triplet.prev, &triplet.next}) {
@@ -79,7 +78,7 @@ bool WriteTripletsCsv(const std::string& path,
         return false;
       }
     }
-    text += triplet.target + "," + triplet.prev + "," + triplet.next + "\n";
+    text += csv::CsvLine({triplet.target, triplet.prev, triplet.next}) + "\n";
   }
   return WriteFileAtomically(path, text, error);
 }

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/test_temp_dir.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

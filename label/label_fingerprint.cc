@@ -7,12 +7,12 @@
 
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {
 
-using csv_internal::FormatDouble;
+using csv::FormatDouble;
 
 // 64-bit FNV-1a.
 class Fnv1a {

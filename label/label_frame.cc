@@ -2,19 +2,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/diagnosis_outputs.h"
-#include "io/label_outputs.h"
-#include "io/solve_outputs.h"
 #include "io/triplet_problem.h"
 #include "label/label_fingerprint.h"
-#include "solver/check_error.h"
+#include "label/label_outputs.h"
 #include "solver/motion_field.h"
 #include "solver/motion_observability.h"
+#include "util/check_error.h"
+#include "writers/diagnosis_outputs.h"
+#include "writers/solve_outputs.h"
 
 namespace fls3d {
 namespace {
 
-// The solve report (io/solve_outputs.h) with the frame's label verdict.
+// The solve report (writers/solve_outputs.h) with the frame's label verdict.
 std::string LabelReportJson(const LabelRecord& record,
                             const SolveSummary& summary,
                             const ElevationSolution& solution,
@@ -22,7 +22,7 @@ std::string LabelReportJson(const LabelRecord& record,
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(
       SolveReportJson(record.frame, summary, solution, truth));
   nlohmann::ordered_json label;
-  label["status"] = record.status;
+  label["status"] = LabelStatusName(record.status);
   label["num_training_pixels"] = record.num_training_pixels;
   label["observable_fraction"] =
       record.observable_fraction < 0.0

@@ -1,7 +1,7 @@
 // Labels one target frame: load its triplet, solve (solver/
 // elevation_solver.h), diagnose the solution (solver/elevation_diagnosis.h),
 // write the label files and, last, the completion record
-// (io/label_outputs.h). The one place where a frame's labels are decided,
+// (label/label_outputs.h). The one place where a frame's labels are decided,
 // shared by `fls3d label` and library users.
 //
 // Training mask (NAME.mask.png / .mask.npy): the pixels a network should be
@@ -25,8 +25,8 @@
 
 #include <string>
 
-#include "io/label_manifest.h"
 #include "io/sequence.h"
+#include "label/label_manifest.h"
 #include "solver/elevation_diagnosis.h"
 #include "solver/elevation_solver.h"
 

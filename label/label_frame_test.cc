@@ -9,11 +9,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "io/label_outputs.h"
 #include "io/npy_file.h"
 #include "io/png_image.h"
-#include "io/test_temp_dir.h"
-#include "label/label_test_util.h"
+#include "label/label_outputs.h"
+#include "test_support/label_test_util.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

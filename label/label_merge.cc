@@ -5,8 +5,8 @@
 #include <map>
 
 #include "io/atomic_file.h"
-#include "io/label_outputs.h"
-#include "solver/check_error.h"
+#include "label/label_outputs.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 

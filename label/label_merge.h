@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "io/label_manifest.h"
+#include "label/label_manifest.h"
 
 namespace fls3d {
 

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "io/label_outputs.h"
-#include "io/test_temp_dir.h"
+#include "label/label_outputs.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

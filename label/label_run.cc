@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
@@ -14,10 +13,12 @@
 #include <thread>
 
 #include "io/atomic_file.h"
-#include "io/label_outputs.h"
 #include "label/label_fingerprint.h"
-#include "label/label_progress.h"
-#include "solver/check_error.h"
+#include "label/label_outputs.h"
+#include "util/check_error.h"
+#include "util/progress.h"
+#include "util/thread_pool.h"
+#include "util/timer.h"
 
 namespace fls3d {
 namespace {
@@ -48,11 +49,6 @@ class FolderLock {
  private:
   int fd_ = -1;
 };
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 // What `output` covers, from the records: the shard's frames, and those
 // recorded finished or failed (listed).
@@ -219,8 +215,9 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     return rows;
   };
 
-  // The pool. Workers fill their own records; the main thread shows progress
-  // and rebuilds the manifest from the recorded ones.
+  // The frames run on the shared pool (util/thread_pool.h) from a runner
+  // thread and fill their own records; this thread shows progress and
+  // rebuilds the manifest from the recorded ones.
   const int workers = std::max(
       1, std::min(options.num_workers > 0
                       ? options.num_workers
@@ -229,28 +226,29 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
   std::mutex mutex;
   std::condition_variable changed;
   int done = summary->num_resumed, failed = 0;
-  std::atomic<size_t> next(0);
-  auto work = [&]() {
-    std::unique_ptr<ceres::Context> context(ceres::Context::Create());
-    for (size_t t = next++; t < todo.size(); t = next++) {
-      const int k = todo[t];
-      LabelRecord record;
-      LabelFrame(options.frame, sequence, sonar, shard[k], all[shard[k]],
-                 context.get(), output, &record);
-      std::lock_guard<std::mutex> guard(mutex);
-      if (record.status == kLabelFailed) ++failed;
-      records[k] = std::move(record);
-      listed[k] = 1;
-      ++done;
-      changed.notify_one();
-    }
+  auto label_one = [&](int t) {
+    // One Ceres context (its thread pool) per thread, kept across frames.
+    thread_local std::unique_ptr<ceres::Context> context(
+        ceres::Context::Create());
+    const int k = todo[t];
+    LabelRecord record;
+    LabelFrame(options.frame, sequence, sonar, shard[k], all[shard[k]],
+               context.get(), output, &record);
+    std::lock_guard<std::mutex> guard(mutex);
+    if (record.status == kLabelFailed) ++failed;
+    records[k] = std::move(record);
+    listed[k] = 1;
+    ++done;
+    changed.notify_one();
   };
-  std::vector<std::thread> pool;
+  std::thread runner;
   if (!todo.empty()) {
-    for (int w = 0; w < workers; ++w) pool.emplace_back(work);
+    runner = std::thread([&] {
+      ParallelFor(static_cast<int>(todo.size()), workers, label_one);
+    });
   }
 
-  LabelProgress progress(options.progress, options.progress_terminal,
+  FrameProgress progress("label", options.progress, options.progress_terminal,
                          options.progress_interval_s);
   double last_manifest_s = 0.0;
   {
@@ -269,7 +267,7 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
       }
     }
   }
-  for (std::thread& t : pool) t.join();
+  if (runner.joinable()) runner.join();
   summary->seconds = SecondsSince(start);
   if (options.progress != nullptr) {
     progress.Finish(done, failed, summary->num_resumed, total,

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "io/label_manifest.h"
 #include "label/label_frame.h"
+#include "label/label_manifest.h"
 #include "label/shard.h"
 
 namespace fls3d {

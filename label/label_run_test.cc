@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "io/frames_csv.h"
-#include "io/label_outputs.h"
-#include "io/test_temp_dir.h"
 #include "label/label_merge.h"
-#include "label/label_test_util.h"
+#include "label/label_outputs.h"
+#include "test_support/label_test_util.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {

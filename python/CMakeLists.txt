@@ -26,7 +26,8 @@ pybind11_add_module(fls3d_python MODULE
   # The CLI's flag bounds (no gflags in it), for the same checks.
   ${PROJECT_SOURCE_DIR}/apps/flag_bounds.cc
 )
-target_link_libraries(fls3d_python PRIVATE fls3d_io fls3d_solver)
+target_link_libraries(fls3d_python PRIVATE fls3d_label fls3d_writers fls3d_io
+  fls3d_solver)
 set_target_properties(fls3d_python PROPERTIES
   OUTPUT_NAME _fls3d
   LIBRARY_OUTPUT_DIRECTORY ${FLS3D_PYTHON_PACKAGE_DIR})

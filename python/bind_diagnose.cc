@@ -1,10 +1,10 @@
 // fls3d.diagnose: is elevation observable in one frame's problem
 // (solver/elevation_diagnosis.h): σ, σ_data and the verdict, with the GIL
 // released while the Hessian is built and inverted.
-#include "io/diagnosis_outputs.h"
 #include "python/options.h"
 #include "solver/elevation_diagnosis.h"
 #include "solver/motion_observability.h"
+#include "writers/diagnosis_outputs.h"
 
 namespace fls3d {
 namespace python {

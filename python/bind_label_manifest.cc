@@ -1,10 +1,10 @@
-// The manifest.csv of `fls3d label` (io/label_manifest.h) for the Python
+// The manifest.csv of `fls3d label` (label/label_manifest.h) for the Python
 // package's LabelDataset: the C++ reader's checks and messages, rows as
 // dicts with paths joined onto the manifest's folder.
 #include <pybind11/stl.h>
 
-#include "io/label_manifest.h"
 #include "io/png_image.h"
+#include "label/label_manifest.h"
 #include "python/bindings.h"
 
 namespace fls3d {
@@ -30,7 +30,7 @@ py::list ReadManifest(const std::string& manifest_csv) {
     py::dict row;
     row["index"] = r.index;
     row["frame"] = r.frame;
-    row["status"] = r.status;
+    row["status"] = LabelStatusName(r.status);
     row["image"] = Resolve(folder, r.image);
     row["elevation"] = Resolve(folder, r.elevation);
     row["sigma"] = Resolve(folder, r.sigma);

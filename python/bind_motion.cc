@@ -5,11 +5,11 @@
 // the CLI's flag names: tx, ty, tz [m], wx, wy, wz [deg].
 #include <algorithm>
 
-#include "io/motion_verdict.h"
 #include "python/bindings.h"
 #include "solver/motion_field.h"
 #include "solver/motion_field_sweep.h"
 #include "solver/motion_observability.h"
+#include "writers/motion_verdict.h"
 
 namespace fls3d {
 namespace python {

@@ -1,8 +1,8 @@
 // fls3d.solve: one frame's elevation map (solver/elevation_solver.h) from
 // numpy arrays, with the GIL released while Ceres runs.
-#include "io/solve_outputs.h"
 #include "python/options.h"
 #include "solver/elevation_solver.h"
+#include "writers/solve_outputs.h"
 
 namespace fls3d {
 namespace python {

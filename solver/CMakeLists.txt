@@ -27,7 +27,7 @@ add_library(fls3d_solver
 )
 target_include_directories(fls3d_solver PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(fls3d_solver PUBLIC Ceres::ceres Eigen3::Eigen)
+target_link_libraries(fls3d_solver PUBLIC fls3d_util Ceres::ceres Eigen3::Eigen)
 
 if(BUILD_TESTING)
   fls3d_add_test(NAME solver_test

@@ -8,12 +8,13 @@
 #include <cmath>
 #include <limits>
 
-#include "solver/check_error.h"
 #include "solver/elevation_objective.h"
 #include "solver/photometric_fit.h"
 #include "solver/residual_noise.h"
 #include "solver/selected_inversion.h"
 #include "solver/unknown_index.h"
+#include "util/check_error.h"
+#include "util/statistics.h"
 
 namespace fls3d {
 namespace {
@@ -27,17 +28,6 @@ constexpr double kRegularization = 1e-6;
 double Now() {
   using Clock = std::chrono::steady_clock;
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-}
-
-// Median of finite-or-infinite values (NaN excluded); NaN when empty.
-double Median(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(),
-                              [](double v) { return std::isnan(v); }),
-               values.end());
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  return values[mid];
 }
 
 // The Jacobian of the smoothness rows at φ = 0 (every difference zero),
@@ -385,7 +375,7 @@ std::vector<double> DataSigma(const DiagnosisOptions& options,
   diagnosis->verdict =
       DiagnosisVerdict(options, diagnosis->observable_fraction);
   diagnosis->degenerate = diagnosis->verdict == FrameVerdict::kDegenerate;
-  diagnosis->median_sigma_data_rad = Median(sigma_data);
+  diagnosis->median_sigma_data_rad = MedianWithoutNaN(sigma_data);
   return sigma_data;
 }
 
@@ -455,7 +445,7 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
       return false;
     }
     diagnosis->inversion_seconds = Now() - inversion_start;
-    diagnosis->median_sigma_rad = Median(sigma);
+    diagnosis->median_sigma_rad = MedianWithoutNaN(sigma);
   }
   diagnosis->sigma_data_rad = ToImage(objective.index(), sigma_data);
   diagnosis->sigma_rad = ToImage(objective.index(), sigma);

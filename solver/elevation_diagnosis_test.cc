@@ -9,7 +9,7 @@
 #include "solver/elevation_solver.h"
 #include "solver/photometric_fit.h"
 #include "solver/residual_noise.h"
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
@@ -44,8 +44,8 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   Image truth;
   Twist roll;
   roll.rotation_rad.x() = DegToRad(8.0);
-  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
-  testing::AddGaussianNoise(0.02, 3, &data);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::AddGaussianNoise(0.02, 3, &data);
   DiagnosisOptions options;
   ElevationSolverOptions solver_options;
   ElevationDiagnosis diagnosis;
@@ -57,7 +57,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
 
   UnknownIndex index;
   std::vector<double> phi;
-  testing::UnknownsAtTruth(data, truth, &index, &phi);
+  test_util::UnknownsAtTruth(data, truth, &index, &phi);
   ElevationObjective objective(solver_options, data, index, phi);
   // The diagnosis linearizes the solver's objective, photometric model
   // included (its gain fields fitted at the point).
@@ -161,8 +161,8 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaPredictsTheSolveError) {
   for (const Twist& twist : {roll, sway}) {
     ElevationProblemData data;
     Image truth;
-    testing::MakePlaneTriplet(sonar, twist, &data, &truth);
-    testing::AddGaussianNoise(0.03, 11, &data);
+    test_util::MakePlaneTriplet(sonar, twist, &data, &truth);
+    test_util::AddGaussianNoise(0.03, 11, &data);
     ElevationSolverOptions solver_options;
     ElevationSolution solution;
     SolveSummary summary;
@@ -206,8 +206,8 @@ TEST(ElevationDiagnosisTest, RollIsObservableSwayIsDegenerate) {
   Twist roll, sway;
   roll.rotation_rad.x() = DegToRad(8.0);
   sway.translation_m.y() = 0.1;
-  testing::MakePlaneTriplet(sonar, roll, &roll_data, &truth);
-  testing::MakePlaneTriplet(sonar, sway, &sway_data, &truth);
+  test_util::MakePlaneTriplet(sonar, roll, &roll_data, &truth);
+  test_util::MakePlaneTriplet(sonar, sway, &sway_data, &truth);
   const DiagnosisOptions options;
   ElevationSolverOptions solver_options;
   ElevationDiagnosis roll_diagnosis, sway_diagnosis;
@@ -243,7 +243,7 @@ TEST(ElevationDiagnosisTest, BadInputNamesTheField) {
   const SonarModel sonar(Geometry(24, 12));
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Twist(), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Twist(), &data, &truth);
   ElevationDiagnosis diagnosis;
   std::string error;
   DiagnosisOptions options;
@@ -292,10 +292,10 @@ TEST(ElevationObjectiveTest, SaysWhichDataRowsAreObserved) {
   Twist roll;
   roll.rotation_rad.x() = DegToRad(8.0);
   roll.translation_m.x() = 0.05;  // some pixels leave a source's fan
-  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
   UnknownIndex index;
   std::vector<double> phi;
-  testing::UnknownsAtTruth(data, truth, &index, &phi);
+  test_util::UnknownsAtTruth(data, truth, &index, &phi);
   int observed_rows[2] = {0, 0};
   for (int per_term = 0; per_term < 2; ++per_term) {
     ElevationSolverOptions options;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

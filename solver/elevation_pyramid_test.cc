@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
@@ -16,7 +16,7 @@ TEST(ElevationPyramidTest, CoarseCentresAreTheMidpointsOfFinePairs) {
   const SonarModel fine(g);
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(fine, Twist(), &data, &truth);
+  test_util::MakePlaneTriplet(fine, Twist(), &data, &truth);
   CoarseProblem coarse;
   ASSERT_TRUE(HalveProblem(data, &coarse));
   const SonarModel& c = *coarse.sonar;
@@ -67,7 +67,7 @@ TEST(ElevationPyramidTest, TooSmallProblemsAreNotHalved) {
   const SonarModel sonar(g);
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Twist(), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Twist(), &data, &truth);
   CoarseProblem coarse;
   EXPECT_FALSE(HalveProblem(data, &coarse));
 }

@@ -9,7 +9,6 @@
 #include <memory>
 #include <sstream>
 
-#include "solver/check_error.h"
 #include "solver/elevation_objective.h"
 #include "solver/elevation_pyramid.h"
 #include "solver/enum_names.h"
@@ -21,6 +20,7 @@
 #include "solver/ssim_cost.h"
 #include "solver/unknown_index.h"
 #include "solver/warp_cache.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 

@@ -5,20 +5,20 @@
 #include <algorithm>
 #include <cmath>
 
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
 
-using testing::Mae;
-using testing::Roll;
-using testing::SmallSonar;
+using test_util::Mae;
+using test_util::Roll;
+using test_util::SmallSonar;
 
 TEST(ElevationSolverTest, RecoversAPlaneFromARollTriplet) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   ElevationSolution solution;
   SolveSummary summary;
   std::string error;
@@ -45,7 +45,7 @@ TEST(ElevationSolverTest, EachStageImprovesOnTheOneBefore) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   auto solve = [&](bool sweep, bool refine) {
     ElevationSolverOptions options;
     options.use_ssim = false;  // the L1 + smoothness problem, 8x faster
@@ -69,7 +69,7 @@ TEST(ElevationSolverTest, NonOverlappingSourcesFailWithAClearMessage) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   // Turn both sources 90° away: nothing of the target is in their fans.
   for (ElevationSource& s : data.sources) {
     s.source_from_target = RigidFromRotationVector(
@@ -87,7 +87,7 @@ TEST(ElevationSolverTest, BadOptionsAndDataNameTheField) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   ElevationSolution solution;
   SolveSummary summary;
   std::string error;
@@ -120,7 +120,7 @@ TEST(ElevationSolverTest, PerPixelAndPerTermBlocksHaveTheSameCost) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   SolveSummary summaries[2];
   for (int per_term = 0; per_term < 2; ++per_term) {
     ElevationSolverOptions options;
@@ -148,7 +148,7 @@ TEST(ElevationSolverTest, EveryLinearSolverReachesTheSameSolution) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   for (const char* linear_solver :
        {"cgnr", "eigen_sparse_normal_cholesky", "sparse_normal_cholesky"}) {
     ElevationSolverOptions options;
@@ -179,7 +179,7 @@ TEST(ElevationSolverTest, CompensationUndoesABrightnessChange) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   for (ElevationSource& s : data.sources) {
     for (size_t p = 0; p < s.image.size(); ++p) {
       s.image.data()[p] = 1.25f * s.image.data()[p];
@@ -213,7 +213,7 @@ TEST(ElevationSolverTest, PhotometricModelUndoesASmoothBrightnessChange) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   const ElevationProblemData constant = data;
   Image& image = data.sources[0].image;
   for (int i = 0; i < image.rows(); ++i) {
@@ -253,7 +253,7 @@ TEST(ElevationSolverTest, PyramidStartsFromTheCoarseSolution) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   ElevationSolverOptions options;
   options.pyramid_levels = 2;
   ElevationSolution solution;
@@ -301,10 +301,10 @@ namespace {
 // mask is empty and the coarse level fails: the solve goes on from the
 // sweep, and says so.
 TEST(ElevationSolverTest, AFailedCoarseLevelIsRecorded) {
-  const SonarModel sonar(testing::SmallSonar());
+  const SonarModel sonar(test_util::SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, testing::Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, test_util::Roll(8.0), &data, &truth);
   const int cols = data.target.cols();
   for (size_t p = 0; p < data.mask.size(); ++p) {
     data.mask[p] = (p / cols + p % cols) % 2 == 0;

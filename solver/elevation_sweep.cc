@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 
-#include "solver/check_error.h"
 #include "solver/inverse_warp.h"
+#include "util/check_error.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 
@@ -29,22 +29,6 @@ bool ElevationSweepOptions::Check(std::string* error) const {
   return true;
 }
 
-namespace {
-
-// Runs body(row) for every row on `threads` threads, rows interleaved.
-template <typename Body>
-void ParallelRows(int rows, int threads, const Body& body) {
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t] {
-      for (int i = t; i < rows; i += threads) body(i);
-    });
-  }
-  for (std::thread& thread : pool) thread.join();
-}
-
-}  // namespace
-
 void FindSeenPixels(const ElevationSweepOptions& options,
                     const ElevationProblemData& data,
                     std::vector<uint8_t>* seen) {
@@ -57,7 +41,7 @@ void FindSeenPixels(const ElevationSweepOptions& options,
     warps.emplace_back(sonar, s.source_from_target);
   }
   seen->assign(static_cast<size_t>(rows) * cols, 0);
-  ParallelRows(rows, options.num_threads, [&](int i) {
+  ParallelFor(rows, options.num_threads, [&](int i) {
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;
       if (!data.mask[p]) continue;
@@ -96,7 +80,7 @@ std::vector<float> HypothesisCosts(const ElevationSweepOptions& options,
   const size_t n = static_cast<size_t>(rows) * cols;
   std::vector<float> cost(n * k_count, kUnseenCost);
   num_valid_hypotheses->assign(n, 0);
-  ParallelRows(rows, options.num_threads, [&](int i) {
+  ParallelFor(rows, options.num_threads, [&](int i) {
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;
       if (!data.mask[p]) continue;
@@ -132,7 +116,7 @@ std::vector<float> SumAlongRows(const ElevationSweepOptions& options,
   const int k_count = options.num_hypotheses;
   const int radius = options.window_radius;
   std::vector<float> horizontal(cost.size(), 0.0f);
-  ParallelRows(rows, options.num_threads, [&](int i) {
+  ParallelFor(rows, options.num_threads, [&](int i) {
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;
       for (int dj = -radius; dj <= radius; ++dj) {
@@ -182,7 +166,7 @@ void SweepElevation(const ElevationSweepOptions& options,
   result->elevation_rad =
       Image(rows, cols, std::numeric_limits<float>::quiet_NaN());
   result->seen.assign(static_cast<size_t>(rows) * cols, 0);
-  ParallelRows(rows, options.num_threads, [&](int i) {
+  ParallelFor(rows, options.num_threads, [&](int i) {
     std::vector<float> window(k_count);
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;

@@ -10,7 +10,7 @@
 #include <string>
 #include <utility>
 
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "solver/check_error.h"
 #include "solver/enum_names.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

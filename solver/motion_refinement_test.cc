@@ -12,13 +12,13 @@
 #include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
 #include "solver/motion_block.h"
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
 
-using testing::Roll;
-using testing::SmallSonar;
+using test_util::Roll;
+using test_util::SmallSonar;
 
 ceres::NumericDiffOptions SmallSteps() {
   // Within one bilinear cell (cost_test_util.h).
@@ -109,7 +109,7 @@ TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
   Image truth;
   Twist twist = Roll(6.0);
   twist.translation_m = Eigen::Vector3d(0.02, 0.03, 0.01);
-  testing::MakePlaneTriplet(sonar, twist, &data, &truth);
+  test_util::MakePlaneTriplet(sonar, twist, &data, &truth);
   ElevationSolverOptions options;
   options.refine_motion = true;
   options.num_threads = 1;
@@ -172,7 +172,7 @@ PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(6.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(6.0), &data, &truth);
   std::vector<Rigid3d> exact;
   for (size_t s = 0; s < data.sources.size(); ++s) {
     Rigid3d& m = data.sources[s].source_from_target;
@@ -198,7 +198,7 @@ PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
   EXPECT_TRUE(SolveElevation(options, data, &solution, &summary, &why)) << why;
   PerturbedSolve out;
   int count = 0;
-  out.mae_rad = testing::Mae(solution.elevation_rad, truth, &count);
+  out.mae_rad = test_util::Mae(solution.elevation_rad, truth, &count);
   for (size_t s = 0; s < exact.size(); ++s) {
     const MotionVector before =
         MotionDifference(data.sources[s].source_from_target, exact[s]);

@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "solver/cost_test_util.h"
-#include "solver/test_scene.h"
+#include "test_support/cost_test_util.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
@@ -19,7 +19,7 @@ TEST(PhotometricCostTest, ResidualIsTargetMinusWarpedSource) {
   Image truth;
   Twist roll;
   roll.rotation_rad.x() = DegToRad(6.0);
-  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
   const InverseWarp warp(sonar, data.sources[0].source_from_target);
   int checked = 0;
   double at_truth = 0.0, off_truth = 0.0;
@@ -42,7 +42,7 @@ TEST(PhotometricCostTest, ResidualIsTargetMinusWarpedSource) {
       double wrong_residual;
       ASSERT_TRUE(cost->Evaluate(wrong_params, &wrong_residual, nullptr));
       off_truth += std::abs(wrong_residual);
-      EXPECT_TRUE(testing::GradientsMatch(*cost, {phi + 0.0013}, 1e-5));
+      EXPECT_TRUE(test_util::GradientsMatch(*cost, {phi + 0.0013}, 1e-5));
       ++checked;
     }
   }

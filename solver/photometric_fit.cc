@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 

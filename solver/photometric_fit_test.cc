@@ -4,13 +4,13 @@
 
 #include <cmath>
 
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
 
-using testing::Roll;
-using testing::SmallSonar;
+using test_util::Roll;
+using test_util::SmallSonar;
 
 // The truth explains a noise-free plane triplet; the same truth against
 // sources of another scene (the images do not belong together) is flagged.
@@ -18,7 +18,7 @@ TEST(PhotometricFitTest, TruthFitsAndForeignSourcesDoNot) {
   const SonarModel sonar(SmallSonar());
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   const PhotometricFitOptions options;
   const GainFieldOptions gains;
   const PhotometricFit good =

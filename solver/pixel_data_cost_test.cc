@@ -7,7 +7,7 @@
 #include "solver/photometric_cost.h"
 #include "solver/robust_l1.h"
 #include "solver/ssim_cost.h"
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
@@ -21,7 +21,7 @@ class PixelDataCostTest : public ::testing::Test {
     sonar_ = std::make_unique<SonarModel>(g);
     Twist roll;
     roll.rotation_rad.x() = DegToRad(7.0);
-    testing::MakePlaneTriplet(*sonar_, roll, &data_, &truth_);
+    test_util::MakePlaneTriplet(*sonar_, roll, &data_, &truth_);
     for (const ElevationSource& s : data_.sources) {
       warps_.emplace_back(*sonar_, s.source_from_target);
       images_.push_back(&s.image);

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "solver/elevation_objective.h"
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
@@ -26,7 +26,7 @@ class ResidualNoiseTest : public ::testing::Test {
     Image truth;
     Twist roll;
     roll.rotation_rad.x() = DegToRad(8.0);
-    testing::MakePlaneTriplet(*sonar_, roll, &data_, &truth);
+    test_util::MakePlaneTriplet(*sonar_, roll, &data_, &truth);
     std::mt19937 random(5);
     std::normal_distribution<double> normal(0.0, sigma);
     for (int i = 0; i < data_.target.rows(); i += 2) {
@@ -40,7 +40,7 @@ class ResidualNoiseTest : public ::testing::Test {
     }
     UnknownIndex index;
     std::vector<double> phi;
-    testing::UnknownsAtTruth(data_, truth, &index, &phi);
+    test_util::UnknownsAtTruth(data_, truth, &index, &phi);
     ElevationObjective objective(ElevationSolverOptions(), data_, index, phi);
     objective.cache().Update();
     ResidualNoise noise;

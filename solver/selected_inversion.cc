@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "solver/cost_test_util.h"
+#include "test_support/cost_test_util.h"
 
 namespace fls3d {
 namespace {
@@ -19,7 +19,7 @@ TEST(SmoothnessCostTest, WeightedDifferenceAndGradients) {
   double residual;
   ASSERT_TRUE(cost->Evaluate(params, &residual, nullptr));
   EXPECT_NEAR(residual, 0.7 * 0.07, 1e-15);
-  EXPECT_TRUE(testing::GradientsMatch(*cost, {a, b}, 1e-8));
+  EXPECT_TRUE(test_util::GradientsMatch(*cost, {a, b}, 1e-8));
 }
 
 // The stencil block's residuals are the robust L1 of the pairwise costs, so
@@ -34,12 +34,12 @@ TEST(SmoothnessCostTest, StencilIsTheRobustL1OfThePairs) {
   ASSERT_TRUE(two->Evaluate(params, r, nullptr));
   EXPECT_NEAR(0.5 * r[0] * r[0], RobustL1Cost(0.7 * (p - a), 1.0, 4e-3), 1e-15);
   EXPECT_NEAR(0.5 * r[1] * r[1], RobustL1Cost(0.3 * (p - b), 1.0, 4e-3), 1e-15);
-  EXPECT_TRUE(testing::GradientsMatch(*two, {p, a, b}, 1e-7));
+  EXPECT_TRUE(test_util::GradientsMatch(*two, {p, a, b}, 1e-7));
   std::unique_ptr<ceres::CostFunction> one(
       SmoothnessStencilCost<1>::Create({0.9}, 2.0, 4e-3));
   ASSERT_TRUE(one->Evaluate(params, r, nullptr));
   EXPECT_NEAR(0.5 * r[0] * r[0], RobustL1Cost(0.9 * (p - a), 2.0, 4e-3), 1e-15);
-  EXPECT_TRUE(testing::GradientsMatch(*one, {p, a}, 1e-7));
+  EXPECT_TRUE(test_util::GradientsMatch(*one, {p, a}, 1e-7));
 }
 
 }  // namespace

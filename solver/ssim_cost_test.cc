@@ -4,9 +4,9 @@
 
 #include <memory>
 
-#include "solver/cost_test_util.h"
 #include "solver/ssim.h"
-#include "solver/test_scene.h"
+#include "test_support/cost_test_util.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
@@ -35,7 +35,7 @@ TEST(SsimCostTest, CostIsHalfOneMinusSsimAndGradientsMatch) {
   Image truth;
   Twist roll;
   roll.rotation_rad.x() = DegToRad(6.0);
-  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
   const InverseWarp warp(sonar, data.sources[1].source_from_target);
   std::array<int, 9> rows, cols;
   std::array<double, 9> target;
@@ -64,7 +64,7 @@ TEST(SsimCostTest, CostIsHalfOneMinusSsimAndGradientsMatch) {
       0.5 * residual * residual,
       weight * (1 - ssim) / 2 + 0.5 * SsimCost::kEpsilon * SsimCost::kEpsilon,
       1e-12);
-  EXPECT_TRUE(testing::GradientsMatch(*cost, phi, 1e-4));
+  EXPECT_TRUE(test_util::GradientsMatch(*cost, phi, 1e-4));
 }
 
 }  // namespace

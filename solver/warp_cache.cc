@@ -3,11 +3,10 @@
 #include <ceres/jet.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 #include "solver/ssim_cost.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 
@@ -99,19 +98,13 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
       }
     }
   };
+  // Chunks of pixels on the shared pool: no thread starts per evaluation.
   auto parallel = [&](int total, const auto& body) {
     constexpr int kChunk = 512;
-    std::atomic<int> next{0};
-    auto worker = [&] {
-      for (int begin = next.fetch_add(kChunk); begin < total;
-           begin = next.fetch_add(kChunk)) {
-        body(begin, std::min(total, begin + kChunk));
-      }
-    };
-    std::vector<std::thread> threads;
-    for (int t = 1; t < num_threads_; ++t) threads.emplace_back(worker);
-    worker();
-    for (std::thread& thread : threads) thread.join();
+    const int chunks = (total + kChunk - 1) / kChunk;
+    ParallelFor(chunks, num_threads_, [&](int c) {
+      body(c * kChunk, std::min(total, (c + 1) * kChunk));
+    });
   };
   parallel(n, warp_pixels);
   parallel(num_windows, expand_windows);

@@ -6,7 +6,7 @@
 
 #include "solver/photometric_cost.h"
 #include "solver/ssim_cost.h"
-#include "solver/test_scene.h"
+#include "test_support/test_scene.h"
 
 namespace fls3d {
 namespace {
@@ -22,7 +22,7 @@ TEST(WarpCacheTest, CachedCostsEqualTheAutodiffFunctors) {
   Image truth;
   Twist roll;
   roll.rotation_rad.x() = DegToRad(7.0);
-  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
   std::vector<InverseWarp> warps;
   std::vector<const Image*> images;
   for (const ElevationSource& s : data.sources) {
@@ -86,7 +86,7 @@ TEST(WarpCacheTest, WindowSamplesApproximateTheWarpAtTheCentreElevation) {
   Image truth;
   Twist roll;
   roll.rotation_rad.x() = DegToRad(7.0);
-  testing::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
   std::vector<InverseWarp> warps = {
       InverseWarp(sonar, data.sources[0].source_from_target)};
   std::vector<const Image*> images = {&data.sources[0].image};
@@ -123,7 +123,7 @@ TEST(WarpCacheTest, CompensationMapsIntensityAndDerivativeAffinely) {
   const SonarModel sonar(g);
   ElevationProblemData data;
   Image truth;
-  testing::MakePlaneTriplet(sonar, Twist(), &data, &truth);
+  test_util::MakePlaneTriplet(sonar, Twist(), &data, &truth);
   std::vector<InverseWarp> warps = {
       InverseWarp(sonar, data.sources[0].source_from_target)};
   std::vector<const Image*> images = {&data.sources[0].image};

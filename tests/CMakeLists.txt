@@ -13,7 +13,7 @@ add_dependencies(import_aris_cli_test fls3d)
 
 fls3d_add_test(NAME library_example_test
   SOURCES library_example_test.cc
-  LIBS fls3d_io fls3d_solver)
+  LIBS fls3d_writers fls3d_io fls3d_solver)
 
 fls3d_add_test(NAME solve_cli_test
   SOURCES solve_cli_test.cc
@@ -38,7 +38,7 @@ add_dependencies(eval_cli_test fls3d)
 
 fls3d_add_test(NAME label_cli_test
   SOURCES label_cli_test.cc label_readme_test.cc
-  LIBS fls3d_io)
+  LIBS fls3d_label fls3d_io)
 target_include_directories(label_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(label_cli_test fls3d)
 
@@ -78,3 +78,9 @@ add_test(NAME subproject_test
                  ${PROJECT_SOURCE_DIR} "${CMAKE_CXX_COMPILER_LAUNCHER}")
 set_tests_properties(install_consumer_test subproject_test PROPERTIES
   LABELS install TIMEOUT 600)
+
+# The README's layout table: no folder includes a folder above it.
+add_test(NAME layering_test
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+set_tests_properties(layering_test PROPERTIES LABELS unit)

@@ -13,7 +13,7 @@
 
 #include "io/npy_file.h"
 #include "io/png_image.h"
-#include "label/label_test_util.h"
+#include "test_support/label_test_util.h"
 #include "tests/cli_runner.h"
 
 namespace fls3d {

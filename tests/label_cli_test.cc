@@ -18,11 +18,11 @@
 #include <thread>
 
 #include "io/frames_csv.h"
-#include "io/label_manifest.h"
-#include "io/label_outputs.h"
 #include "io/npy_file.h"
 #include "io/png_image.h"
-#include "label/label_test_util.h"
+#include "label/label_manifest.h"
+#include "label/label_outputs.h"
+#include "test_support/label_test_util.h"
 #include "tests/cli_runner.h"
 
 namespace fls3d {

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/label_manifest.h"
-#include "label/label_test_util.h"
+#include "label/label_manifest.h"
+#include "test_support/label_test_util.h"
 #include "tests/cli_runner.h"
 
 namespace fls3d {

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "io/sequence.h"
-#include "io/solve_outputs.h"
 #include "io/triplet_problem.h"
 #include "solver/elevation_solver.h"
+#include "writers/solve_outputs.h"
 
 namespace fls3d {
 namespace {

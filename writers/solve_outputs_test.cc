@@ -1,0 +1,97 @@
+#include "writers/solve_outputs.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/npy_file.h"
+#include "test_support/test_temp_dir.h"
+
+namespace fls3d {
+namespace {
+
+class SolveOutputsTest : public TempDirTest {};
+
+TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
+  SonarGeometry geometry;
+  geometry.num_range_bins = 8;
+  geometry.num_beams = 4;
+  const SonarModel sonar(geometry);
+  Image target(8, 4, 0.5f);
+  ElevationSolution solution;
+  solution.elevation_rad = Image(8, 4, std::nanf(""));
+  solution.elevation_rad(2, 1) = 0.05f;
+  solution.elevation_rad(5, 3) = -0.1f;
+  solution.num_mask_pixels = 3;
+  solution.num_solved_pixels = 2;
+  solution.num_unseen_pixels = 1;
+  SolveSummary summary;
+  summary.termination = "CONVERGENCE";
+  summary.initial_cost = 2.0;
+  summary.final_cost = 1.0;
+  summary.iterations = 7;
+  Image truth(8, 4, 0.0f);
+  const std::string dir = Path("out");
+  std::filesystem::create_directories(dir);
+  std::string error;
+  ASSERT_TRUE(WriteSolveOutputs(dir, "f1", sonar, target, solution, summary,
+                                &truth, &error))
+      << error;
+  Image back;
+  ASSERT_TRUE(ReadNpyFloat32(dir + "/f1.elevation.npy", 8, 4, &back, &error));
+  EXPECT_FLOAT_EQ(back(2, 1), 0.05f);
+  EXPECT_TRUE(std::isnan(back(0, 0)));
+  std::string text;
+  ASSERT_TRUE(ReadFileToString(dir + "/f1.report.json", &text, &error));
+  const nlohmann::json report = nlohmann::json::parse(text);
+  EXPECT_EQ(report["termination"], "CONVERGENCE");
+  EXPECT_EQ(report["iterations"], 7);
+  EXPECT_DOUBLE_EQ(report["final_cost"].get<double>(), 1.0);
+  EXPECT_EQ(report["pixels"]["unseen"], 1);
+  EXPECT_EQ(report["ground_truth"]["num_pixels"], 2);
+  EXPECT_NEAR(report["ground_truth"]["mae_rad"].get<double>(), 0.075, 1e-6);
+  std::string ply;
+  ASSERT_TRUE(ReadFileToString(dir + "/f1.ply", &ply, &error));
+  EXPECT_NE(ply.find("element vertex 2\n"), std::string::npos);
+  const size_t body = ply.find("end_header\n") + 11;
+  ASSERT_EQ(ply.size() - body, 2u * 15u);
+  float xyz[3];
+  std::memcpy(xyz, ply.data() + body, 12);
+  const Eigen::Vector3d p =
+      PointFromPolar(sonar.RangeOfRow(2.0), sonar.AzimuthOfCol(1.0), 0.05);
+  EXPECT_NEAR(xyz[0], p.x(), 1e-5);
+  EXPECT_NEAR(xyz[2], p.z(), 1e-5);
+  EXPECT_GT(std::filesystem::file_size(dir + "/f1.solve.png"), 100u);
+}
+
+// Issue 21, case 4: a full disk left an .elevation.npy without its report.
+TEST_F(SolveOutputsTest, AFullDiskWritesNoneOfTheFiles) {
+  SonarGeometry geometry;
+  geometry.num_range_bins = 8;
+  geometry.num_beams = 4;
+  const SonarModel sonar(geometry);
+  ElevationSolution solution;
+  solution.elevation_rad = Image(8, 4, 0.01f);
+  SolveSummary summary;
+  summary.termination = "CONVERGENCE";
+  std::string error;
+  {
+    // The .npy (128 + 8 * 4 * 4 bytes) fits, the picture does not.
+    FileSizeLimit full(512);
+    EXPECT_FALSE(WriteSolveOutputs(dir_, "f1", sonar, Image(8, 4, 0.5f),
+                                   solution, summary, nullptr, &error));
+  }
+  EXPECT_TRUE(Contains(error, "write failed")) << error;
+  EXPECT_TRUE(Entries(dir_).empty());
+  ASSERT_TRUE(WriteSolveOutputs(dir_, "f1", sonar, Image(8, 4, 0.5f), solution,
+                                summary, nullptr, &error))
+      << error;
+  EXPECT_EQ(Entries(dir_).size(), 4u);
+}
+
+}  // namespace
+}  // namespace fls3d
