@@ -1,6 +1,5 @@
 #include "aris/aris_import.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -121,16 +120,9 @@ bool MatchPoses(const ArisImportOptions& options, ArisImportPlan* plan,
   return true;
 }
 
-// The shortest text that reads back as the same float ("nan" for NaN).
-std::string FormatFloat(float value) {
-  char buffer[32];
-  const std::to_chars_result result =
-      std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
 std::string ArisFramesCsv(const ArisImportPlan& plan) {
   using csv::FormatDouble;
+  using csv::FormatFloat;
   std::string text =
       "name,frame_index,time_s,depth_m,pitch_deg,roll_deg,heading_deg,"
       "sonar_pan_deg,sonar_tilt_deg,sonar_roll_deg\n";

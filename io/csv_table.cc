@@ -48,6 +48,15 @@ bool ReadHeader(const CsvRow& row, const std::string& path,
   return true;
 }
 
+// std::to_chars's shortest round-trip form of a double or a float.
+template <typename Real>
+std::string ShortestText(Real value) {
+  char buffer[64];
+  const std::to_chars_result result =
+      std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
 }  // namespace
 
 std::string Trim(const std::string& s) {
@@ -179,12 +188,9 @@ bool ParseFiniteDouble(const std::string& field, const std::string& path,
   return true;
 }
 
-std::string FormatDouble(double value) {
-  char buffer[64];
-  const std::to_chars_result result =
-      std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
+std::string FormatDouble(double value) { return ShortestText(value); }
+
+std::string FormatFloat(float value) { return ShortestText(value); }
 
 std::string CsvField(const std::string& field) {
   if (field.find_first_of(",\"\r\n") == std::string::npos) return field;

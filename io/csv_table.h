@@ -54,8 +54,10 @@ bool ParseFiniteDouble(const std::string& field, const std::string& path,
                        int line, const std::string& column, double* value,
                        std::string* error);
 
-// The shortest decimal text that reads back as exactly `value`.
+// The shortest decimal text that reads back as exactly `value` ("nan" for
+// NaN), as a double or as a float (fields recorded in single precision).
 std::string FormatDouble(double value);
+std::string FormatFloat(float value);
 
 // `field` as one CSV field: unchanged unless it holds a comma, a quote or a
 // line break, then quoted with its quotes doubled.
