@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "util/statistics.h"
+
 namespace fls3d {
 namespace {
 
@@ -12,12 +14,6 @@ struct Pair {
   double sigma;
   double error;  // |estimate − truth|
 };
-
-double MedianOf(std::vector<double> values) {
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  return values[mid];
-}
 
 // The statistics of pairs[begin, end), sorted by σ.
 SigmaCalibrationStats Stats(const std::vector<Pair>& pairs, size_t begin,
@@ -46,10 +42,10 @@ SigmaCalibrationStats Stats(const std::vector<Pair>& pairs, size_t begin,
   c.within_1_sigma = within[0] / count;
   c.within_2_sigma = within[1] / count;
   c.within_3_sigma = within[2] / count;
-  const double median_error = MedianOf(std::move(errors));
-  c.median_sigma_over_abs_error =
-      median_error > 0.0 ? MedianOf(std::move(sigmas)) / median_error
-                         : std::numeric_limits<double>::infinity();
+  const double median_error = Median(&errors);
+  c.median_sigma_over_abs_error = median_error > 0.0
+                                      ? Median(&sigmas) / median_error
+                                      : std::numeric_limits<double>::infinity();
   return c;
 }
 
