@@ -10,29 +10,13 @@
 namespace fls3d {
 namespace {
 
-std::string Basename(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-bool Contains(const std::vector<std::string>& list, const std::string& s) {
-  return std::find(list.begin(), list.end(), s) != list.end();
-}
-
-bool Owned(const Command& command, const gflags::CommandLineFlagInfo& flag) {
-  const std::string base = Basename(flag.filename);
-  return Contains(command.flag_files, base) ||
-         (base == "common_flags.cc" &&
-          Contains(command.common_flags, flag.name));
-}
-
 void PrintHelp(const Command& command) {
   std::cout << "fls3d " << command.name << ": " << command.summary << "\n\n"
             << "usage: " << command.usage << "\n\nflags:\n";
-  std::vector<gflags::CommandLineFlagInfo> flags;
-  gflags::GetAllFlags(&flags);
-  for (const auto& flag : flags) {
-    if (!Owned(command, flag)) continue;
+  // In the order of the command's list.
+  for (const std::string& name : command.flags) {
+    gflags::CommandLineFlagInfo flag;
+    if (!gflags::GetCommandLineFlagInfo(name.c_str(), &flag)) continue;
     std::cout << "  --" << flag.name << " (" << flag.description << ")\n"
               << "      type: " << flag.type << "  default: \""
               << flag.default_value << "\"\n";
@@ -44,7 +28,7 @@ bool CheckFlagBounds(const Command& command, std::string* error) {
   for (const FlagBound& bound : FlagBounds()) {
     gflags::CommandLineFlagInfo flag;
     if (!gflags::GetCommandLineFlagInfo(bound.name, &flag) ||
-        !Owned(command, flag)) {
+        !TakesFlag(command, flag.name)) {
       continue;
     }
     if (!CheckFlagBound(bound, flag.current_value, error)) return false;
@@ -53,6 +37,11 @@ bool CheckFlagBounds(const Command& command, std::string* error) {
 }
 
 }  // namespace
+
+bool TakesFlag(const Command& command, const std::string& flag) {
+  return std::find(command.flags.begin(), command.flags.end(), flag) !=
+         command.flags.end();
+}
 
 bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
                        int* exit_code) {
@@ -76,7 +65,7 @@ bool ParseCommandFlags(const Command& command, int* argc, char*** argv,
   std::vector<gflags::CommandLineFlagInfo> flags;
   gflags::GetAllFlags(&flags);
   for (const auto& flag : flags) {
-    if (flag.is_default || Owned(command, flag)) continue;
+    if (flag.is_default || TakesFlag(command, flag.name)) continue;
     // glog's own flags (--v, --logtostderr, ...) are accepted everywhere.
     if (flag.filename.find("glog") != std::string::npos ||
         flag.filename.find("logging") != std::string::npos) {
@@ -100,5 +89,13 @@ int ReportError(const std::string& command, const std::string& message) {
   std::cerr << "fls3d " << command << ": error: " << message << std::endl;
   return 2;
 }
+
+void ReportFrameError(const std::string& command, const std::string& frame,
+                      const std::string& message) {
+  std::cerr << "fls3d " << command << ": error: frame " << frame << ": "
+            << message << std::endl;
+}
+
+int FramesExitCode(int failures) { return failures == 0 ? 0 : 1; }
 
 }  // namespace fls3d

@@ -1,6 +1,8 @@
 // The subcommands of the `fls3d` binary. Each command is one short function
 // (parse -> check -> read -> run -> write -> report) in its own file,
-// `<name>_command.cc`, whose gflags are defined in that file.
+// `<name>_command.cc`; every flag is defined in flags.cc, converted to
+// options in flag_options.cc, and taken by the commands whose list in
+// commands.cc names it.
 #ifndef FLS3D_APPS_COMMAND_H_
 #define FLS3D_APPS_COMMAND_H_
 
@@ -14,18 +16,17 @@ struct Command {
   const char* name;     // as typed: `fls3d <name>`
   const char* summary;  // one line for `fls3d help`
   const char* usage;    // the synopsis for `fls3d <name> --help`
-  // The files whose flags this command takes (basenames, e.g.
-  // "motion_field_command.cc"); `--help` lists those flags, and a flag of
-  // another command is rejected.
-  std::vector<std::string> flag_files;
-  // Flags of common_flags.cc (--dataset, --frame, --output) this command
-  // takes, when it does not take them all.
-  std::vector<std::string> common_flags;
+  // The flags this command takes, by name: `--help` lists them, a flag of
+  // another command is rejected, and only these are bound-checked.
+  std::vector<std::string> flags;
   int (*run)(int argc, char** argv);  // argv[0] is the command name
 };
 
 // Every command, in the order `fls3d help` lists them.
 const std::vector<Command>& AllCommands();
+
+// Whether `flag` (a gflags name) is one of the command's.
+bool TakesFlag(const Command& command, const std::string& flag);
 
 // Parses the command line for `command` (gflags), handles --help, and rejects
 // flags that belong to other commands. Returns false when the caller should
@@ -58,6 +59,17 @@ bool CheckFlagBound(const FlagBound& bound, const std::string& text,
 // Prints "fls3d <command>: error: <message>" on one line to stderr; returns
 // the exit code for bad input (2).
 int ReportError(const std::string& command, const std::string& message);
+
+// The bad-frame policy of every command that loops over frames (solve,
+// diagnose, filter, eval, infer, label; docs/bad_frames.md): every frame is
+// processed; each one that fails is reported on one line, "fls3d <command>:
+// error: frame NAME: <message>", and the others go on; at the end the exit
+// code is 1 if any failed. Errors before the loop (flags, the sequence, the
+// output folder) stop at once with 2.
+void ReportFrameError(const std::string& command, const std::string& frame,
+                      const std::string& message);
+// 0 when no frame failed, else 1.
+int FramesExitCode(int failures);
 
 }  // namespace fls3d
 

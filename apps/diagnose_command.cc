@@ -7,9 +7,9 @@
 #include <iostream>
 
 #include "apps/command.h"
-#include "apps/common_flags.h"
+#include "apps/flag_options.h"
+#include "apps/flags.h"
 #include "apps/frame_solution.h"
-#include "apps/motion_flags.h"
 #include "io/atomic_file.h"
 #include "io/elevation_map.h"
 #include "io/sequence.h"
@@ -18,30 +18,7 @@
 #include "solver/motion_observability.h"
 #include "writers/diagnosis_outputs.h"
 
-DEFINE_string(solution, "",
-              "Folder of an earlier `fls3d solve` (NAME.elevation.npy); "
-              "empty = solve each triplet now with the solver's defaults.");
-DEFINE_double(observable_sigma_fraction, 0.2,
-              "A pixel is observable when sigma_data < this x aperture.");
-DEFINE_double(degenerate_below, 0.02,
-              "Verdict 'degenerate' below this observable fraction.");
-DEFINE_double(effective_from, 0.25,
-              "Verdict 'effective' from this observable fraction ('weak' "
-              "between).");
-DEFINE_bool(posterior, true,
-            "Also the posterior sigma of the full problem (selected "
-            "inversion).");
-
 namespace fls3d {
-
-DiagnosisOptions DiagnosisOptionsFromFlags() {
-  DiagnosisOptions options;
-  options.observable_sigma_fraction = FLAGS_observable_sigma_fraction;
-  options.degenerate_below = FLAGS_degenerate_below;
-  options.effective_from = FLAGS_effective_from;
-  options.posterior = FLAGS_posterior;
-  return options;
-}
 
 namespace {
 constexpr char kName[] = "diagnose";
@@ -81,28 +58,108 @@ void PrintFixedComponents(const ElevationSolution& refined) {
   }
 }
 
+// One triplet's diagnosis and what its report points to (DiagnosisContext
+// holds pointers into it).
+struct FrameDiagnosis {
+  TripletData data;
+  Image elevation;
+  ElevationDiagnosis diagnosis, at_truth;
+  DiagnosisContext context;
+  SigmaCalibration calibration;
+  ElevationSolution refined;
+  bool truth_pixels = false;  // a ground truth with a finite pixel
+};
+
+// The elevation to diagnose (refined with the motions, read from
+// --solution, or solved now) and the options of the cost it minimized.
+bool FrameElevation(const ElevationSolverOptions& solver_options,
+                    const std::string& name, FrameDiagnosis* f,
+                    ElevationSolverOptions* solved_with, std::string* error) {
+  if (!FLAGS_refine_motion) {
+    return FrameSolution(solver_options, FLAGS_solution, name, f->data,
+                         &f->elevation, solved_with, error);
+  }
+  *solved_with = solver_options;
+  f->context.refined = &f->refined;
+  return SolveWithMotion(solver_options, &f->data, &f->refined, &f->elevation,
+                         error);
+}
+
+// Diagnoses the elevation at the solution and, with ground truth, at the
+// truth (and calibrates σ against it); the verdict takes the photometric fit.
+bool DiagnoseFrame(const DiagnosisOptions& options,
+                   const ElevationSolverOptions& solved_with, FrameDiagnosis* f,
+                   std::string* error) {
+  // The elevation's diagnosis at the refined motions, held fixed.
+  ElevationSolverOptions fixed_motion = solved_with;
+  fixed_motion.refine_motion = false;
+  const ElevationProblemData& problem = f->data.problem;
+  if (!DiagnoseElevation(options, fixed_motion, problem, f->elevation,
+                         &f->diagnosis, error)) {
+    return false;
+  }
+  // A truth map without a finite pixel has nothing to diagnose at or to
+  // calibrate against; like filter and label, it is accepted (issue 21,
+  // case 11), and the calibration is said to be undefined.
+  f->truth_pixels =
+      f->data.has_truth && CountFinitePixels(f->data.truth_elevation_rad) > 0;
+  if (f->truth_pixels) {
+    DiagnosisOptions truth_options = options;
+    truth_options.posterior = false;
+    if (!DiagnoseElevation(truth_options, fixed_motion, problem,
+                           f->data.truth_elevation_rad, &f->at_truth, error)) {
+      return false;
+    }
+    f->context.at_truth = &f->at_truth;
+    if (options.posterior) {
+      f->calibration = CalibrateSigma(f->elevation, f->data.truth_elevation_rad,
+                                      f->diagnosis.sigma_rad);
+      f->context.calibration = &f->calibration;
+    }
+  }
+  f->diagnosis.verdict = VerdictWithFit(
+      f->diagnosis.verdict, FrameFit(solved_with, problem, f->elevation));
+  f->context.motions = AnalyzeSourceMotions(problem);
+  return true;
+}
+
+// The frame's one-line summary on stdout.
+void PrintFrame(const std::string& name, const FrameDiagnosis& f) {
+  const ElevationDiagnosis& d = f.diagnosis;
+  std::cout << name << ": " << ToString(d.verdict) << ", observable fraction "
+            << d.observable_fraction << " (sigma_data < "
+            << d.sigma_threshold_rad << " rad), effective rank "
+            << d.effective_rank << " of " << d.num_solved_pixels
+            << ", median sigma " << d.median_sigma_rad << " rad";
+  if (f.context.calibration != nullptr) {
+    std::cout << "; error within 2 sigma for "
+              << 100.0 * f.calibration.within_2_sigma << "% of "
+              << f.calibration.num_pixels << " pixels, rms of error/sigma "
+              << f.calibration.rms_z;
+  } else if (f.data.has_truth && !f.truth_pixels) {
+    std::cout << "; calibration undefined: the ground truth has no finite "
+                 "pixel";
+  }
+  if (f.context.refined != nullptr) PrintFixedComponents(f.refined);
+  std::cout << "; " << d.total_seconds << " s" << std::endl;
+}
+
 }  // namespace
 
 int RunDiagnose(int /*argc*/, char** /*argv*/) {
-  if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
-  if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
-  const DiagnosisOptions options = DiagnosisOptionsFromFlags();
-  std::string error;
-  if (!options.Check(&error)) return ReportError(kName, "flag --" + error);
+  DiagnosisOptions options;
   ElevationSolverOptions solver_options;
-  solver_options.num_threads = ThreadsFromFlag(FLAGS_threads);
+  std::string error;
+  if (!RequireFlags({"dataset", "output"}, &error) ||
+      !DiagnosisOptionsFromFlags(&options, &error) ||
+      !DiagnoseSolverOptionsFromFlags(&solver_options, &error)) {
+    return ReportError(kName, error);
+  }
   if (FLAGS_refine_motion && !FLAGS_solution.empty()) {
     return ReportError(kName,
                        "--refine_motion solves each triplet now; it cannot "
                        "take --solution");
   }
-  ApplyMotionFlags(&solver_options);
-  if (!solver_options.Check(&error)) {
-    return ReportError(kName, "flag --" + error);
-  }
-  // The elevation's diagnosis at the refined motions, held fixed.
-  ElevationSolverOptions fixed_motion_options = solver_options;
-  fixed_motion_options.refine_motion = false;
   Sequence sequence;
   std::vector<Triplet> triplets;
   if (!LoadSequence(FLAGS_dataset, &sequence, &error) ||
@@ -113,70 +170,21 @@ int RunDiagnose(int /*argc*/, char** /*argv*/) {
   if (!MakeDirectories(FLAGS_output, &error)) return ReportError(kName, error);
   int failures = 0;
   for (const Triplet& triplet : triplets) {
-    TripletData data;
-    Image elevation;
-    ElevationDiagnosis diagnosis, at_truth;
-    DiagnosisContext context;
-    SigmaCalibration calibration;
-    ElevationSolution refined;
-    bool ok = LoadTripletData(sequence, triplet, sonar, &data, &error) &&
-              (FLAGS_refine_motion
-                   ? SolveWithMotion(solver_options, &data, &refined,
-                                     &elevation, &error)
-                   : FrameSolution(solver_options, FLAGS_solution,
-                                   triplet.target, data, &elevation, &error)) &&
-              DiagnoseElevation(options, fixed_motion_options, data.problem,
-                                elevation, &diagnosis, &error);
-    if (FLAGS_refine_motion) context.refined = &refined;
-    // A truth map without a finite pixel has nothing to diagnose at or to
-    // calibrate against; like filter and label, it is accepted (issue 21,
-    // case 11), and the calibration is said to be undefined.
-    const bool truth_pixels =
-        data.has_truth && CountFinitePixels(data.truth_elevation_rad) > 0;
-    if (ok && truth_pixels) {
-      DiagnosisOptions truth_options = options;
-      truth_options.posterior = false;
-      ok = DiagnoseElevation(truth_options, fixed_motion_options, data.problem,
-                             data.truth_elevation_rad, &at_truth, &error);
-      context.at_truth = &at_truth;
-      if (options.posterior) {
-        calibration = CalibrateSigma(elevation, data.truth_elevation_rad,
-                                     diagnosis.sigma_rad);
-        context.calibration = &calibration;
-      }
-    }
-    if (ok) {
-      diagnosis.verdict = VerdictWithFit(
-          diagnosis.verdict, FrameFit(solver_options, data.problem, elevation));
-      context.motions = AnalyzeSourceMotions(data.problem);
-      ok = WriteDiagnosisOutputs(FLAGS_output, triplet.target, sonar, options,
-                                 diagnosis, context, &error);
-    }
-    if (!ok) {
-      std::cerr << "fls3d diagnose: error: frame " << triplet.target << ": "
-                << error << std::endl;
+    FrameDiagnosis f;
+    ElevationSolverOptions solved_with;
+    if (!LoadTripletData(sequence, triplet, sonar, &f.data, &error) ||
+        !FrameElevation(solver_options, triplet.target, &f, &solved_with,
+                        &error) ||
+        !DiagnoseFrame(options, solved_with, &f, &error) ||
+        !WriteDiagnosisOutputs(FLAGS_output, triplet.target, sonar, options,
+                               f.diagnosis, f.context, &error)) {
+      ReportFrameError(kName, triplet.target, error);
       ++failures;
       continue;
     }
-    std::cout << triplet.target << ": " << ToString(diagnosis.verdict)
-              << ", observable fraction " << diagnosis.observable_fraction
-              << " (sigma_data < " << diagnosis.sigma_threshold_rad
-              << " rad), effective rank " << diagnosis.effective_rank << " of "
-              << diagnosis.num_solved_pixels << ", median sigma "
-              << diagnosis.median_sigma_rad << " rad";
-    if (context.calibration != nullptr) {
-      std::cout << "; error within 2 sigma for "
-                << 100.0 * calibration.within_2_sigma << "% of "
-                << calibration.num_pixels << " pixels, rms of error/sigma "
-                << calibration.rms_z;
-    } else if (data.has_truth && !truth_pixels) {
-      std::cout << "; calibration undefined: the ground truth has no finite "
-                   "pixel";
-    }
-    if (context.refined != nullptr) PrintFixedComponents(refined);
-    std::cout << "; " << diagnosis.total_seconds << " s" << std::endl;
+    PrintFrame(triplet.target, f);
   }
-  return failures == 0 ? 0 : 1;
+  return FramesExitCode(failures);
 }
 
 }  // namespace fls3d

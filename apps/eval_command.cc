@@ -7,19 +7,17 @@
 #include <gflags/gflags.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
 #include "apps/command.h"
-#include "apps/common_flags.h"
+#include "apps/flag_options.h"
+#include "apps/flags.h"
 #include "eval/frame_metrics.h"
 #include "io/atomic_file.h"
 #include "io/elevation_map.h"
 #include "io/sequence.h"
 #include "writers/eval_outputs.h"
-
-DEFINE_string(predictions, "",
-              "Folder of predicted NAME.elevation.npy maps (fls3d solve "
-              "--output), one per target frame evaluated.");
 
 namespace fls3d {
 namespace {
@@ -34,56 +32,86 @@ bool LoadPrediction(const Sequence& sequence, const std::string& name,
                           sequence.sonar, predicted, error);
 }
 
+bool FileExists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+// Whether every selected frame has a surface/NAME.ply (then the clouds are
+// compared with the surfaces) or none has (with the truth's pixel grid); a
+// mix is an error of the selection, not of a frame.
+bool SurfaceKind(const Sequence& sequence, const std::vector<Triplet>& triplets,
+                 bool* surfaces, std::string* error) {
+  const std::string first = sequence.SurfacePath(triplets.front().target);
+  *surfaces = FileExists(first);
+  for (const Triplet& triplet : triplets) {
+    const std::string path = sequence.SurfacePath(triplet.target);
+    if (FileExists(path) == *surfaces) continue;
+    *error = path + (*surfaces ? ": missing but " : ": exists but ") + first +
+             (*surfaces ? " exists" : " does not") +
+             " (evaluate frames of one kind of ground truth together)";
+    return false;
+  }
+  return true;
+}
+
+// One frame's metrics: its ground truth (and surface) against its
+// prediction.
+bool EvaluateTriplet(const Sequence& sequence, const SonarModel& sonar,
+                     const Triplet& triplet, const EvalOptions& options,
+                     FrameMetrics* metrics, std::string* error) {
+  Image truth, predicted;
+  SurfacePolylines surface;
+  bool present = false, has_surface = false;
+  if (!LoadGroundTruthElevation(sequence, triplet.target, &truth, &present,
+                                error) ||
+      !LoadGroundTruthSurface(sequence, triplet.target, &surface, &has_surface,
+                              error)) {
+    return false;
+  }
+  if (!present) {
+    *error = sequence.ElevationPath(triplet.target) +
+             ": missing (eval needs ground truth)";
+    return false;
+  }
+  return LoadPrediction(sequence, triplet.target, &predicted, error) &&
+         EvaluateFrame(sonar, triplet.target, predicted, truth,
+                       has_surface ? &surface : nullptr, options, metrics,
+                       error);
+}
+
 }  // namespace
 
 int RunEval(int /*argc*/, char** /*argv*/) {
-  if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
-  if (FLAGS_predictions.empty())
-    return ReportError(kName, "--predictions is required");
-  if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
-  const EvalOptions options;
   std::string error;
+  if (!RequireFlags({"dataset", "predictions", "output"}, &error)) {
+    return ReportError(kName, error);
+  }
+  const EvalOptions options;
   Sequence sequence;
   std::vector<Triplet> triplets;
+  bool surfaces = false;
   if (!LoadSequence(FLAGS_dataset, &sequence, &error) ||
-      !SelectTriplets(sequence, FLAGS_frame, &triplets, &error)) {
+      !SelectTriplets(sequence, FLAGS_frame, &triplets, &error) ||
+      !SurfaceKind(sequence, triplets, &surfaces, &error)) {
     return ReportError(kName, error);
   }
   const SonarModel sonar(sequence.sonar);
-  // Read and evaluate everything before writing anything.
+  // Every frame is evaluated before anything is written; the tables are
+  // written only when all of them were (an aggregate over fewer frames than
+  // asked for would read as the whole selection's).
   std::vector<FrameMetrics> frames;
+  int failures = 0;
   for (const Triplet& triplet : triplets) {
-    Image truth, predicted;
-    SurfacePolylines surface;
-    bool present = false, has_surface = false;
-    if (!LoadGroundTruthElevation(sequence, triplet.target, &truth, &present,
-                                  &error) ||
-        !LoadGroundTruthSurface(sequence, triplet.target, &surface,
-                                &has_surface, &error)) {
-      return ReportError(kName, error);
-    }
-    if (!present) {
-      return ReportError(kName, sequence.ElevationPath(triplet.target) +
-                                    ": missing (eval needs ground truth)");
-    }
-    if (!frames.empty() &&
-        (frames[0].cloud_truth == CloudTruth::kSurface) != has_surface) {
-      return ReportError(
-          kName, sequence.SurfacePath(triplet.target) +
-                     (has_surface ? ": exists but " : ": missing but ") +
-                     sequence.SurfacePath(frames[0].frame) +
-                     (has_surface ? " does not" : " exists") +
-                     " (evaluate frames of one kind of ground truth together)");
-    }
     FrameMetrics metrics;
-    if (!LoadPrediction(sequence, triplet.target, &predicted, &error) ||
-        !EvaluateFrame(sonar, triplet.target, predicted, truth,
-                       has_surface ? &surface : nullptr, options, &metrics,
-                       &error)) {
-      return ReportError(kName, error);
+    if (!EvaluateTriplet(sequence, sonar, triplet, options, &metrics, &error)) {
+      ReportFrameError(kName, triplet.target, error);
+      ++failures;
+      continue;
     }
     frames.push_back(metrics);
   }
+  if (failures > 0) return FramesExitCode(failures);
   if (!MakeDirectories(FLAGS_output, &error) ||
       !WriteEvalOutputs(FLAGS_output, {FLAGS_dataset, FLAGS_predictions},
                         options, frames, &error)) {

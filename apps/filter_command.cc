@@ -10,7 +10,8 @@
 #include <sstream>
 
 #include "apps/command.h"
-#include "apps/common_flags.h"
+#include "apps/flag_options.h"
+#include "apps/flags.h"
 #include "apps/frame_solution.h"
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
@@ -19,12 +20,7 @@
 #include "solver/elevation_diagnosis.h"
 #include "solver/motion_observability.h"
 
-DECLARE_string(solution);
-
 namespace fls3d {
-
-DiagnosisOptions DiagnosisOptionsFromFlags();
-
 namespace {
 
 constexpr char kName[] = "filter";
@@ -48,14 +44,15 @@ void DominantMotion(const std::vector<MotionObservability>& motions,
 }  // namespace
 
 int RunFilter(int /*argc*/, char** /*argv*/) {
-  if (FLAGS_dataset.empty()) return ReportError(kName, "--dataset is required");
-  if (FLAGS_output.empty()) return ReportError(kName, "--output is required");
-  DiagnosisOptions options = DiagnosisOptionsFromFlags();
-  options.posterior = false;  // the data information is what scores
+  DiagnosisOptions options;
   std::string error;
-  if (!options.Check(&error)) return ReportError(kName, "flag --" + error);
+  if (!RequireFlags({"dataset", "output"}, &error) ||
+      !DiagnosisOptionsFromFlags(&options, &error)) {
+    return ReportError(kName, error);
+  }
+  options.posterior = false;  // the data information is what scores
   ElevationSolverOptions solver_options;
-  solver_options.num_threads = ThreadsFromFlag(FLAGS_threads);
+  solver_options.num_threads = ThreadsFromFlags();
   Sequence sequence;
   std::vector<Triplet> triplets;
   if (!LoadSequence(FLAGS_dataset, &sequence, &error) ||
@@ -73,22 +70,23 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
     TripletData data;
     Image elevation;
     ElevationDiagnosis diagnosis;
+    ElevationSolverOptions solved_with;
     if (!LoadTripletData(sequence, triplet, sonar, &data, &error) ||
         !FrameSolution(solver_options, FLAGS_solution, triplet.target, data,
-                       &elevation, &error) ||
-        !DiagnoseElevation(options, solver_options, data.problem, elevation,
+                       &elevation, &solved_with, &error) ||
+        !DiagnoseElevation(options, solved_with, data.problem, elevation,
                            &diagnosis, &error)) {
-      std::cerr << "fls3d filter: error: frame " << triplet.target << ": "
-                << error << std::endl;
+      ReportFrameError(kName, triplet.target, error);
       // Kept in the table with its error (an RFC 4180 field).
       csv << csv::CsvField(triplet.target) << ",,failed,,,,,"
-          << csv::CsvField(error) << "\n";
+          << csv::CsvField(error) << "
+";
       ++counts["failed"];
       ++failures;
       continue;
     }
     diagnosis.verdict = VerdictWithFit(
-        diagnosis.verdict, FrameFit(solver_options, data.problem, elevation));
+        diagnosis.verdict, FrameFit(solved_with, data.problem, elevation));
     std::string component, motion_verdict;
     DominantMotion(AnalyzeSourceMotions(data.problem), &component,
                    &motion_verdict);
@@ -112,7 +110,7 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
     std::cout << " " << counts[verdict] << " " << verdict;
   }
   std::cout << " -> " << path << std::endl;
-  return failures == 0 ? 0 : 1;
+  return FramesExitCode(failures);
 }
 
 }  // namespace fls3d

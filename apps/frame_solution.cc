@@ -1,28 +1,33 @@
 #include "apps/frame_solution.h"
 
-#include <algorithm>
-#include <thread>
-
 #include "io/atomic_file.h"
 #include "io/elevation_map.h"
+#include "io/solve_outputs.h"
 
 namespace fls3d {
-
-int ThreadsFromFlag(int threads) {
-  return threads > 0
-             ? threads
-             : std::max(1,
-                        static_cast<int>(std::thread::hardware_concurrency()));
-}
 
 bool FrameSolution(const ElevationSolverOptions& options,
                    const std::string& solution_folder, const std::string& name,
                    const TripletData& data, Image* elevation_rad,
-                   std::string* error) {
+                   ElevationSolverOptions* solved_with, std::string* error) {
+  *solved_with = options;
   if (!solution_folder.empty()) {
-    return ReadElevationMap(JoinPath(solution_folder, name + ".elevation.npy"),
-                            data.problem.sonar->geometry(), elevation_rad,
-                            error);
+    const std::string report = JoinPath(solution_folder, name + ".report.json");
+    bool found = false;
+    if (!ReadElevationMap(JoinPath(solution_folder, name + ".elevation.npy"),
+                          data.problem.sonar->geometry(), elevation_rad,
+                          error) ||
+        !ReadSolveReportOptions(report, solved_with, &found, error)) {
+      return false;
+    }
+    if (solved_with->refine_motion) {
+      *error = report +
+               ": key 'options.refine_motion' is true: this elevation belongs "
+               "to refined motions, which --solution does not read (diagnose "
+               "with --refine_motion instead)";
+      return false;
+    }
+    return true;
   }
   ElevationSolution solution;
   SolveSummary summary;

@@ -12,7 +12,8 @@
 #include <sstream>
 
 #include "apps/command.h"
-#include "apps/common_flags.h"
+#include "apps/flag_options.h"
+#include "apps/flags.h"
 #include "io/atomic_file.h"
 #include "io/pictures.h"
 #include "io/sonar_json.h"
@@ -22,52 +23,10 @@
 #include "solver/sonar_model.h"
 #include "writers/motion_verdict.h"
 
-DEFINE_string(sonar, "",
-              "sonar.json for ρ and γ; empty = the built-in ARIS Explorer "
-              "3000-like sensor (128 beams over 30°, 512 bins of 3 mm).");
-DEFINE_double(range_m, 3.5, "Range r of the pixel [m].");
-DEFINE_double(elevation_deg, 3.5, "Elevation φ of the pixel [deg].");
-DEFINE_double(tx, 0.0, "Translation t_x [m].");
-DEFINE_double(ty, 0.0, "Translation t_y [m].");
-DEFINE_double(tz, 0.0, "Translation t_z [m].");
-DEFINE_double(wx, 0.0, "Rotation ω_x [deg].");
-DEFINE_double(wy, 0.0, "Rotation ω_y [deg].");
-DEFINE_double(wz, 0.0, "Rotation ω_z [deg].");
-DEFINE_double(azimuth_min_deg, -15.0, "First azimuth θ of the sweep [deg].");
-DEFINE_double(azimuth_max_deg, 15.0, "Last azimuth θ of the sweep [deg].");
-DEFINE_double(azimuth_step_deg, 0.5, "Azimuth step of the sweep [deg].");
-DEFINE_bool(verdict, false,
-            "Instead of the sweep: how far an elevation change across the "
-            "whole aperture moves pixels under this per-frame motion, over "
-            "the whole fan (--range_m, --elevation_deg and --azimuth_* are "
-            "then unused), and the verdict degenerate / weak / effective; "
-            "with --output, writes verdict.json and motion_sensitivity.png.");
-
 namespace fls3d {
 namespace {
 
 constexpr char kName[] = "motion-field";
-
-MotionFlags MotionOfFlags() {
-  MotionFlags motion;
-  motion.tx = FLAGS_tx;
-  motion.ty = FLAGS_ty;
-  motion.tz = FLAGS_tz;
-  motion.wx_deg = FLAGS_wx;
-  motion.wy_deg = FLAGS_wy;
-  motion.wz_deg = FLAGS_wz;
-  return motion;
-}
-
-MotionFieldSweepOptions SweepOfFlags() {
-  MotionFieldSweepOptions sweep;
-  sweep.range_m = FLAGS_range_m;
-  sweep.elevation_deg = FLAGS_elevation_deg;
-  sweep.azimuth_min_deg = FLAGS_azimuth_min_deg;
-  sweep.azimuth_max_deg = FLAGS_azimuth_max_deg;
-  sweep.azimuth_step_deg = FLAGS_azimuth_step_deg;
-  return sweep;
-}
 
 // --verdict: analyze, print the verdict and the summary, write the files.
 int RunVerdict(const SonarModel& sonar, const Twist& twist) {
@@ -94,9 +53,9 @@ int RunVerdict(const SonarModel& sonar, const Twist& twist) {
 
 int RunMotionField(int /*argc*/, char** /*argv*/) {
   std::string error;
-  const MotionFlags motion = MotionOfFlags();
-  const MotionFieldSweepOptions sweep = SweepOfFlags();
-  if (!motion.Check(&error) || !sweep.Check(&error)) {
+  MotionFlags motion;
+  MotionFieldSweepOptions sweep;
+  if (!MotionFieldFromFlags(&motion, &sweep, &error)) {
     return ReportError(kName, error);
   }
   SonarGeometry geometry;

@@ -54,7 +54,8 @@ void BM_SolveTriplet(benchmark::State& state) {
     const auto t1 = std::chrono::steady_clock::now();
     CHECK(WriteSolveOutputs(output, sequence.triplets[0].target, sonar,
                             data.problem.target, solution, summary,
-                            &data.truth_elevation_rad, &error))
+                            &data.truth_elevation_rad, ElevationSolverOptions(),
+                            &error))
         << error;
     const auto t2 = std::chrono::steady_clock::now();
     solve += std::chrono::duration<double>(t1 - t0).count();

@@ -3,9 +3,15 @@
 // the two apart, and reject bad input with a one-line error and no output.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "io/elevation_map.h"
+#include "io/sequence.h"
+#include "io/triplet_problem.h"
+#include "solver/elevation_diagnosis.h"
 #include "tests/cli_runner.h"
 
 namespace fls3d {
@@ -115,6 +121,78 @@ TEST(DiagnoseCliTest, BadInputIsAOneLineErrorWithoutOutput) {
       std::filesystem::remove_all(out);
     }
   }
+}
+
+// `solve --beta 0.5` records its options in report.json; `diagnose
+// --solution` then linearizes the beta = 0.5 cost (the same diagnosis as the
+// library's at beta 0.5, not the default's), and refuses a solve with refined
+// motions, naming the file and the key.
+TEST(DiagnoseCliTest, SolutionIsDiagnosedWithTheOptionsItWasSolvedWith) {
+  const std::string dir = MakeTempDir("diagnose_options");
+  const std::string solution = dir + "/solution";
+  const CliResult solve =
+      RunFls3d("solve --dataset " + kSample + " --frame 000000 --beta 0.5 " +
+               "--threads 1 --output " + solution);
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  const std::string report_path = solution + "/000000.report.json";
+  nlohmann::json report = nlohmann::json::parse(ReadWholeFile(report_path));
+  ASSERT_EQ(report["options"]["beta"].get<double>(), 0.5);
+  const CliResult diagnose =
+      RunFls3d("diagnose --dataset " + kSample + " --frame 000000 --solution " +
+               solution + " --threads 1 --output " + dir + "/d");
+  ASSERT_EQ(diagnose.exit_code, 0) << diagnose.err;
+  const nlohmann::json cli =
+      nlohmann::json::parse(ReadWholeFile(dir + "/d/000000.diagnosis.json"));
+
+  // The library's diagnosis of the same map under both costs.
+  Sequence sequence;
+  std::vector<Triplet> triplets;
+  TripletData data;
+  Image elevation;
+  std::string error;
+  ASSERT_TRUE(LoadSequence(kSample, &sequence, &error) &&
+              SelectTriplets(sequence, "000000", &triplets, &error))
+      << error;
+  const SonarModel sonar(sequence.sonar);
+  ASSERT_TRUE(LoadTripletData(sequence, triplets[0], sonar, &data, &error) &&
+              ReadElevationMap(solution + "/000000.elevation.npy",
+                               sequence.sonar, &elevation, &error))
+      << error;
+  auto diagnose_at = [&](double beta) {
+    ElevationSolverOptions solver;
+    solver.beta = beta;
+    solver.num_threads = 1;
+    ElevationDiagnosis d;
+    EXPECT_TRUE(DiagnoseElevation(DiagnosisOptions(), solver, data.problem,
+                                  elevation, &d, &error))
+        << error;
+    return d;
+  };
+  const ElevationDiagnosis at_05 = diagnose_at(0.5);
+  const ElevationDiagnosis at_03 = diagnose_at(0.3);
+  const double cli_sigma = cli["at_solution"]["median_sigma_data_rad"];
+  EXPECT_NEAR(cli_sigma, at_05.median_sigma_data_rad,
+              1e-9 * at_05.median_sigma_data_rad);
+  EXPECT_NEAR(cli["observable_fraction"].get<double>(),
+              at_05.observable_fraction, 1e-12);
+  // And the two costs tell apart: the test would notice the default.
+  EXPECT_GT(std::abs(at_03.median_sigma_data_rad - cli_sigma),
+            1e-6 * cli_sigma);
+
+  report["options"]["refine_motion"] = true;
+  std::ofstream(report_path, std::ios::trunc) << report.dump(2);
+  const CliResult refused =
+      RunFls3d("diagnose --dataset " + kSample + " --frame 000000 --solution " +
+               solution + " --output " + dir + "/refused");
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1)
+      << refused.err;
+  EXPECT_NE(
+      refused.err.find(report_path + ": key 'options.refine_motion' is true"),
+      std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/refused/000000.diagnosis.json"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // when FLS3D_REQUIRE_PYTHON_TORCH is set, as CI's torch job does).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -113,6 +114,30 @@ TEST_F(DistillCliTest, BadInputIsAOneLineErrorWithoutOutput) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("epochs"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// The bad-frame policy (docs/bad_frames.md): infer goes on past a frame it
+// cannot read, names it on one line, writes the others and exits 1.
+TEST_F(DistillCliTest, InferGoesOnPastABadFrame) {
+  ASSERT_EQ(distill_.exit_code, 0) << distill_.err;
+  const std::string seq = Dir() + "/seq_bad_frame";
+  fs::copy(Dir() + "/seq", seq, fs::copy_options::recursive);
+  std::ofstream(seq + "/images/c0_000001.png", std::ios::trunc) << "not a png";
+  const std::string out = Dir() + "/pred_bad_frame";
+  const CliResult r =
+      RunFls3d("infer --model " + Dir() + "/model.pt --dataset " + seq +
+               " --output " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("fls3d infer: error: frame c0_000001: "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("c0_000001.png"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/c0_000001.elevation.npy"));
+  for (const char* name : {"c0_000000", "c1_000000", "c1_000001"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + name + ".elevation.npy")) << name;
+    EXPECT_TRUE(fs::exists(out + "/" + name + ".report.json")) << name;
+  }
 }
 
 // The first ```python block after `heading` in README.md.

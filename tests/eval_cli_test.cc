@@ -2,6 +2,7 @@
 // wrote, and its bad-input contract (one-line error, exit 2, no output).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -126,7 +127,8 @@ TEST_F(EvalCliTest, NamesTheGroundTruthCloudItUsed) {
   std::ofstream(copy + "/surface/000000.ply") << "ply\nformat ascii 1.0\n";
   r = RunFls3d("eval --dataset " + copy + " --predictions " + Predictions() +
                " --frame 000000 --output " + out + "/bad");
-  EXPECT_EQ(r.exit_code, 2) << r.err;
+  // An unreadable surface is the frame's failure (docs/bad_frames.md): 1.
+  EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("surface/000000.ply"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out + "/bad"));
 }
@@ -158,23 +160,41 @@ TEST_F(EvalCliTest, BadInputIsAOneLineErrorWithoutOutput) {
         << error;
   }
   const std::string ok = "--dataset " + kSample + " --predictions ";
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {ok + bad + "/partial", "000001.elevation.npy"},
-      {ok + bad + "/shape", "shape"},
-      {ok + bad + "/missing", "000000.elevation.npy"},
-      {"--dataset " + kSample, "--predictions"},
-      {"--dataset " + bad + "/nothing --predictions " + Predictions(),
-       "nothing"},
-      {ok + Predictions() + " --frame nope", "nope"},
+  // Bad frames (docs/bad_frames.md): every frame is evaluated, each failed
+  // one is one line naming it, exit 1, and nothing is written. Bad input
+  // before the frames: one line, exit 2.
+  struct Case {
+    std::string args;
+    std::string named;
+    int exit_code;
+    std::vector<std::string> failed_frames;  // empty: an error before them
   };
-  for (const auto& [args, named] : cases) {
+  const std::vector<Case> cases = {
+      {ok + bad + "/partial", "000001.elevation.npy", 1, {"000001"}},
+      {ok + bad + "/shape", "shape", 1, {"000000", "000001"}},
+      {ok + bad + "/missing", "000000.elevation.npy", 1, {"000000", "000001"}},
+      {"--dataset " + kSample, "--predictions", 2, {}},
+      {"--dataset " + bad + "/nothing --predictions " + Predictions(),
+       "nothing",
+       2,
+       {}},
+      {ok + Predictions() + " --frame nope", "nope", 2, {}},
+  };
+  for (const Case& c : cases) {
     const std::string out = bad + "/out";
-    const CliResult r = RunFls3d("eval " + args + " --output " + out);
-    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    const CliResult r = RunFls3d("eval " + c.args + " --output " + out);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args << ": " << r.err;
+    const size_t lines = std::max<size_t>(1, c.failed_frames.size());
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), lines) << r.err;
     EXPECT_NE(r.err.find("fls3d eval: error"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find(named), std::string::npos) << args << ": " << r.err;
-    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+    EXPECT_NE(r.err.find(c.named), std::string::npos)
+        << c.args << ": " << r.err;
+    for (const std::string& frame : c.failed_frames) {
+      EXPECT_NE(r.err.find("fls3d eval: error: frame " + frame + ": "),
+                std::string::npos)
+          << c.args << ": " << r.err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
 }
 

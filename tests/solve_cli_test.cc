@@ -66,13 +66,14 @@ TEST(SolveCliTest, RefineMotionReportsTheRefinedMotionsAndTheirSigma) {
       EXPECT_LE(rho, 1.0);
     }
   }
-  // A bad prior is a one-line error naming the field.
+  // A bad prior is a one-line error naming the flag.
   const CliResult bad =
       RunFls3d("solve --dataset " + kSample + " --output " + out +
                "2 --refine_motion "
                "--motion_prior_trans_m 0");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("motion_prior_translation_m"), std::string::npos)
+  EXPECT_NE(bad.err.find("flag --motion_prior_trans_m = 0 must be > 0"),
+            std::string::npos)
       << bad.err;
   EXPECT_FALSE(std::filesystem::exists(out + "2"));
 }

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <type_traits>
 
 #include "io/atomic_file.h"
 #include "io/motion_json.h"
@@ -16,7 +18,8 @@ namespace fls3d {
 std::string SolveReportJson(const std::string& name,
                             const SolveSummary& summary,
                             const ElevationSolution& solution,
-                            const ElevationErrorStats* truth) {
+                            const ElevationErrorStats* truth,
+                            const ElevationSolverOptions* options) {
   nlohmann::ordered_json j;
   j["frame"] = name;
   j["usable"] = summary.usable;
@@ -64,7 +67,148 @@ std::string SolveReportJson(const std::string& name,
         {"mae_rad", defined(truth->mae_rad)},
         {"median_abs_error_rad", defined(truth->median_abs_error_rad)}};
   }
+  if (options != nullptr) {
+    j["options"] = nlohmann::ordered_json::parse(SolverOptionsJson(*options));
+  }
   return j.dump(2) + "\n";
+}
+
+namespace {
+
+// Every option report.json records, with its key: visit(group, key, field),
+// group "" for the top level, else the nested object ("sweep", ...).
+template <typename Options, typename Visit>
+void VisitRecordedOptions(Options& o, Visit&& visit) {
+  visit("", "beta", o.beta);
+  visit("", "lambda_r", o.lambda_r);
+  visit("", "lambda_s", o.lambda_s);
+  visit("", "photometric_l1_scale", o.photometric_l1_scale);
+  visit("", "smoothness_l1_scale", o.smoothness_l1_scale);
+  visit("", "use_ssim", o.use_ssim);
+  visit("", "use_warp_cache", o.use_warp_cache);
+  visit("", "ssim_constant_elevation_window", o.ssim_constant_elevation_window);
+  visit("", "photometric_compensation", o.photometric_compensation);
+  visit("", "compensation_bands", o.compensation_bands);
+  visit("", "photometric_model", o.photometric_model);
+  visit("gain_field", "range_nodes", o.gain_field.range_nodes);
+  visit("gain_field", "azimuth_nodes", o.gain_field.azimuth_nodes);
+  visit("gain_field", "prior_samples", o.gain_field.prior_samples);
+  visit("gain_field", "min_intensity", o.gain_field.min_intensity);
+  visit("gain_field", "outlier_scales", o.gain_field.outlier_scales);
+  visit("gain_field", "robust_passes", o.gain_field.robust_passes);
+  visit("", "pyramid_levels", o.pyramid_levels);
+  visit("", "use_sweep", o.use_sweep);
+  visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
+  visit("sweep", "window_radius", o.sweep.window_radius);
+  visit("", "initial_elevation_rad", o.initial_elevation_rad);
+  visit("", "use_refinement", o.use_refinement);
+  visit("", "linear_solver", o.linear_solver);  // its name (ToString)
+  visit("", "max_iterations", o.max_iterations);
+  visit("", "function_tolerance", o.function_tolerance);
+  visit("", "refine_motion", o.refine_motion);
+  visit("", "motion_prior_rotation_rad", o.motion_prior_rotation_rad);
+  visit("", "motion_prior_translation_m", o.motion_prior_translation_m);
+  visit("", "motion_prior_weight", o.motion_prior_weight);
+}
+
+template <typename T>
+bool TypeFits(const nlohmann::json& value) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return value.is_boolean();
+  } else if constexpr (std::is_same_v<T, std::string> ||
+                       std::is_same_v<T, LinearSolver>) {
+    return value.is_string();
+  } else if constexpr (std::is_integral_v<T>) {
+    return value.is_number_integer();
+  } else {
+    return value.is_number();
+  }
+}
+
+const char* TypeName(const nlohmann::json&, bool) { return "true or false"; }
+const char* TypeName(const nlohmann::json&, int) { return "an integer"; }
+const char* TypeName(const nlohmann::json&, double) { return "a number"; }
+const char* TypeName(const nlohmann::json&, const std::string&) {
+  return "a string";
+}
+const char* TypeName(const nlohmann::json&, LinearSolver) { return "a string"; }
+
+}  // namespace
+
+std::string SolverOptionsJson(const ElevationSolverOptions& options) {
+  nlohmann::ordered_json j;
+  ElevationSolverOptions copy = options;
+  VisitRecordedOptions(copy, [&](const std::string& group,
+                                 const std::string& key, const auto& field) {
+    nlohmann::ordered_json value;
+    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, LinearSolver>) {
+      value = ToString(field);
+    } else {
+      value = field;
+    }
+    if (group.empty()) {
+      j[key] = value;
+    } else {
+      j[group][key] = value;
+    }
+  });
+  return j.dump();
+}
+
+bool ReadSolveReportOptions(const std::string& path,
+                            ElevationSolverOptions* options, bool* found,
+                            std::string* error) {
+  *found = false;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return true;
+  std::string text;
+  if (!ReadFileToString(path, &text, error)) return false;
+  const nlohmann::json report = nlohmann::json::parse(text, nullptr, false);
+  if (report.is_discarded() || !report.is_object()) {
+    *error = path + ": not a JSON object";
+    return false;
+  }
+  if (!report.contains("options")) return true;
+  const nlohmann::json& recorded = report["options"];
+  if (!recorded.is_object()) {
+    *error = path + ": key 'options': expected an object";
+    return false;
+  }
+  ElevationSolverOptions read = *options;
+  std::string bad;
+  VisitRecordedOptions(read, [&](const std::string& group,
+                                 const std::string& key, auto& field) {
+    using T = std::decay_t<decltype(field)>;
+    const std::string name = group.empty() ? key : group + "." + key;
+    const nlohmann::json* value = nullptr;
+    if (group.empty()) {
+      if (recorded.contains(key)) value = &recorded[key];
+    } else if (recorded.contains(group) && recorded[group].is_object() &&
+               recorded[group].contains(key)) {
+      value = &recorded[group][key];
+    }
+    if (value == nullptr || !bad.empty()) return;  // absent: keep the default
+    if (!TypeFits<T>(*value)) {
+      bad = "key 'options." + name + "': expected " + TypeName(*value, field);
+      return;
+    }
+    if constexpr (std::is_same_v<T, LinearSolver>) {
+      std::string why;
+      if (!LinearSolverFromString(value->get<std::string>(), &field, &why)) {
+        bad = "key 'options': " + why;
+      }
+    } else {
+      field = value->get<T>();
+    }
+  });
+  if (bad.empty() && !read.Check(&bad)) bad = "key 'options': " + bad;
+  if (!bad.empty()) {
+    *error = path + ": " + bad;
+    return false;
+  }
+  *options = read;
+  *found = true;
+  return true;
 }
 
 std::string SolvedPointCloudPly(const SonarModel& sonar, const Image& target,
@@ -103,6 +247,7 @@ bool WriteSolveOutputs(const std::string& folder, const std::string& name,
                        const SonarModel& sonar, const Image& target,
                        const ElevationSolution& solution,
                        const SolveSummary& summary, const Image* truth,
+                       const ElevationSolverOptions& options,
                        std::string* error) {
   ElevationErrorStats stats;
   if (truth != nullptr)
@@ -143,7 +288,7 @@ bool WriteSolveOutputs(const std::string& folder, const std::string& name,
          WriteFileAtomically(
              JoinPath(folder, name + ".report.json"),
              SolveReportJson(name, summary, solution,
-                             truth != nullptr ? &stats : nullptr),
+                             truth != nullptr ? &stats : nullptr, &options),
              error) &&
          group.Commit(error);
 }

@@ -39,7 +39,7 @@ TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
   std::filesystem::create_directories(dir);
   std::string error;
   ASSERT_TRUE(WriteSolveOutputs(dir, "f1", sonar, target, solution, summary,
-                                &truth, &error))
+                                &truth, ElevationSolverOptions(), &error))
       << error;
   Image back;
   ASSERT_TRUE(ReadNpyFloat32(dir + "/f1.elevation.npy", 8, 4, &back, &error));
@@ -83,14 +83,82 @@ TEST_F(SolveOutputsTest, AFullDiskWritesNoneOfTheFiles) {
     // The .npy (128 + 8 * 4 * 4 bytes) fits, the picture does not.
     FileSizeLimit full(512);
     EXPECT_FALSE(WriteSolveOutputs(dir_, "f1", sonar, Image(8, 4, 0.5f),
-                                   solution, summary, nullptr, &error));
+                                   solution, summary, nullptr,
+                                   ElevationSolverOptions(), &error));
   }
   EXPECT_TRUE(Contains(error, "write failed")) << error;
   EXPECT_TRUE(Entries(dir_).empty());
   ASSERT_TRUE(WriteSolveOutputs(dir_, "f1", sonar, Image(8, 4, 0.5f), solution,
-                                summary, nullptr, &error))
+                                summary, nullptr, ElevationSolverOptions(),
+                                &error))
       << error;
   EXPECT_EQ(Entries(dir_).size(), 4u);
+}
+
+TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
+  ElevationSolverOptions solved;
+  solved.beta = 0.5;
+  solved.sweep.num_hypotheses = 33;
+  solved.linear_solver = LinearSolver::kCgnr;
+  solved.photometric_model = false;
+  solved.motion_prior_weight = 2.5;
+  const std::string path = Path("f1.report.json");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(
+      path,
+      SolveReportJson("f1", SolveSummary(), ElevationSolution(), nullptr,
+                      &solved),
+      &error));
+  std::string text;
+  ASSERT_TRUE(ReadFileToString(path, &text, &error));
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["options"]["beta"].get<double>(), 0.5);
+  EXPECT_EQ(j["options"]["sweep"]["num_hypotheses"].get<int>(), 33);
+  EXPECT_FALSE(j["options"].contains("num_threads"));
+
+  ElevationSolverOptions read;
+  read.num_threads = 3;  // not recorded: kept
+  bool found = false;
+  ASSERT_TRUE(ReadSolveReportOptions(path, &read, &found, &error)) << error;
+  EXPECT_TRUE(found);
+  EXPECT_EQ(read.beta, 0.5);
+  EXPECT_EQ(read.sweep.num_hypotheses, 33);
+  EXPECT_EQ(read.linear_solver, LinearSolver::kCgnr);
+  EXPECT_EQ(j["options"]["linear_solver"], "cgnr");
+  EXPECT_FALSE(read.photometric_model);
+  EXPECT_EQ(read.motion_prior_weight, 2.5);
+  EXPECT_EQ(read.num_threads, 3);
+  EXPECT_EQ(SolverOptionsJson(read), SolverOptionsJson(solved));
+
+  // No report, or one without the key: found = false, options untouched.
+  ElevationSolverOptions untouched;
+  ASSERT_TRUE(ReadSolveReportOptions(Path("none.report.json"), &untouched,
+                                     &found, &error));
+  EXPECT_FALSE(found);
+  ASSERT_TRUE(WriteFileAtomically(Path("old.report.json"), "{\"frame\": \"x\"}",
+                                  &error));
+  ASSERT_TRUE(ReadSolveReportOptions(Path("old.report.json"), &untouched,
+                                     &found, &error));
+  EXPECT_FALSE(found);
+  EXPECT_EQ(untouched.beta, ElevationSolverOptions().beta);
+
+  // A wrong type, or a value Check() refuses: the file and the key.
+  const std::pair<std::string, std::string> bad[] = {
+      {"{\"options\": {\"beta\": \"high\"}}",
+       "key 'options.beta': expected a number"},
+      {"{\"options\": {\"sweep\": {\"num_hypotheses\": 1.5}}}",
+       "key 'options.sweep.num_hypotheses': expected an integer"},
+      {"{\"options\": {\"beta\": 2}}",
+       "key 'options': beta = 2 must be in [0, 1]"},
+      {"{\"options\": 3}", "key 'options': expected an object"},
+  };
+  for (const auto& [json, expected] : bad) {
+    ASSERT_TRUE(WriteFileAtomically(path, json, &error));
+    ElevationSolverOptions o;
+    EXPECT_FALSE(ReadSolveReportOptions(path, &o, &found, &error)) << json;
+    EXPECT_EQ(error, path + ": " + expected) << json;
+    EXPECT_EQ(o.beta, ElevationSolverOptions().beta);
+  }
 }
 
 }  // namespace

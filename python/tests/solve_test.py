@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import fls3d
-from conftest import SAMPLE, SOURCE_DIR, cli_error, run_cli
+from conftest import SAMPLE, cli_error, run_cli
 
 
 def solve(t, sonar, **options):
@@ -80,16 +80,21 @@ def test_bad_input_raises(sample, triplet):
 
 
 def test_every_flag_of_the_commands_is_an_option():
+    # The flags a command takes, as its --help lists them (apps/commands.cc).
     def flags(command):
-        name = "motion_flags" if command == "motion" else f"{command}_command"
-        text = open(f"{SOURCE_DIR}/apps/{name}.cc").read()
-        return set(re.findall(r"DEFINE_\w+\((\w+),", text))
+        text = run_cli(command, "--help").stdout
+        return set(re.findall(r"^  --(\w+) \(", text, re.M))
 
+    folders = {"dataset", "frame", "output"}  # not options: the CLI's files
     solve_options = set(fls3d.solve_options())
-    assert flags("solve") | flags("motion") <= solve_options
+    assert "refine_motion" in flags("solve")  # the motion flags are listed
+    assert flags("solve") - folders <= solve_options
     assert "threads" in solve_options
-    # --solution is a folder of `fls3d solve`: diagnose(elevation=...).
-    assert flags("diagnose") - {"solution"} <= set(fls3d.diagnose_options())
+    # diagnose's own flags; --solution is a folder of `fls3d solve`:
+    # diagnose(elevation=...).
+    assert "posterior" in flags("diagnose")
+    assert (flags("diagnose") - flags("solve") - {"solution"}
+            <= set(fls3d.diagnose_options()))
     assert fls3d.solve_options()["beta"] == 0.3
     assert fls3d.solve_options()["motion_prior_rot_deg"] == pytest.approx(0.3)
 
