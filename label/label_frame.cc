@@ -18,9 +18,10 @@ namespace {
 std::string LabelReportJson(const LabelRecord& record,
                             const SolveSummary& summary,
                             const ElevationSolution& solution,
-                            const ElevationErrorStats* truth) {
+                            const ElevationErrorStats* truth,
+                            const ElevationSolverOptions& options) {
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(
-      SolveReportJson(record.frame, summary, solution, truth));
+      SolveReportJson(record.frame, summary, solution, truth, &options));
   nlohmann::ordered_json label;
   label["status"] = LabelStatusName(record.status);
   label["num_training_pixels"] = record.num_training_pixels;
@@ -30,6 +31,57 @@ std::string LabelReportJson(const LabelRecord& record,
           : nlohmann::ordered_json(record.observable_fraction);
   j["label"] = label;
   return j.dump(2) + "\n";
+}
+
+// Training mask: solved ∧ confident ∧ converged, empty unless the frame's
+// status is ok (a degenerate frame or an unusable solve trains nothing).
+std::vector<uint8_t> TrainingMask(const LabelFrameOptions& options,
+                                  const SonarModel& sonar,
+                                  const ElevationSolution& solution,
+                                  const ElevationDiagnosis& diagnosis,
+                                  LabelRecord* record) {
+  std::vector<uint8_t> training(solution.solved.size(), 0);
+  if (record->status != kLabelOk) return training;
+  const double max_sigma_rad =
+      options.max_sigma_fraction * 2.0 * sonar.max_elevation_rad();
+  for (size_t p = 0; p < training.size(); ++p) {
+    training[p] =
+        solution.solved[p] && diagnosis.sigma_rad.data()[p] < max_sigma_rad;
+    record->num_training_pixels += training[p];
+  }
+  return training;
+}
+
+// Writes the frame's label files (elevation, σ, mask, reports) and, last,
+// its completion record.
+bool WriteLabels(const LabelFrameOptions& options,
+                 const ElevationSolverOptions& solver_options,
+                 const std::string& output, const TripletData& data,
+                 const ElevationSolution& solution, const SolveSummary& summary,
+                 const ElevationDiagnosis& diagnosis,
+                 const std::vector<uint8_t>& training, LabelRecord* record,
+                 std::string* error) {
+  ElevationErrorStats stats;
+  DiagnosisContext diagnosis_context;
+  SigmaCalibration calibration;
+  if (data.has_truth) {
+    stats = CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
+    calibration = CalibrateSigma(solution.elevation_rad,
+                                 data.truth_elevation_rad, diagnosis.sigma_rad);
+    diagnosis_context.calibration = &calibration;
+  }
+  diagnosis_context.motions = AnalyzeSourceMotions(data.problem);
+  FrameLabelFiles files;
+  files.elevation_rad = &solution.elevation_rad;
+  files.sigma_rad = &diagnosis.sigma_rad;
+  files.training_mask = &training;
+  files.report_json =
+      LabelReportJson(*record, summary, solution,
+                      data.has_truth ? &stats : nullptr, solver_options);
+  files.diagnosis_json = DiagnosisJson(record->frame, options.diagnosis,
+                                       diagnosis, diagnosis_context);
+  return WriteFrameLabels(output, record->frame, files, record, error) &&
+         WriteCompletionRecord(output, *record, error);
 }
 
 }  // namespace
@@ -95,41 +147,13 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   }
   record->observable_fraction = diagnosis.observable_fraction;
 
-  // Training mask: solved ∧ confident ∧ converged; empty when degenerate.
-  std::vector<uint8_t> training(solution.solved.size(), 0);
   record->status = !summary.usable        ? kLabelNotConverged
                    : diagnosis.degenerate ? kLabelDegenerate
                                           : kLabelOk;
-  const double max_sigma_rad =
-      options.max_sigma_fraction * 2.0 * sonar.max_elevation_rad();
-  if (record->status == kLabelOk) {
-    for (size_t p = 0; p < training.size(); ++p) {
-      training[p] =
-          solution.solved[p] && diagnosis.sigma_rad.data()[p] < max_sigma_rad;
-      record->num_training_pixels += training[p];
-    }
-  }
-
-  ElevationErrorStats stats;
-  DiagnosisContext diagnosis_context;
-  SigmaCalibration calibration;
-  if (data.has_truth) {
-    stats = CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
-    calibration = CalibrateSigma(solution.elevation_rad,
-                                 data.truth_elevation_rad, diagnosis.sigma_rad);
-    diagnosis_context.calibration = &calibration;
-  }
-  diagnosis_context.motions = AnalyzeSourceMotions(data.problem);
-  FrameLabelFiles files;
-  files.elevation_rad = &solution.elevation_rad;
-  files.sigma_rad = &diagnosis.sigma_rad;
-  files.training_mask = &training;
-  files.report_json = LabelReportJson(*record, summary, solution,
-                                      data.has_truth ? &stats : nullptr);
-  files.diagnosis_json = DiagnosisJson(triplet.target, options.diagnosis,
-                                       diagnosis, diagnosis_context);
-  if (!WriteFrameLabels(output, triplet.target, files, record, &error) ||
-      !WriteCompletionRecord(output, *record, &error)) {
+  const std::vector<uint8_t> training =
+      TrainingMask(options, sonar, solution, diagnosis, record);
+  if (!WriteLabels(options, solver_options, output, data, solution, summary,
+                   diagnosis, training, record, &error)) {
     return fail(error);
   }
 }

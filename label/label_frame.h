@@ -12,9 +12,9 @@
 //               × aperture; the pixels a source does not see, shadows and
 //               featureless seabed have a large σ and are left out
 //   converged   the solve is usable (Ceres's IsSolutionUsable: converged, or
-//               stopped at the iteration cap with a finite, lower cost; at
-//               512x128 the default 10 iterations end that way on most
-//               frames, with the ground-truth error already small)
+//               stopped at the iteration cap with a finite, lower cost: a
+//               solve cut short by max_iterations still gives a label, since
+//               the error stops improving long before the cost does)
 // and empty for a degenerate frame (diagnosis verdict) or an unusable solve.
 // NAME.sigma.npy is the posterior σ, NAME.diagnosis.json the diagnosis
 // (FORMAT.md), both for every frame that was solved.

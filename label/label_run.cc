@@ -113,6 +113,166 @@ bool LabelRunOptions::Check(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// The frames of one run: the shard's triplets and what earlier runs left.
+struct LabelPlan {
+  std::vector<int> shard;    // the shard's triplets, index in the sequence
+  std::vector<char> wanted;  // per shard frame: asked for (all, or --frame)
+  std::vector<LabelRecord> records;  // per shard frame: its record
+  std::vector<char> listed;          // per shard frame: listed in the manifest
+  std::vector<int> todo;             // shard positions to (re)label
+  int total = 0;                     // frames asked for, finished or not
+  std::vector<std::string> stale;    // files whose leftovers are removed
+  std::vector<LabelRecord> ManifestRows() const {
+    std::vector<LabelRecord> rows;
+    for (size_t k = 0; k < records.size(); ++k) {
+      if (listed[k]) rows.push_back(records[k]);
+    }
+    return rows;
+  }
+};
+
+// The shard's triplets, and which of them this run is asked to label (all,
+// or --frame's); false when --frame names no triplet of the shard.
+bool SelectShard(const LabelRunOptions& options, const std::string& dataset,
+                 const std::vector<Triplet>& all, LabelPlan* plan,
+                 std::string* error) {
+  for (int i = 0; i < static_cast<int>(all.size()); ++i) {
+    if (!options.shard.Contains(i)) continue;
+    plan->shard.push_back(i);
+    plan->wanted.push_back(options.frame_name.empty() ||
+                           all[i].target == options.frame_name);
+  }
+  if (options.frame_name.empty() ||
+      std::count(plan->wanted.begin(), plan->wanted.end(), 1) > 0) {
+    return true;
+  }
+  bool exists = false;
+  for (const Triplet& t : all) exists |= t.target == options.frame_name;
+  return Fail(error, exists
+                         ? "frame '" + options.frame_name +
+                               "' is not in shard " + options.shard.ToString()
+                         : dataset + ": no triplet has target frame '" +
+                               options.frame_name + "'");
+}
+
+// What earlier runs recorded, and the leftovers of what they did not
+// finish. The manifest lists every recorded frame of the shard (also those
+// outside --frame); failed ones until they are relabelled.
+void ReadEarlierRuns(const LabelRunOptions& options, const Sequence& sequence,
+                     const std::vector<Triplet>& all, const std::string& output,
+                     LabelPlan* plan, LabelRunSummary* summary) {
+  const int n = static_cast<int>(plan->shard.size());
+  plan->records.assign(n, LabelRecord());
+  plan->listed.assign(n, 0);
+  plan->stale = {kLabelManifestName, kLabelRunName};
+  for (int k = 0; k < n; ++k) {
+    const Triplet& triplet = all[plan->shard[k]];
+    LabelRecord& record = plan->records[k];
+    const bool wanted = plan->wanted[k];
+    std::string ignored;
+    const bool recorded =
+        ReadCompletionRecord(output, triplet.target, &record, &ignored);
+    record.index = plan->shard[k];
+    // A record is only as good as its inputs: a frame whose images, poses,
+    // sonar.json or options changed since is relabelled (and, outside
+    // --frame, no longer listed), never reused.
+    bool same_inputs = false;
+    if (recorded) {
+      std::string now;
+      same_inputs =
+          LabelFingerprint(options.frame, sequence, triplet, &now, &ignored) &&
+          now == record.inputs;
+      summary->num_changed +=
+          wanted && !same_inputs && record.status != kLabelFailed;
+      // The image path is relative to the output folder: taken from the
+      // sequence as it is now, not from the record's run.
+      record.image = PathRelativeTo(sequence.ImagePath(triplet.target), output);
+    }
+    const bool finished = recorded && same_inputs && IsFinished(output, record);
+    plan->listed[k] =
+        finished || (recorded && same_inputs && record.status == kLabelFailed);
+    plan->total += wanted;
+    if (finished) {
+      summary->num_resumed += wanted;
+      continue;
+    }
+    if (!wanted) continue;
+    plan->todo.push_back(k);
+    for (const std::string& suffix : LabelFileSuffixes()) {
+      plan->stale.push_back(triplet.target + suffix);
+    }
+    plan->stale.push_back(triplet.target + ".done");
+  }
+}
+
+// The frames run on the shared pool (util/thread_pool.h) from a runner
+// thread and fill their own records; the calling thread shows progress and
+// rebuilds the manifest from the recorded ones every manifest_interval_s.
+void LabelFrames(const LabelRunOptions& options, const Sequence& sequence,
+                 const std::vector<Triplet>& all, const std::string& output,
+                 std::chrono::steady_clock::time_point start, LabelPlan* plan,
+                 LabelRunSummary* summary) {
+  const SonarModel sonar(sequence.sonar);
+  const int workers = std::max(
+      1, std::min(options.num_workers > 0
+                      ? options.num_workers
+                      : static_cast<int>(std::thread::hardware_concurrency()),
+                  static_cast<int>(plan->todo.size())));
+  std::mutex mutex;
+  std::condition_variable changed;
+  int done = summary->num_resumed, failed = 0;
+  auto label_one = [&](int t) {
+    // One Ceres context (its thread pool) per thread, kept across frames.
+    thread_local std::unique_ptr<ceres::Context> context(
+        ceres::Context::Create());
+    const int k = plan->todo[t];
+    LabelRecord record;
+    LabelFrame(options.frame, sequence, sonar, plan->shard[k],
+               all[plan->shard[k]], context.get(), output, &record);
+    std::lock_guard<std::mutex> guard(mutex);
+    if (record.status == kLabelFailed) ++failed;
+    plan->records[k] = std::move(record);
+    plan->listed[k] = 1;
+    ++done;
+    changed.notify_one();
+  };
+  std::thread runner;
+  if (!plan->todo.empty()) {
+    runner = std::thread([&] {
+      ParallelFor(static_cast<int>(plan->todo.size()), workers, label_one);
+    });
+  }
+  FrameProgress progress("label", options.progress, options.progress_terminal,
+                         options.progress_interval_s);
+  double last_manifest_s = 0.0;
+  {
+    std::unique_lock<std::mutex> guard(mutex);
+    while (done < plan->total) {
+      changed.wait_for(guard, std::chrono::milliseconds(500));
+      const double now = SecondsSince(start);
+      if (options.progress != nullptr) {
+        progress.Update(done, failed, summary->num_resumed, plan->total, now);
+      }
+      if (now - last_manifest_s >= options.manifest_interval_s) {
+        last_manifest_s = now;
+        std::string ignored;  // retried next time, and at the end
+        WriteLabelManifest(JoinPath(output, kLabelManifestName),
+                           plan->ManifestRows(), &ignored);
+      }
+    }
+  }
+  if (runner.joinable()) runner.join();
+  summary->seconds = SecondsSince(start);
+  if (options.progress != nullptr) {
+    progress.Finish(done, failed, summary->num_resumed, plan->total,
+                    summary->seconds);
+  }
+}
+
+}  // namespace
+
 bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
                   const std::string& output, LabelRunSummary* summary,
                   std::string* error) {
@@ -121,171 +281,43 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
   if (!options.Check(error)) return false;
   Sequence sequence;
   std::vector<Triplet> all;
+  LabelPlan plan;
   if (!LoadSequence(dataset, &sequence, error) ||
-      !SelectTriplets(sequence, std::string(), &all, error)) {
+      !SelectTriplets(sequence, std::string(), &all, error) ||
+      !SelectShard(options, dataset, all, &plan, error)) {
     return false;
   }
-  // The shard's triplets, with their index in the whole sequence, and which
-  // of them this run is asked to label (all, or --frame's).
-  std::vector<int> shard;
-  std::vector<char> wanted;
-  for (int i = 0; i < static_cast<int>(all.size()); ++i) {
-    if (!options.shard.Contains(i)) continue;
-    shard.push_back(i);
-    wanted.push_back(options.frame_name.empty() ||
-                     all[i].target == options.frame_name);
-  }
-  if (!options.frame_name.empty() &&
-      std::count(wanted.begin(), wanted.end(), 1) == 0) {
-    bool exists = false;
-    for (const Triplet& t : all) exists |= t.target == options.frame_name;
-    return Fail(error, exists
-                           ? "frame '" + options.frame_name +
-                                 "' is not in shard " + options.shard.ToString()
-                           : dataset + ": no triplet has target frame '" +
-                                 options.frame_name + "'");
-  }
-  const SonarModel sonar(sequence.sonar);
   FolderLock lock;
   if (!MakeDirectories(output, error) || !lock.Acquire(output, error)) {
     return false;
   }
-
-  // What earlier runs recorded, and the leftovers of what they did not
-  // finish. The manifest lists every recorded frame of the shard (also those
-  // outside --frame); failed ones until they are relabelled.
-  const int n = static_cast<int>(shard.size());
-  std::vector<LabelRecord> records(n);
-  std::vector<char> listed(n, 0);
-  std::vector<int> todo;
-  int total = 0;  // frames this run is asked for, finished or not
-  std::vector<std::string> stale = {kLabelManifestName, kLabelRunName};
-  for (int k = 0; k < n; ++k) {
-    const std::string& name = all[shard[k]].target;
-    std::string ignored;
-    const bool recorded =
-        ReadCompletionRecord(output, name, &records[k], &ignored);
-    records[k].index = shard[k];
-    // A record is only as good as its inputs: a frame whose images, poses,
-    // sonar.json or options changed since is relabelled (and, outside
-    // --frame, no longer listed), never reused.
-    bool same_inputs = false;
-    if (recorded) {
-      std::string now;
-      same_inputs = LabelFingerprint(options.frame, sequence, all[shard[k]],
-                                     &now, &ignored) &&
-                    now == records[k].inputs;
-      summary->num_changed +=
-          wanted[k] && !same_inputs && records[k].status != kLabelFailed;
-      // The image path is relative to the output folder: taken from the
-      // sequence as it is now, not from the record's run.
-      records[k].image =
-          PathRelativeTo(sequence.ImagePath(all[shard[k]].target), output);
-    }
-    const bool finished =
-        recorded && same_inputs && IsFinished(output, records[k]);
-    listed[k] = finished ||
-                (recorded && same_inputs && records[k].status == kLabelFailed);
-    total += wanted[k];
-    if (finished) {
-      summary->num_resumed += wanted[k];
-      continue;
-    }
-    if (!wanted[k]) continue;
-    todo.push_back(k);
-    for (const std::string& suffix : LabelFileSuffixes()) {
-      stale.push_back(name + suffix);
-    }
-    stale.push_back(name + ".done");
-  }
+  ReadEarlierRuns(options, sequence, all, output, &plan, summary);
   // Checked before anything is removed; written now (counts so far) so that
   // a run killed from here on leaves the folder marked as this dataset's and
   // this shard's, and incomplete for the merge.
-  const LabelRunInfo before = RunInfo(dataset, options.shard, records, listed);
+  const LabelRunInfo before =
+      RunInfo(dataset, options.shard, plan.records, plan.listed);
   if (!CheckSameRun(output, before, error) ||
       !WriteLabelRunInfo(output, before, error)) {
     return false;
   }
-  RemoveStaleTemporaries(output, stale);
-  auto manifest_rows = [&]() {
-    std::vector<LabelRecord> rows;
-    for (int k = 0; k < n; ++k) {
-      if (listed[k]) rows.push_back(records[k]);
-    }
-    return rows;
-  };
+  RemoveStaleTemporaries(output, plan.stale);
+  LabelFrames(options, sequence, all, output, start, &plan, summary);
 
-  // The frames run on the shared pool (util/thread_pool.h) from a runner
-  // thread and fill their own records; this thread shows progress and
-  // rebuilds the manifest from the recorded ones.
-  const int workers = std::max(
-      1, std::min(options.num_workers > 0
-                      ? options.num_workers
-                      : static_cast<int>(std::thread::hardware_concurrency()),
-                  static_cast<int>(todo.size())));
-  std::mutex mutex;
-  std::condition_variable changed;
-  int done = summary->num_resumed, failed = 0;
-  auto label_one = [&](int t) {
-    // One Ceres context (its thread pool) per thread, kept across frames.
-    thread_local std::unique_ptr<ceres::Context> context(
-        ceres::Context::Create());
-    const int k = todo[t];
-    LabelRecord record;
-    LabelFrame(options.frame, sequence, sonar, shard[k], all[shard[k]],
-               context.get(), output, &record);
-    std::lock_guard<std::mutex> guard(mutex);
-    if (record.status == kLabelFailed) ++failed;
-    records[k] = std::move(record);
-    listed[k] = 1;
-    ++done;
-    changed.notify_one();
-  };
-  std::thread runner;
-  if (!todo.empty()) {
-    runner = std::thread([&] {
-      ParallelFor(static_cast<int>(todo.size()), workers, label_one);
-    });
+  summary->num_frames = plan.total;
+  summary->records = plan.ManifestRows();
+  for (size_t k = 0; k < plan.records.size(); ++k) {
+    if (!plan.listed[k] || !plan.wanted[k]) continue;
+    summary->num_failed += plan.records[k].status == kLabelFailed;
+    summary->num_degenerate += plan.records[k].status == kLabelDegenerate;
   }
-
-  FrameProgress progress("label", options.progress, options.progress_terminal,
-                         options.progress_interval_s);
-  double last_manifest_s = 0.0;
-  {
-    std::unique_lock<std::mutex> guard(mutex);
-    while (done < total) {
-      changed.wait_for(guard, std::chrono::milliseconds(500));
-      const double now = SecondsSince(start);
-      if (options.progress != nullptr) {
-        progress.Update(done, failed, summary->num_resumed, total, now);
-      }
-      if (now - last_manifest_s >= options.manifest_interval_s) {
-        last_manifest_s = now;
-        std::string ignored;  // retried next time, and at the end
-        WriteLabelManifest(JoinPath(output, kLabelManifestName),
-                           manifest_rows(), &ignored);
-      }
-    }
-  }
-  if (runner.joinable()) runner.join();
-  summary->seconds = SecondsSince(start);
-  if (options.progress != nullptr) {
-    progress.Finish(done, failed, summary->num_resumed, total,
-                    summary->seconds);
-  }
-
-  summary->num_frames = total;
-  summary->records = manifest_rows();
-  for (int k = 0; k < n; ++k) {
-    if (!listed[k] || !wanted[k]) continue;
-    summary->num_failed += records[k].status == kLabelFailed;
-    summary->num_degenerate += records[k].status == kLabelDegenerate;
-  }
-  summary->num_labelled = total - summary->num_resumed - summary->num_failed;
+  summary->num_labelled =
+      plan.total - summary->num_resumed - summary->num_failed;
   return WriteLabelManifest(JoinPath(output, kLabelManifestName),
                             summary->records, error) &&
          WriteLabelRunInfo(
-             output, RunInfo(dataset, options.shard, records, listed), error);
+             output, RunInfo(dataset, options.shard, plan.records, plan.listed),
+             error);
 }
 
 }  // namespace fls3d

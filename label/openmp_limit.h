@@ -1,16 +1,15 @@
 // Keeps SuiteSparse's OpenMP threads from oversubscribing a worker pool
 // that solves with --linear_solver sparse_normal_cholesky (the default,
-// Eigen's Cholesky, uses no OpenMP; it took 16.5 CPU-s on the frames below).
+// Eigen's Cholesky, uses no OpenMP).
 //
 // CHOLMOD (SuiteSparse 5, Debian 12; Ceres's sparse Cholesky) runs parts of
 // every supernodal factorization on a team of 4 OpenMP threads fixed at its
 // compile time, whatever OMP_NUM_THREADS says. With one labelling worker per
-// core that puts 4 threads per core in barriers. Measured on 6 mixed
-// 512x128 frames with 2 workers (interleaved runs, two each): 23.0 CPU-s
-// and ~180k context switches uncapped, 19.2 CPU-s and a few hundred with
-// the team capped at one thread; the labels are bit-identical. libgomp reads
-// OMP_THREAD_LIMIT only when it is loaded, so the cap needs a restart of the
-// process with that variable set.
+// core that puts 4 threads per core in barriers; capped at one thread, the
+// pool spends less CPU time and switches context far less, with
+// bit-identical labels (docs/measurements.md, "Labelling throughput").
+// libgomp reads OMP_THREAD_LIMIT only when it is loaded, so the cap needs a
+// restart of the process with that variable set.
 #ifndef FLS3D_LABEL_OPENMP_LIMIT_H_
 #define FLS3D_LABEL_OPENMP_LIMIT_H_
 
