@@ -106,8 +106,9 @@ torch::Tensor RunEaeNet(torch::jit::Module& net, const torch::Tensor& images,
 
 // A copy of `net` for inference only: frozen (weights folded into the graph)
 // and optimized as torch.jit.optimize_for_inference does (convolutions
-// fused, oneDNN layouts); about 15% faster at 512x128, same outputs to
-// 1e-7 rad. Its attributes may be gone: keep the EaeNetInfo of `net`.
+// fused, oneDNN layouts): faster, with the same outputs to rounding
+// (docs/measurements.md). Its attributes may be gone: keep the EaeNetInfo
+// of `net`.
 torch::jit::Module InferenceModule(const torch::jit::Module& net);
 
 // The cost volume (N, S K, H, W) a network with num_sources > 0 computes
