@@ -8,6 +8,7 @@ add_library(fls3d_cli OBJECT
   eval_command.cc
   filter_command.cc
   flag_bounds.cc
+  flag_errors.cc
   flag_options.cc
   flags.cc
   frame_solution.cc

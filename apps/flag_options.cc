@@ -11,66 +11,13 @@
 #include <sstream>
 #include <thread>
 
+#include "apps/flag_errors.h"
 #include "apps/flags.h"
 #include "solver/check_error.h"
 #include "solver/sonar_model.h"
 
 namespace fls3d {
 namespace {
-
-// The fields of ElevationSolverOptions that flags set (with LabelFrame's
-// and LabelRun's prefixes stripped by the caller).
-const FieldFlags& SolverFields() {
-  static const FieldFlags fields = {
-      {"beta", "beta"},
-      {"lambda_r", "lambda_r"},
-      {"lambda_s", "lambda_s"},
-      {"use_ssim", "ssim"},
-      {"ssim_constant_elevation_window", "ssim_constant_window"},
-      {"pyramid_levels", "pyramid_levels"},
-      {"use_sweep", "sweep"},
-      {"use_refinement", "refine"},
-      {"sweep.num_hypotheses", "sweep_hypotheses"},
-      {"photometric_compensation", "compensation"},
-      {"photometric_model", "photometric_model"},
-      {"max_iterations", "max_iterations"},
-      {"linear_solver", "linear_solver"},
-      {"refine_motion", "refine_motion"},
-      {"motion_prior_rotation_rad", "motion_prior_rot_deg", true},
-      {"motion_prior_translation_m", "motion_prior_trans_m"},
-      {"num_threads", "threads"},
-  };
-  return fields;
-}
-
-const FieldFlags& DiagnosisFields() {
-  static const FieldFlags fields = {
-      {"observable_sigma_fraction", "observable_sigma_fraction"},
-      {"degenerate_below", "degenerate_below"},
-      {"effective_from", "effective_from"},
-      {"posterior", "posterior"},
-  };
-  return fields;
-}
-
-const FieldFlags& LabelRunFields() {
-  static const FieldFlags fields = {
-      {"num_workers", "threads"},
-      {"progress_interval_s", "progress_interval_s"},
-  };
-  return fields;
-}
-
-bool IsWordChar(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
-}
-
-const FieldFlag* FindField(const FieldFlags& fields, const std::string& word) {
-  for (const FieldFlag& f : fields) {
-    if (word == f.field) return &f;
-  }
-  return nullptr;
-}
 
 std::string CurrentValue(const char* flag) {
   gflags::CommandLineFlagInfo info;
@@ -87,7 +34,7 @@ void ApplyMotionFlags(ElevationSolverOptions* options) {
 bool Checked(const ElevationSolverOptions& options, std::string* error) {
   std::string why;
   return options.Check(&why) ||
-         check::Fail(error, FlagError(SolverFields(), why));
+         check::Fail(error, FlagError(SolverFieldFlags(), why, CurrentValue));
 }
 
 }  // namespace
@@ -97,41 +44,6 @@ int ThreadsFromFlags() {
              ? FLAGS_threads
              : std::max(1,
                         static_cast<int>(std::thread::hardware_concurrency()));
-}
-
-std::string FlagError(const FieldFlags& fields, const std::string& message) {
-  std::string out;
-  size_t i = 0;
-  bool first_word = true;
-  while (i < message.size()) {
-    if (!IsWordChar(message[i])) {
-      out += message[i++];
-      continue;
-    }
-    size_t end = i;
-    while (end < message.size() && IsWordChar(message[end])) ++end;
-    const std::string word = message.substr(i, end - i);
-    const FieldFlag* field = FindField(fields, word);
-    if (field == nullptr) {
-      out += word;
-    } else if (first_word && i == 0) {
-      out += "flag --" + std::string(field->flag);
-      // "field = VALUE must ...": in other units the value is the flag's.
-      const std::string equals = " = ";
-      const size_t must = message.find(" must", end);
-      if (field->converted &&
-          message.compare(end, equals.size(), equals) == 0 &&
-          must != std::string::npos) {
-        out += equals + CurrentValue(field->flag);
-        end = must;
-      }
-    } else {
-      out += "--" + std::string(field->flag);
-    }
-    first_word = false;
-    i = end;
-  }
-  return out;
 }
 
 bool SolverOptionsFromFlags(ElevationSolverOptions* options,
@@ -175,7 +87,8 @@ bool DiagnosisOptionsFromFlags(DiagnosisOptions* options, std::string* error) {
   options->posterior = FLAGS_posterior;
   std::string why;
   return options->Check(&why) ||
-         check::Fail(error, FlagError(DiagnosisFields(), why));
+         check::Fail(error,
+                     FlagError(DiagnosisFieldFlags(), why, CurrentValue));
 }
 
 bool LabelRunOptionsFromFlags(LabelRunOptions* options, std::string* error) {
@@ -200,7 +113,7 @@ bool LabelRunOptionsFromFlags(LabelRunOptions* options, std::string* error) {
   options->progress_terminal = ::isatty(STDERR_FILENO) == 1;
   options->progress_interval_s = FLAGS_progress_interval_s;
   return options->Check(&why) ||
-         check::Fail(error, FlagError(LabelRunFields(), why));
+         check::Fail(error, FlagError(LabelRunFieldFlags(), why, CurrentValue));
 }
 
 bool MotionFieldFromFlags(MotionFlags* motion, MotionFieldSweepOptions* sweep,
@@ -388,7 +301,7 @@ bool DistillOptionsFromFlags(DistillOptions* options,
   set_options->dataset = FLAGS_dataset;
   std::string why;
   return options->Check(&why) ||
-         check::Fail(error, FlagError(DistillFields(), why));
+         check::Fail(error, FlagError(DistillFields(), why, CurrentValue));
 }
 #endif  // FLS3D_WITH_TORCH
 

@@ -2,8 +2,8 @@
 // every command's conversion lives here, each one fills the options from
 // the flags, checks them with the options' own Check() and, on failure,
 // returns that message with the struct's field names replaced by the flags
-// that set them ("flag --sweep_hypotheses = 1 must be >= 2", not
-// "sweep.num_hypotheses = 1 ...").
+// that set them (apps/flag_errors.h: "flag --sweep_hypotheses = 1 must be
+// >= 2", not "sweep.num_hypotheses = 1 ...").
 #ifndef FLS3D_APPS_FLAG_OPTIONS_H_
 #define FLS3D_APPS_FLAG_OPTIONS_H_
 
@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "apps/flag_errors.h"
 #include "datasets/dataset_generator.h"
 #include "datasets/recipe.h"
 #include "io/aris_import.h"
@@ -30,21 +31,6 @@ namespace fls3d {
 // command; its bounds, [0, MaxThreads()], are checked for every command that
 // takes --threads before the command runs (apps/command.h, FlagBounds).
 int ThreadsFromFlags();
-
-// An options struct's field (as its Check() names it, e.g.
-// "sweep.num_hypotheses") and the flag that sets it; `converted` when the
-// flag is in other units than the field (the message then shows the flag's
-// value, not the field's).
-struct FieldFlag {
-  const char* field;
-  const char* flag;
-  bool converted = false;
-};
-using FieldFlags = std::vector<FieldFlag>;
-
-// A Check() message in terms of flags: "flag --NAME ..." when it starts with
-// a field of `fields`, every other field of `fields` in it as --NAME.
-std::string FlagError(const FieldFlags& fields, const std::string& message);
 
 // solve (and label): every solver flag and --threads. Checked.
 bool SolverOptionsFromFlags(ElevationSolverOptions* options,

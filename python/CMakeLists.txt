@@ -23,8 +23,10 @@ pybind11_add_module(fls3d_python MODULE
   bind_solve.cc
   bind_sonar.cc
   module.cc
-  # The CLI's flag bounds (no gflags in it), for the same checks.
+  # The CLI's flag bounds and error wording (no gflags in them), for the same
+  # checks and messages.
   ${PROJECT_SOURCE_DIR}/apps/flag_bounds.cc
+  ${PROJECT_SOURCE_DIR}/apps/flag_errors.cc
 )
 target_link_libraries(fls3d_python PRIVATE fls3d_label fls3d_writers fls3d_io
   fls3d_solver)

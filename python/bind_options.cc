@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/flag_errors.h"
 #include "python/options.h"
 
 namespace fls3d {
@@ -146,12 +147,18 @@ void CheckSolverOptions(ElevationSolverOptions* options) {
         std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   }
   std::string error;
-  if (!options->Check(&error)) throw py::value_error("flag --" + error);
+  if (!options->Check(&error)) {
+    throw py::value_error(FlagError(
+        SolverFieldFlags(), error,
+        [&](const char* flag) { return table.Text(*options, flag); }));
+  }
 }
 
 void CheckDiagnosisOptions(const DiagnosisOptions& options) {
   std::string error;
-  if (!options.Check(&error)) throw py::value_error("flag --" + error);
+  if (!options.Check(&error)) {
+    throw py::value_error(FlagError(DiagnosisFieldFlags(), error));
+  }
 }
 
 void BindOptions(py::module_& m) {

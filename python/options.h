@@ -14,8 +14,8 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable();
 const OptionTable<DiagnosisOptions>& DiagnosisOptionTable();
 // The solver's defaults with num_threads = 0 (every core, the CLI's default).
 ElevationSolverOptions DefaultSolverOptions();
-// Resolves num_threads <= 0 to every core, then ValueError("flag --" +
-// Check's message) on a bad field, the CLI's message.
+// Resolves num_threads <= 0 to every core, then ValueError with Check's
+// message in flag names (apps/flag_errors.h), the CLI's message.
 void CheckSolverOptions(ElevationSolverOptions* options);
 void CheckDiagnosisOptions(const DiagnosisOptions& options);
 
