@@ -12,11 +12,15 @@
 
 #include "distill/torch_warp.h"
 #include "io/atomic_file.h"
+#include "util/check_error.h"
 #include "util/progress.h"
 #include "util/timer.h"
 
 namespace fls3d {
 namespace {
+
+using check::Fail;
+using check::Num;
 
 constexpr char kDistill[] = "distill";
 constexpr char kFinetune[] = "finetune";
@@ -172,48 +176,227 @@ std::string EpochLine(const EpochRecord& r, int total, double eta_s) {
   return s.str();
 }
 
+// The checkpoint's files, MODEL.ckpt/...
+struct CheckpointPaths {
+  explicit CheckpointPaths(const std::string& model_path)
+      : folder(model_path + ".ckpt"),
+        state(JoinPath(folder, "state.json")),
+        net(JoinPath(folder, "net.pt")),
+        best(JoinPath(folder, "best.pt")),
+        optimizer(JoinPath(folder, "optimizer.pt")) {}
+  std::string folder, state, net, best, optimizer;
+};
+
+// The held-out validation frames and the training frames (the rest); false
+// when none is left to train on, or the frames' triplets do not fit the net.
+bool SplitFrames(const DistillOptions& options, const LabelSet& set,
+                 std::vector<int>* train, std::vector<int>* val,
+                 std::string* error) {
+  const int num_frames = static_cast<int>(set.frames.size());
+  *val = ValidationFrames(num_frames, options.val_fraction);
+  train->clear();
+  for (int i = 0; i < num_frames; ++i) {
+    if (!std::binary_search(val->begin(), val->end(), i)) train->push_back(i);
+  }
+  if (train->empty()) {
+    return Fail(error,
+                "no training frame left after holding out validation frames");
+  }
+  const int64_t sources = set.frames[0].sources.size(0);
+  for (const DistillFrame& f : set.frames) {
+    if (f.sources.size(0) != sources) {
+      return Fail(error, "frame " + f.name + " has " +
+                             std::to_string(f.sources.size(0)) +
+                             " sources, frame " + set.frames[0].name + " has " +
+                             std::to_string(sources));
+    }
+  }
+  if (options.net.num_sources > 0 && sources != options.net.num_sources) {
+    return Fail(
+        error, "net.num_sources = " + std::to_string(options.net.num_sources) +
+                   " but the frames' triplets have " + std::to_string(sources) +
+                   " sources");
+  }
+  return true;
+}
+
+// Resumes the checkpoint (made with the same options and frames) or starts a
+// new network at the labels' weighted mean elevation.
+bool StartOrResume(const DistillOptions& options, const LabelSet& set,
+                   const std::vector<int>& train, const CheckpointPaths& paths,
+                   DistillState* state, torch::jit::Module* net,
+                   std::string* error) {
+  *state = DistillState();
+  state->fingerprint = Fingerprint(options, set);
+  if (std::filesystem::exists(paths.state)) {
+    DistillState saved;
+    if (!ReadDistillState(paths.state, &saved, error)) return false;
+    if (saved.fingerprint != state->fingerprint) {
+      return Fail(error, paths.folder +
+                             ": made with other options or frames; remove it "
+                             "or choose another --output");
+    }
+    *state = saved;
+    EaeNetInfo info;
+    return LoadEaeNet(paths.net, net, &info, error);
+  }
+  *net = BuildEaeNet(options.net, set.sonar);
+  double sum = 0.0, weight = 0.0;
+  for (int i : train) {
+    sum += (set.frames[i].weight * set.frames[i].label).sum().item<double>();
+    weight += set.frames[i].weight.sum().item<double>();
+  }
+  if (weight > 0) SetOutputElevation(net, sum / weight);
+  return true;
+}
+
+// The training state across epochs of one run.
+struct Trainer {
+  Trainer(const DistillOptions& o, const LabelSet& s)
+      : options(o), set(s), warp(SonarModel(s.sonar)) {}
+  const DistillOptions& options;
+  const LabelSet& set;
+  const TorchSonarWarp warp;
+  torch::jit::Module net;
+  std::vector<torch::Tensor> parameters;
+  std::unique_ptr<torch::optim::Adam> adam;
+  std::string adam_phase;  // the phase `adam` was made for
+  int total = 0;           // epochs of both phases
+};
+
+// A new Adam when the phase changes; the first one of a resumed run
+// continues the saved optimizer of the same phase.
+bool PhaseOptimizer(Trainer* t, const DistillState& state,
+                    const CheckpointPaths& paths, bool finetune,
+                    std::string* error) {
+  const std::string phase = finetune ? kFinetune : kDistill;
+  if (t->adam_phase == phase) return true;
+  const DistillOptions& o = t->options;
+  t->adam = std::make_unique<torch::optim::Adam>(
+      t->parameters,
+      torch::optim::AdamOptions(finetune ? o.finetune_learning_rate
+                                         : o.learning_rate));
+  if (t->adam_phase.empty() && state.optimizer_phase == phase &&
+      std::filesystem::exists(paths.optimizer) &&
+      !LoadOptimizer(paths.optimizer, t->adam.get(), error)) {
+    return false;
+  }
+  t->adam_phase = phase;
+  return true;
+}
+
+// Cosine decay within each phase, from the phase's rate to 5% of it.
+void SetCosineRate(const DistillOptions& o, int epoch, bool finetune,
+                   torch::optim::Adam* adam) {
+  const int first = finetune ? o.epochs + 1 : 1;
+  const int count = finetune ? o.finetune_epochs : o.epochs;
+  const double progress =
+      count > 1 ? static_cast<double>(epoch - first) / (count - 1) : 0.0;
+  const double base = finetune ? o.finetune_learning_rate : o.learning_rate;
+  const double rate =
+      base * (0.05 + 0.95 * 0.5 * (1.0 + std::cos(M_PI * progress)));
+  for (torch::optim::OptimizerParamGroup& group : adam->param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
+  }
+}
+
+// One pass over the training frames in the epoch's shuffled order; the mean
+// batch loss.
+double TrainEpoch(Trainer* t, const std::vector<int>& train, int epoch,
+                  bool finetune,
+                  std::chrono::steady_clock::time_point epoch_start) {
+  const DistillOptions& o = t->options;
+  std::vector<int> order = train;
+  std::mt19937_64 rng(o.seed * 1000003ULL + epoch);
+  std::shuffle(order.begin(), order.end(), rng);
+  double loss_sum = 0.0;
+  int num_batches = 0;
+  const int batches_per_epoch =
+      (static_cast<int>(order.size()) + o.batch_size - 1) / o.batch_size;
+  for (size_t b = 0; b < order.size(); b += o.batch_size) {
+    const std::vector<int> batch(
+        order.begin() + b,
+        order.begin() + std::min(order.size(), b + o.batch_size));
+    const torch::Tensor loss =
+        BatchLoss(o, t->set, t->warp, t->net, batch, finetune);
+    t->adam->zero_grad();
+    loss.backward();
+    t->adam->step();
+    loss_sum += loss.item<double>();
+    ++num_batches;
+    if (o.progress != nullptr && o.progress_terminal) {
+      *o.progress << "\r[distill] epoch " << epoch << "/" << t->total << " "
+                  << t->adam_phase << ", batch " << num_batches << "/"
+                  << batches_per_epoch << ", "
+                  << FormatDuration(SecondsSince(epoch_start)) << "   "
+                  << std::flush;
+    }
+  }
+  return loss_sum / std::max(num_batches, 1);
+}
+
+// Validates the epoch, keeps the best network, and writes the checkpoint
+// (state.json last) and the history.
+bool FinishEpoch(Trainer* t, const std::vector<int>& val, EpochRecord record,
+                 std::chrono::steady_clock::time_point epoch_start,
+                 const CheckpointPaths& paths, const std::string& model_path,
+                 DistillState* state, std::string* error) {
+  t->net.eval();
+  Validate(t->set, t->net, val, t->options.batch_size, &record);
+  t->net.train();
+  record.seconds = SecondsSince(epoch_start);  // validation included
+  const double score =
+      val.empty() ? record.train_loss : record.val_mae_label_rad;
+  state->history.push_back(record);
+  state->epochs_done = record.epoch;
+  if (state->best_epoch == 0 || score < state->best_score) {
+    state->best_epoch = record.epoch;
+    state->best_score = score;
+    if (!SaveEaeNet(t->net, paths.best, error)) return false;
+  }
+  state->optimizer_phase = record.phase;
+  return SaveEaeNet(t->net, paths.net, error) &&
+         SaveOptimizer(*t->adam, paths.optimizer, error) &&
+         WriteDistillHistory(model_path + ".history.csv", state->history,
+                             error) &&
+         WriteDistillState(paths.state, *state, error);
+}
+
 }  // namespace
 
 bool DistillOptions::Check(std::string* error) const {
   if (!net.Check(error)) return false;
   if (epochs < 0) {
-    *error = "epochs = " + std::to_string(epochs) + " must be >= 0";
-    return false;
+    return Fail(error, "epochs = " + std::to_string(epochs) + " must be >= 0");
   }
   if (finetune_epochs < 0) {
-    *error = "finetune_epochs = " + std::to_string(finetune_epochs) +
-             " must be >= 0";
-    return false;
+    return Fail(error, "finetune_epochs = " + std::to_string(finetune_epochs) +
+                           " must be >= 0");
   }
   if (epochs + finetune_epochs < 1) {
-    *error = "epochs + finetune_epochs must be >= 1";
-    return false;
+    return Fail(error, "epochs + finetune_epochs must be >= 1");
   }
   if (batch_size < 1) {
-    *error = "batch_size = " + std::to_string(batch_size) + " must be >= 1";
-    return false;
+    return Fail(error,
+                "batch_size = " + std::to_string(batch_size) + " must be >= 1");
   }
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) {
-    *error =
-        "learning_rate = " + std::to_string(learning_rate) + " must be > 0";
-    return false;
+    return Fail(error,
+                "learning_rate = " + Num(learning_rate) + " must be > 0");
   }
   if (!(finetune_learning_rate > 0.0) ||
       !std::isfinite(finetune_learning_rate)) {
-    *error =
-        "finetune_learning_rate = " + std::to_string(finetune_learning_rate) +
-        " must be > 0";
-    return false;
+    return Fail(error, "finetune_learning_rate = " +
+                           Num(finetune_learning_rate) + " must be > 0");
   }
   if (!(val_fraction >= 0.0 && val_fraction <= 0.5)) {
-    *error = "val_fraction = " + std::to_string(val_fraction) +
-             " is outside [0, 0.5]";
-    return false;
+    return Fail(error,
+                "val_fraction = " + Num(val_fraction) + " is outside [0, 0.5]");
   }
   if (max_epochs_this_run < 0) {
-    *error = "max_epochs_this_run = " + std::to_string(max_epochs_this_run) +
-             " must be >= 0";
-    return false;
+    return Fail(error,
+                "max_epochs_this_run = " + std::to_string(max_epochs_this_run) +
+                    " must be >= 0");
   }
   return loss.Check(error);
 }
@@ -225,175 +408,52 @@ bool RunDistillation(const DistillOptions& options, const LabelSet& set,
   *summary = DistillSummary();
   PrepareTorchRuntime();
   const auto start = std::chrono::steady_clock::now();
-  const int num_frames = static_cast<int>(set.frames.size());
-  const std::vector<int> val =
-      ValidationFrames(num_frames, options.val_fraction);
-  std::vector<int> train;
-  for (int i = 0; i < num_frames; ++i) {
-    if (!std::binary_search(val.begin(), val.end(), i)) train.push_back(i);
-  }
-  if (train.empty()) {
-    *error = "no training frame left after holding out validation frames";
-    return false;
-  }
-  for (const DistillFrame& f : set.frames) {
-    if (f.sources.size(0) != set.frames[0].sources.size(0)) {
-      *error = "frame " + f.name + " has " + std::to_string(f.sources.size(0)) +
-               " sources, frame " + set.frames[0].name + " has " +
-               std::to_string(set.frames[0].sources.size(0));
-      return false;
-    }
-  }
-  if (options.net.num_sources > 0 &&
-      set.frames[0].sources.size(0) != options.net.num_sources) {
-    *error = "net.num_sources = " + std::to_string(options.net.num_sources) +
-             " but the frames' triplets have " +
-             std::to_string(set.frames[0].sources.size(0)) + " sources";
-    return false;
-  }
+  std::vector<int> train, val;
+  if (!SplitFrames(options, set, &train, &val, error)) return false;
   summary->num_train_frames = static_cast<int>(train.size());
   summary->num_val_frames = static_cast<int>(val.size());
-
-  const std::string checkpoint = model_path + ".ckpt";
-  const std::string state_path = JoinPath(checkpoint, "state.json");
-  const std::string net_path = JoinPath(checkpoint, "net.pt");
-  const std::string best_path = JoinPath(checkpoint, "best.pt");
-  const std::string optimizer_path = JoinPath(checkpoint, "optimizer.pt");
-  if (!MakeDirectories(checkpoint, error)) return false;
-
+  const CheckpointPaths paths(model_path);
   DistillState state;
-  state.fingerprint = Fingerprint(options, set);
-  torch::jit::Module net;
-  if (std::filesystem::exists(state_path)) {
-    DistillState saved;
-    if (!ReadDistillState(state_path, &saved, error)) return false;
-    if (saved.fingerprint != state.fingerprint) {
-      *error = checkpoint +
-               ": made with other options or frames; remove it or choose "
-               "another --output";
-      return false;
-    }
-    state = saved;
-    EaeNetInfo info;
-    if (!LoadEaeNet(net_path, &net, &info, error)) return false;
-    summary->resumed_epochs = state.epochs_done;
-  } else {
-    net = BuildEaeNet(options.net, set.sonar);
-    // Start at the labels' weighted mean elevation.
-    double sum = 0.0, weight = 0.0;
-    for (int i : train) {
-      sum += (set.frames[i].weight * set.frames[i].label).sum().item<double>();
-      weight += set.frames[i].weight.sum().item<double>();
-    }
-    if (weight > 0) SetOutputElevation(&net, sum / weight);
+  Trainer t(options, set);
+  if (!MakeDirectories(paths.folder, error) ||
+      !StartOrResume(options, set, train, paths, &state, &t.net, error)) {
+    return false;
   }
-  net.train();
-  std::vector<torch::Tensor> parameters = NetParameters(net);
-  const TorchSonarWarp warp{SonarModel(set.sonar)};
-  const int total = options.epochs + options.finetune_epochs;
-
-  std::unique_ptr<torch::optim::Adam> adam;
-  std::string adam_phase;
+  summary->resumed_epochs = state.epochs_done;
+  t.net.train();
+  t.parameters = NetParameters(t.net);
+  t.total = options.epochs + options.finetune_epochs;
   int epochs_this_run = 0;
-  for (int epoch = state.epochs_done + 1; epoch <= total; ++epoch) {
+  for (int epoch = state.epochs_done + 1; epoch <= t.total; ++epoch) {
     if (options.max_epochs_this_run > 0 &&
         epochs_this_run >= options.max_epochs_this_run) {
       break;
     }
     const auto epoch_start = std::chrono::steady_clock::now();
     const bool finetune = epoch > options.epochs;
-    const std::string phase = finetune ? kFinetune : kDistill;
-    if (adam_phase != phase) {
-      adam = std::make_unique<torch::optim::Adam>(
-          parameters,
-          torch::optim::AdamOptions(finetune ? options.finetune_learning_rate
-                                             : options.learning_rate));
-      // A resumed run continues the saved optimizer of the same phase.
-      if (adam_phase.empty() && state.optimizer_phase == phase &&
-          std::filesystem::exists(optimizer_path) &&
-          !LoadOptimizer(optimizer_path, adam.get(), error)) {
-        return false;
-      }
-      adam_phase = phase;
-    }
-    // Cosine decay within each phase, from the phase's rate to 5% of it.
-    {
-      const int first = finetune ? options.epochs + 1 : 1;
-      const int count = finetune ? options.finetune_epochs : options.epochs;
-      const double progress =
-          count > 1 ? static_cast<double>(epoch - first) / (count - 1) : 0.0;
-      const double base =
-          finetune ? options.finetune_learning_rate : options.learning_rate;
-      const double rate =
-          base * (0.05 + 0.95 * 0.5 * (1.0 + std::cos(M_PI * progress)));
-      for (torch::optim::OptimizerParamGroup& group : adam->param_groups()) {
-        static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
-      }
-    }
-    std::vector<int> order = train;
-    std::mt19937_64 rng(options.seed * 1000003ULL + epoch);
-    std::shuffle(order.begin(), order.end(), rng);
-    double loss_sum = 0.0;
-    int num_batches = 0;
-    const int batches_per_epoch =
-        (static_cast<int>(order.size()) + options.batch_size - 1) /
-        options.batch_size;
-    for (size_t b = 0; b < order.size(); b += options.batch_size) {
-      const std::vector<int> batch(
-          order.begin() + b,
-          order.begin() + std::min(order.size(), b + options.batch_size));
-      const torch::Tensor loss =
-          BatchLoss(options, set, warp, net, batch, finetune);
-      adam->zero_grad();
-      loss.backward();
-      adam->step();
-      loss_sum += loss.item<double>();
-      ++num_batches;
-      if (options.progress != nullptr && options.progress_terminal) {
-        const double elapsed = SecondsSince(epoch_start);
-        *options.progress << "\r[distill] epoch " << epoch << "/" << total
-                          << " " << phase << ", batch " << num_batches << "/"
-                          << batches_per_epoch << ", "
-                          << FormatDuration(elapsed) << "   " << std::flush;
-      }
-    }
+    if (!PhaseOptimizer(&t, state, paths, finetune, error)) return false;
+    SetCosineRate(options, epoch, finetune, t.adam.get());
     EpochRecord record;
     record.epoch = epoch;
-    record.phase = phase;
-    record.train_loss = loss_sum / std::max(num_batches, 1);
-    net.eval();
-    Validate(set, net, val, options.batch_size, &record);
-    net.train();
-    record.seconds = SecondsSince(epoch_start);
-    const double score =
-        val.empty() ? record.train_loss : record.val_mae_label_rad;
-    state.history.push_back(record);
-    state.epochs_done = epoch;
-    if (state.best_epoch == 0 || score < state.best_score) {
-      state.best_epoch = epoch;
-      state.best_score = score;
-      if (!SaveEaeNet(net, best_path, error)) return false;
-    }
-    state.optimizer_phase = phase;
-    if (!SaveEaeNet(net, net_path, error) ||
-        !SaveOptimizer(*adam, optimizer_path, error) ||
-        !WriteDistillHistory(model_path + ".history.csv", state.history,
-                             error) ||
-        !WriteDistillState(state_path, state, error)) {
+    record.phase = t.adam_phase;
+    record.train_loss = TrainEpoch(&t, train, epoch, finetune, epoch_start);
+    if (!FinishEpoch(&t, val, record, epoch_start, paths, model_path, &state,
+                     error)) {
       return false;
     }
     ++epochs_this_run;
     if (options.progress != nullptr) {
-      const double eta = record.seconds * (total - epoch);
+      const double eta = state.history.back().seconds * (t.total - epoch);
       if (options.progress_terminal) *options.progress << "\r";
-      *options.progress << EpochLine(record, total, eta) << "\n" << std::flush;
+      *options.progress << EpochLine(state.history.back(), t.total, eta) << "\n"
+                        << std::flush;
     }
   }
   summary->history = state.history;
   summary->best_epoch = state.best_epoch;
   summary->seconds = SecondsSince(start);
-  if (state.epochs_done == total) {
-    return CopyFile(best_path, model_path, error);
+  if (state.epochs_done == t.total) {
+    return CopyFile(paths.best, model_path, error);
   }
   return true;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "solver/check_error.h"
 
 namespace fls3d {
 namespace {
@@ -105,7 +106,10 @@ def cost_volume(self, image, sources, rotation, translation):
     return cost.view(n, s * k, hb, wb)
 )JIT";
 
-// The TorchScript source of forward for `options`.
+// The TorchScript source of forward for `options`. Longer than our other
+// functions because it is one program's text, written out in the order
+// TorchScript runs it (encoder, context, decoder, output); split into C++
+// pieces it would no longer read as the network it defines.
 std::string ForwardSource(const EaeNetOptions& options) {
   const int levels = options.levels;
   const int stride = options.input_stride;
@@ -192,63 +196,63 @@ std::string ForwardSource(const EaeNetOptions& options) {
 }  // namespace
 
 bool EaeNetOptions::Check(std::string* error) const {
+  using check::Fail;
   if (base_channels < 1 || base_channels > 256) {
-    *error = "base_channels = " + std::to_string(base_channels) +
-             " is outside [1, 256]";
-    return false;
+    return Fail(error, "base_channels = " + std::to_string(base_channels) +
+                           " is outside [1, 256]");
   }
   if (levels < 1 || levels > 6) {
-    *error = "levels = " + std::to_string(levels) + " is outside [1, 6]";
-    return false;
+    return Fail(error,
+                "levels = " + std::to_string(levels) + " is outside [1, 6]");
   }
   if (hypotheses < 2 || hypotheses > 64) {
-    *error =
-        "hypotheses = " + std::to_string(hypotheses) + " is outside [2, 64]";
-    return false;
+    return Fail(error, "hypotheses = " + std::to_string(hypotheses) +
+                           " is outside [2, 64]");
   }
   if (input_stride != 1 && input_stride != 2 && input_stride != 4) {
-    *error =
-        "input_stride = " + std::to_string(input_stride) + " is not 1, 2 or 4";
-    return false;
+    return Fail(error, "input_stride = " + std::to_string(input_stride) +
+                           " is not 1, 2 or 4");
   }
   if (num_sources < 0 || num_sources > 4) {
-    *error =
-        "num_sources = " + std::to_string(num_sources) + " is outside [0, 4]";
-    return false;
+    return Fail(error, "num_sources = " + std::to_string(num_sources) +
+                           " is outside [0, 4]");
   }
   return true;
 }
 
-torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
-                               const SonarGeometry& sonar) {
-  std::string error;
-  CHECK(options.Check(&error)) << error;
-  torch::manual_seed(options.seed);
-  torch::jit::Module net("EaeNet");
+namespace {
+
+// The U-Net's convolutions: two per encoder level, the context layer, an
+// up-convolution and two per decoder level, the output.
+void AddLayers(const EaeNetOptions& options, torch::jit::Module* net) {
   // Image, row, column, and the cost volume's channels.
   const int kInputChannels = 3 + options.num_sources * options.hypotheses;
   for (int l = 0; l < options.levels; ++l) {
     const int in = l == 0 ? kInputChannels : LevelChannels(options, l - 1);
     const int out = LevelChannels(options, l);
     const std::string name = "enc" + std::to_string(l);
-    AddConv(&net, name + "_0", in, out, 3, false);
-    AddConv(&net, name + "_1", out, out, 3, false);
+    AddConv(net, name + "_0", in, out, 3, false);
+    AddConv(net, name + "_1", out, out, 3, false);
   }
   const int coarsest = LevelChannels(options, options.levels - 1);
-  AddConv(&net, "context", 3 * coarsest, coarsest, 3, false);
+  AddConv(net, "context", 3 * coarsest, coarsest, 3, false);
   for (int l = options.levels - 2; l >= 0; --l) {
     const int coarse = LevelChannels(options, l + 1);
     const int fine = LevelChannels(options, l);
-    AddConv(&net, "up" + std::to_string(l), coarse, fine, 2, true);
+    AddConv(net, "up" + std::to_string(l), coarse, fine, 2, true);
     const std::string name = "dec" + std::to_string(l);
-    AddConv(&net, name + "_0", 2 * fine, fine, 3, false);
-    AddConv(&net, name + "_1", fine, fine, 3, false);
+    AddConv(net, name + "_0", 2 * fine, fine, 3, false);
+    AddConv(net, name + "_1", fine, fine, 3, false);
   }
-  AddConv(&net, "out", LevelChannels(options, 0), 1, 3, false);
+  AddConv(net, "out", LevelChannels(options, 0), 1, 3, false);
+}
 
+// What the network was built for (EaeNetInfo reads these back).
+void RegisterAttributes(const EaeNetOptions& options,
+                        const SonarGeometry& sonar, torch::jit::Module* net) {
   const double max_elevation = DegToRad(sonar.elevation_aperture_deg) / 2.0;
-  net.register_attribute("max_elevation_rad", c10::FloatType::get(),
-                         max_elevation);
+  net->register_attribute("max_elevation_rad", c10::FloatType::get(),
+                          max_elevation);
   for (const auto& [name, value] : std::vector<std::pair<const char*, int>>{
            {"fls3d_version", kEaeNetVersion},
            {"base_channels", options.base_channels},
@@ -258,54 +262,73 @@ torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
            {"input_stride", options.input_stride},
            {"num_rows", sonar.num_range_bins},
            {"num_cols", sonar.num_beams}}) {
-    net.register_attribute(name, c10::IntType::get(),
-                           static_cast<int64_t>(value));
+    net->register_attribute(name, c10::IntType::get(),
+                            static_cast<int64_t>(value));
   }
+}
+
+// The sonar tables the cost volume's TorchScript uses: block centres in
+// range and azimuth, the beam azimuths and a segment lookup over them.
+void AddCostVolumeTables(const EaeNetOptions& options,
+                         const SonarGeometry& sonar, torch::jit::Module* net) {
+  const SonarModel model(sonar);
+  const int stride = options.input_stride;
+  const int hb = (model.rows() + stride - 1) / stride;
+  const int wb = (model.cols() + stride - 1) / stride;
+  const double centre = 0.5 * (stride - 1);  // of a block, in pixels
+  torch::Tensor block_range = torch::empty({hb});
+  torch::Tensor block_azimuth = torch::empty({wb});
+  for (int i = 0; i < hb; ++i) {
+    block_range[i] = model.RangeOfRow(stride * i + centre);
+  }
+  for (int j = 0; j < wb; ++j) {
+    block_azimuth[j] = model.AzimuthOfCol(stride * j + centre);
+  }
+  const std::vector<double>& beams = model.beam_azimuths_rad();
+  torch::Tensor beam_rad = torch::empty({model.cols()});
+  double min_spacing = beams[1] - beams[0];
+  for (int j = 0; j < model.cols(); ++j) {
+    beam_rad[j] = beams[j];
+    if (j > 0) min_spacing = std::min(min_spacing, beams[j] - beams[j - 1]);
+  }
+  // The segment table covers the inner beams; beyond them the outer
+  // segments extrapolate (clamped cells).
+  const double lo = beams.front(), hi = beams.back();
+  const double step = min_spacing / 4.0;
+  const int cells = static_cast<int>(std::ceil((hi - lo) / step)) + 1;
+  torch::Tensor segment = torch::empty({cells}, torch::kLong);
+  int j = 0;
+  for (int m = 0; m < cells; ++m) {
+    const double az = lo + m * step;
+    while (j + 1 < model.cols() - 1 && beams[j + 1] <= az) ++j;
+    segment[m] = std::min(j, model.cols() - 2);
+  }
+  net->register_buffer("block_range", block_range);
+  net->register_buffer("block_azimuth", block_azimuth);
+  net->register_buffer("beam_rad", beam_rad);
+  net->register_buffer("azimuth_segment", segment);
+  net->register_attribute("azimuth_lo", c10::FloatType::get(), lo);
+  net->register_attribute("azimuth_step", c10::FloatType::get(), step);
+  net->register_attribute("range_min_m", c10::FloatType::get(),
+                          sonar.range_min_m);
+  net->register_attribute("range_step_m", c10::FloatType::get(),
+                          model.range_resolution_m());
+  net->register_attribute("tan_max_elevation", c10::FloatType::get(),
+                          std::tan(model.max_elevation_rad()));
+}
+
+}  // namespace
+
+torch::jit::Module BuildEaeNet(const EaeNetOptions& options,
+                               const SonarGeometry& sonar) {
+  std::string error;
+  CHECK(options.Check(&error)) << error;
+  torch::manual_seed(options.seed);
+  torch::jit::Module net("EaeNet");
+  AddLayers(options, &net);
+  RegisterAttributes(options, sonar, &net);
   if (options.num_sources > 0) {
-    const SonarModel model(sonar);
-    const int stride = options.input_stride;
-    const int hb = (model.rows() + stride - 1) / stride;
-    const int wb = (model.cols() + stride - 1) / stride;
-    const double centre = 0.5 * (stride - 1);  // of a block, in pixels
-    torch::Tensor block_range = torch::empty({hb});
-    torch::Tensor block_azimuth = torch::empty({wb});
-    for (int i = 0; i < hb; ++i) {
-      block_range[i] = model.RangeOfRow(stride * i + centre);
-    }
-    for (int j = 0; j < wb; ++j) {
-      block_azimuth[j] = model.AzimuthOfCol(stride * j + centre);
-    }
-    const std::vector<double>& beams = model.beam_azimuths_rad();
-    torch::Tensor beam_rad = torch::empty({model.cols()});
-    double min_spacing = beams[1] - beams[0];
-    for (int j = 0; j < model.cols(); ++j) {
-      beam_rad[j] = beams[j];
-      if (j > 0) min_spacing = std::min(min_spacing, beams[j] - beams[j - 1]);
-    }
-    // The segment table covers the inner beams; beyond them the outer
-    // segments extrapolate (clamped cells).
-    const double lo = beams.front(), hi = beams.back();
-    const double step = min_spacing / 4.0;
-    const int cells = static_cast<int>(std::ceil((hi - lo) / step)) + 1;
-    torch::Tensor segment = torch::empty({cells}, torch::kLong);
-    int j = 0;
-    for (int m = 0; m < cells; ++m) {
-      const double az = lo + m * step;
-      while (j + 1 < model.cols() - 1 && beams[j + 1] <= az) ++j;
-      segment[m] = std::min(j, model.cols() - 2);
-    }
-    net.register_buffer("block_range", block_range);
-    net.register_buffer("block_azimuth", block_azimuth);
-    net.register_buffer("beam_rad", beam_rad);
-    net.register_buffer("azimuth_segment", segment);
-    net.register_attribute("azimuth_lo", c10::FloatType::get(), lo);
-    net.register_attribute("azimuth_step", c10::FloatType::get(), step);
-    net.register_attribute("range_min_m", c10::FloatType::get(),
-                           sonar.range_min_m);
-    net.register_attribute("range_step_m", c10::FloatType::get(),
-                           model.range_resolution_m());
-    net.register_attribute("tan_max_elevation", c10::FloatType::get(),
-                           std::tan(model.max_elevation_rad()));
+    AddCostVolumeTables(options, sonar, &net);
     net.define(kCostVolumeSource);
   }
   net.define(ForwardSource(options));

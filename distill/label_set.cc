@@ -11,6 +11,7 @@
 #include "io/triplet_problem.h"
 #include "label/label_manifest.h"
 #include "label/label_outputs.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {
@@ -81,13 +82,13 @@ bool LoadFrame(const std::string& folder, const LabelRecord& record,
 
 bool LabelSetOptions::Check(std::string* error) const {
   if (!(sigma_floor_fraction > 0.0) || !std::isfinite(sigma_floor_fraction)) {
-    *error = "sigma_floor_fraction = " + std::to_string(sigma_floor_fraction) +
-             " must be > 0";
-    return false;
+    return check::Fail(
+        error, "sigma_floor_fraction = " + check::Num(sigma_floor_fraction) +
+                   " must be > 0");
   }
   if (!(max_weight >= 1.0) || !std::isfinite(max_weight)) {
-    *error = "max_weight = " + std::to_string(max_weight) + " must be >= 1";
-    return false;
+    return check::Fail(
+        error, "max_weight = " + check::Num(max_weight) + " must be >= 1");
   }
   return true;
 }

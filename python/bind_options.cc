@@ -1,5 +1,5 @@
 // The options of fls3d.solve and fls3d.diagnose: keyword arguments named as
-// the CLI's flags (apps/solve_command.cc, apps/diagnose_command.cc), set
+// the CLI's flags (apps/flags.cc: solve's and diagnose's), set
 // through the tables below, then checked by the options' own Check(), whose
 // message the ValueError carries exactly as the CLI prints it after
 // "fls3d solve: error: ". python/tests/solve_test.py checks that every flag
@@ -83,7 +83,7 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
                   [](O& o) -> int& { return o.sweep.num_hypotheses; })
         .Member("compensation", &O::photometric_compensation)
         .Member("photometric_model", &O::photometric_model)
-        // apps/motion_flags.cc
+        // the motion flags (apps/flags.cc)
         .Member("refine_motion", &O::refine_motion)
         .Converted<double>(
             "motion_prior_rot_deg",
