@@ -115,8 +115,7 @@ template <typename T>
 bool TypeFits(const nlohmann::json& value) {
   if constexpr (std::is_same_v<T, bool>) {
     return value.is_boolean();
-  } else if constexpr (std::is_same_v<T, std::string> ||
-                       std::is_same_v<T, LinearSolver>) {
+  } else if constexpr (std::is_same_v<T, LinearSolver>) {  // its name
     return value.is_string();
   } else if constexpr (std::is_integral_v<T>) {
     return value.is_number_integer();
@@ -128,9 +127,6 @@ bool TypeFits(const nlohmann::json& value) {
 const char* TypeName(const nlohmann::json&, bool) { return "true or false"; }
 const char* TypeName(const nlohmann::json&, int) { return "an integer"; }
 const char* TypeName(const nlohmann::json&, double) { return "a number"; }
-const char* TypeName(const nlohmann::json&, const std::string&) {
-  return "a string";
-}
 const char* TypeName(const nlohmann::json&, LinearSolver) { return "a string"; }
 
 }  // namespace
