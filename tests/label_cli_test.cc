@@ -305,7 +305,9 @@ TEST(LabelCliTest, AFailedFrameGivesExitCodeOneAndAManifestRow) {
   const CliResult r =
       RunFls3d("label --dataset " + seq + " --output " + dir + "/out");
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("fls3d label: error: frame c0_000000: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fls3d label: error: frame c0_000000: "),
+            std::string::npos)
+      << r.err;
   std::vector<LabelRecord> rows;
   std::string error;
   ASSERT_TRUE(ReadLabelManifest(dir + "/out/manifest.csv", &rows, &error));
