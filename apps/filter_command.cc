@@ -79,8 +79,7 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
       ReportFrameError(kName, triplet.target, error);
       // Kept in the table with its error (an RFC 4180 field).
       csv << csv::CsvField(triplet.target) << ",,failed,,,,,"
-          << csv::CsvField(error) << "
-";
+          << csv::CsvField(error) << "\n";
       ++counts["failed"];
       ++failures;
       continue;

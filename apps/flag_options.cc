@@ -13,8 +13,8 @@
 
 #include "apps/flag_errors.h"
 #include "apps/flags.h"
-#include "solver/check_error.h"
 #include "solver/sonar_model.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {

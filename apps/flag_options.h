@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "apps/flag_errors.h"
+#include "aris/aris_import.h"
 #include "datasets/dataset_generator.h"
 #include "datasets/recipe.h"
-#include "io/aris_import.h"
 #include "label/label_run.h"
 #include "solver/elevation_diagnosis.h"
 #include "solver/elevation_solver.h"

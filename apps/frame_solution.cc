@@ -2,7 +2,7 @@
 
 #include "io/atomic_file.h"
 #include "io/elevation_map.h"
-#include "io/solve_outputs.h"
+#include "writers/solve_outputs.h"
 
 namespace fls3d {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
-#include "solver/check_error.h"
+#include "util/check_error.h"
 
 namespace fls3d {
 namespace {
