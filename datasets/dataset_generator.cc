@@ -103,7 +103,7 @@ bool WriteOneFrame(const Recipe& recipe, const SonarModel& sonar,
                    const std::string& root, const FrameOutput& frame_out,
                    const RenderedFrame& frame, uint64_t noise_seed,
                    GenerateSummary* summary, std::string* error) {
-  std::vector<uint8_t> mask(frame.intensity.size(), 0);
+  Mask mask(frame.intensity.rows(), frame.intensity.cols());
   size_t signal = 0, non_bijective = 0;
   for (size_t k = 0; k < mask.size(); ++k) {
     mask[k] = frame.intensity.data()[k] > recipe.mask_threshold ? 1 : 0;

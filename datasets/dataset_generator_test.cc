@@ -91,7 +91,7 @@ TEST(DatasetGeneratorTest, SampleHasGroundTruthAndFormatLayout) {
                                          &present, &error))
         << error;
     ASSERT_TRUE(present);
-    std::vector<uint8_t> mask;
+    Mask mask;
     ASSERT_TRUE(LoadMask(sequence, t.target, image, &mask, &error)) << error;
     int signal = 0, with_truth = 0;
     for (size_t k = 0; k < mask.size(); ++k) {

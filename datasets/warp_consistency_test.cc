@@ -34,7 +34,7 @@ struct Errors {
 };
 
 // I / (local mean of I over the `valid` pixels of a 15 x 5 window).
-Image LocallyNormalized(const Image& image, const std::vector<uint8_t>& valid) {
+Image LocallyNormalized(const Image& image, const Mask& valid) {
   Image out(image.rows(), image.cols(), 0.0f);
   for (int i = 0; i < image.rows(); ++i) {
     for (int j = 0; j < image.cols(); ++j) {
@@ -102,13 +102,13 @@ class WarpConsistencyTest : public ::testing::Test {
         negated = target_->elevation_rad;
     for (size_t k = 0; k < negated.size(); ++k) negated.data()[k] *= -1.0f;
     Image s_truth, s_zero, s_negated;
-    std::vector<uint8_t> v_truth, v_zero, v_negated;
+    Mask v_truth, v_zero, v_negated;
     WarpImage(warp, source.intensity, target_->elevation_rad, &s_truth,
               &v_truth);
     WarpImage(warp, source.intensity, zero, &s_zero, &v_zero);
     WarpImage(warp, source.intensity, negated, &s_negated, &v_negated);
     // Signal pixels with truth that all three hypotheses keep in the fan.
-    std::vector<uint8_t> common(zero.size(), 0);
+    Mask common(zero.rows(), zero.cols());
     for (size_t k = 0; k < zero.size(); ++k) {
       common[k] = target_->intensity.data()[k] > 0.01f && v_truth[k] &&
                   v_zero[k] && v_negated[k];

@@ -60,7 +60,7 @@ struct Triplet3 {
   std::unique_ptr<SonarModel> sonar;
   torch::Tensor target, sources, truth;
   std::vector<Rigid3d> motions;
-  std::vector<uint8_t> mask;
+  Mask mask;
 };
 
 Triplet3 LoadSampleWx(const std::vector<double>& beam_angles_deg = {}) {

@@ -44,7 +44,7 @@ bool LoadFrame(const std::string& folder, const LabelRecord& record,
   if (!LoadTripletData(sequence, *triplet, sonar, &data, error)) return false;
   const int rows = sonar.rows(), cols = sonar.cols();
   Image label, sigma;
-  std::vector<uint8_t> training_mask;
+  Mask training_mask;
   if (!ReadNpyFloat32(InFolder(folder, record.elevation), rows, cols, &label,
                       error) ||
       !ReadNpyFloat32(InFolder(folder, record.sigma), rows, cols, &sigma,
@@ -61,7 +61,7 @@ bool LoadFrame(const std::string& folder, const LabelRecord& record,
   frame->sources = triplet_tensors.sources;
   frame->rotations = triplet_tensors.rotations;
   frame->translations = triplet_tensors.translations;
-  torch::Tensor train = MaskTensor(training_mask, rows, cols);
+  torch::Tensor train = MaskTensor(training_mask);
   torch::Tensor label_t = ImageTensor(label);
   torch::Tensor sigma_t = ImageTensor(sigma);
   const torch::Tensor usable =

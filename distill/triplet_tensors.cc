@@ -10,8 +10,9 @@ torch::Tensor ImageTensor(const Image& image) {
       .clone();
 }
 
-torch::Tensor MaskTensor(const std::vector<uint8_t>& mask, int rows, int cols) {
-  torch::Tensor out = torch::empty({1, rows, cols}, torch::kFloat32);
+torch::Tensor MaskTensor(const Mask& mask) {
+  torch::Tensor out =
+      torch::empty({1, mask.rows(), mask.cols()}, torch::kFloat32);
   float* data = out.data_ptr<float>();
   for (size_t i = 0; i < mask.size(); ++i) data[i] = mask[i] != 0 ? 1.f : 0.f;
   return out;
@@ -20,8 +21,7 @@ torch::Tensor MaskTensor(const std::vector<uint8_t>& mask, int rows, int cols) {
 TripletTensors ToTensors(const ElevationProblemData& problem) {
   TripletTensors t;
   t.target = ImageTensor(problem.target);
-  t.mask =
-      MaskTensor(problem.mask, problem.target.rows(), problem.target.cols());
+  t.mask = MaskTensor(problem.mask);
   std::vector<torch::Tensor> sources;
   std::vector<Rigid3d> motions;
   for (const ElevationSource& s : problem.sources) {

@@ -11,14 +11,15 @@
 
 #include "solver/elevation_problem.h"
 #include "solver/image.h"
+#include "solver/mask.h"
 
 namespace fls3d {
 
 // (1, H, W) copy of `image`.
 torch::Tensor ImageTensor(const Image& image);
 
-// (1, rows, cols) 0/1 of a row-major mask (non-zero = 1).
-torch::Tensor MaskTensor(const std::vector<uint8_t>& mask, int rows, int cols);
+// (1, rows, cols) 0/1 of the mask (non-zero = 1).
+torch::Tensor MaskTensor(const Mask& mask);
 
 struct TripletTensors {
   torch::Tensor target;        // (1, H, W)

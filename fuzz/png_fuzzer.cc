@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } else {
     CheckOneLine(error);
   }
-  std::vector<uint8_t> mask;
+  Mask mask;
   if (!ReadPngMask(path, 0, 0, &mask, &error)) CheckOneLine(error);
   return 0;
 }

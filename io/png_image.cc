@@ -261,34 +261,34 @@ bool WritePngImage(const std::string& path, const Image& image, int bits,
 }
 
 bool ReadPngMask(const std::string& path, int expected_rows, int expected_cols,
-                 std::vector<uint8_t>* mask, std::string* error) {
+                 Mask* mask, std::string* error) {
   cv::Mat mat;
   if (!DecodeGreyPng(path, expected_rows, expected_cols, &mat, error)) {
     return false;
   }
-  std::vector<uint8_t> result(static_cast<size_t>(mat.rows) * mat.cols);
+  Mask result(mat.rows, mat.cols);
   const bool eight_bit = mat.depth() == CV_8U;
-  size_t i = 0;
   for (int r = 0; r < mat.rows; ++r) {
-    for (int c = 0; c < mat.cols; ++c, ++i) {
+    for (int c = 0; c < mat.cols; ++c) {
       const bool signal =
           eight_bit ? mat.at<uint8_t>(r, c) != 0 : mat.at<uint16_t>(r, c) != 0;
-      result[i] = signal ? 1 : 0;
+      result(r, c) = signal ? 1 : 0;
     }
   }
   *mask = std::move(result);
   return true;
 }
 
-bool WritePngMask(const std::string& path, int rows, int cols,
-                  const std::vector<uint8_t>& mask, std::string* error) {
-  if (!CheckWriteSize(path, rows, cols, mask.size(), 1, error)) return false;
+bool WritePngMask(const std::string& path, const Mask& mask,
+                  std::string* error) {
+  if (!CheckWriteSize(path, mask.rows(), mask.cols(), mask.size(), 1, error)) {
+    return false;
+  }
   // 255 rather than 1 so that the mask is visible in an image viewer.
-  cv::Mat mat(rows, cols, CV_8UC1);
-  size_t i = 0;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c, ++i) {
-      mat.at<uint8_t>(r, c) = mask[i] != 0 ? 255 : 0;
+  cv::Mat mat(mask.rows(), mask.cols(), CV_8UC1);
+  for (int r = 0; r < mask.rows(); ++r) {
+    for (int c = 0; c < mask.cols(); ++c) {
+      mat.at<uint8_t>(r, c) = mask(r, c) != 0 ? 255 : 0;
     }
   }
   return EncodeAndWrite(path, mat, error);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "solver/image.h"
+#include "solver/mask.h"
 
 namespace fls3d {
 
@@ -27,11 +28,11 @@ bool ParsePngImage(const std::string& bytes, const std::string& path,
 bool WritePngImage(const std::string& path, const Image& image, int bits,
                    std::string* error);
 
-// Masks: non-zero = signal. Values are 0/1 in row-major order.
+// Masks: non-zero = signal; read as 0/1, written as 0/255.
 bool ReadPngMask(const std::string& path, int expected_rows, int expected_cols,
-                 std::vector<uint8_t>* mask, std::string* error);
-bool WritePngMask(const std::string& path, int rows, int cols,
-                  const std::vector<uint8_t>& mask, std::string* error);
+                 Mask* mask, std::string* error);
+bool WritePngMask(const std::string& path, const Mask& mask,
+                  std::string* error);
 
 // Writes an 8-bit 3-channel (BGR, OpenCV order) picture for people, given as
 // interleaved bytes, rows × cols × 3, atomically.

@@ -164,29 +164,33 @@ TEST_F(PngImageTest, WriteRejectsBadBitsAndEmptyImage) {
 }
 
 TEST_F(PngImageTest, MaskRoundTrips) {
-  const std::vector<uint8_t> mask = {0, 1, 1, 0, 0, 1};
+  const Mask mask(2, 3, {0, 1, 1, 0, 0, 1});
   const std::string path = Path("mask.png");
   std::string error;
-  ASSERT_TRUE(WritePngMask(path, 2, 3, mask, &error)) << error;
-  std::vector<uint8_t> read;
+  ASSERT_TRUE(WritePngMask(path, mask, &error)) << error;
+  Mask read;
   ASSERT_TRUE(ReadPngMask(path, 2, 3, &read, &error)) << error;
   EXPECT_EQ(read, mask);
+  EXPECT_EQ(read.rows(), 2);
+  EXPECT_EQ(read.cols(), 3);
 }
 
 TEST_F(PngImageTest, MaskNonZeroIsSignal) {
-  std::vector<uint8_t> read;
+  Mask read;
   std::string error;
   ASSERT_TRUE(
       ReadPngMask(WriteText("m.png", Bytes(kMask16)), 1, 3, &read, &error))
       << error;
-  EXPECT_EQ(read, (std::vector<uint8_t>{0, 1, 1}));
+  EXPECT_EQ(read, Mask(1, 3, {0, 1, 1}));
 }
 
+// A Mask carries its shape, so values and size can no longer disagree (the
+// old "2 values for a 2 x 3 image" case); an empty mask is still refused.
 TEST_F(PngImageTest, MaskWriteChecksSize) {
   std::string error;
-  EXPECT_FALSE(WritePngMask(Path("m.png"), 2, 3, {1, 0}, &error));
+  EXPECT_FALSE(WritePngMask(Path("m.png"), Mask(0, 3), &error));
   EXPECT_TRUE(Contains(error, "m.png"));
-  EXPECT_TRUE(Contains(error, "2 values"));
+  EXPECT_TRUE(Contains(error, "empty image"));
 }
 
 TEST_F(PngImageTest, RgbPictureIsAnRgbPng) {
@@ -226,7 +230,7 @@ TEST_F(PngImageTest, CorruptPng) {
 TEST_F(PngImageTest, ColourPng) {
   std::string error = ReadImageError(WriteColour("colour.png"));
   EXPECT_TRUE(Contains(error, "colour PNG with 3 channels"));
-  std::vector<uint8_t> mask;
+  Mask mask;
   EXPECT_FALSE(ReadPngMask(Path("colour.png"), 0, 0, &mask, &error));
   EXPECT_TRUE(Contains(error, "colour PNG"));
 }
@@ -237,7 +241,7 @@ TEST_F(PngImageTest, SizeDiffersFromExpected) {
   ASSERT_TRUE(WritePngImage(path, Image(4, 5), 8, &error)) << error;
   EXPECT_TRUE(Contains(ReadImageError(path, 5, 4),
                        "image is 4 x 5 (rows x cols), expected 5 x 4"));
-  std::vector<uint8_t> mask;
+  Mask mask;
   EXPECT_FALSE(ReadPngMask(path, 4, 6, &mask, &error));
   EXPECT_TRUE(Contains(error, "expected 4 x 6"));
 }

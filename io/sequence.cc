@@ -129,8 +129,7 @@ bool LoadImage(const Sequence& sequence, const std::string& name, Image* image,
 }
 
 bool LoadMask(const Sequence& sequence, const std::string& name,
-              const Image& image, std::vector<uint8_t>* mask,
-              std::string* error) {
+              const Image& image, Mask* mask, std::string* error) {
   if (!CheckName(sequence, name, error)) return false;
   const int rows = sequence.sonar.num_range_bins;
   const int cols = sequence.sonar.num_beams;
@@ -142,7 +141,7 @@ bool LoadMask(const Sequence& sequence, const std::string& name,
              SizeText(rows, cols) + " to derive the mask";
     return false;
   }
-  mask->assign(image.size(), 0);
+  *mask = Mask(rows, cols);
   for (size_t i = 0; i < image.size(); ++i) {
     (*mask)[i] = image.data()[i] > kDefaultMaskThreshold ? 1 : 0;
   }
@@ -207,8 +206,8 @@ bool WriteSequenceMetadata(const std::string& root, const SonarGeometry& sonar,
 }
 
 bool WriteFrame(const std::string& root, const std::string& name,
-                const Image& image, const std::vector<uint8_t>* mask,
-                const Image* elevation, std::string* error) {
+                const Image& image, const Mask* mask, const Image* elevation,
+                std::string* error) {
   std::string name_error;
   if (!CheckFrameName(name, &name_error)) {
     *error = root + ": " + name_error;
@@ -222,9 +221,14 @@ bool WriteFrame(const std::string& root, const std::string& name,
     return false;
   }
   if (mask != nullptr) {
+    if (!mask->SameShape(image.rows(), image.cols())) {
+      *error = layout.MaskPath(name) + ": mask is " +
+               SizeText(mask->rows(), mask->cols()) + ", image is " +
+               SizeText(image.rows(), image.cols());
+      return false;
+    }
     if (!MakeDirectories(JoinPath(root, "masks"), error) ||
-        !WritePngMask(layout.MaskPath(name), image.rows(), image.cols(), *mask,
-                      error)) {
+        !WritePngMask(layout.MaskPath(name), *mask, error)) {
       return false;
     }
   }

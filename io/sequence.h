@@ -12,6 +12,7 @@
 #include "io/frames_csv.h"
 #include "io/triplets_csv.h"
 #include "solver/image.h"
+#include "solver/mask.h"
 #include "solver/sonar_model.h"
 
 namespace fls3d {
@@ -51,8 +52,7 @@ bool LoadImage(const Sequence& sequence, const std::string& name, Image* image,
                std::string* error);
 // masks/NAME.png when present, else intensity > kDefaultMaskThreshold.
 bool LoadMask(const Sequence& sequence, const std::string& name,
-              const Image& image, std::vector<uint8_t>* mask,
-              std::string* error);
+              const Image& image, Mask* mask, std::string* error);
 // elevation/NAME.npy when present (`*present` = true), else `*present` =
 // false and `elevation` is left empty. A present but malformed file is an
 // error.
@@ -75,8 +75,8 @@ bool WriteSequenceMetadata(const std::string& root, const SonarGeometry& sonar,
                            const std::vector<Triplet>& triplets,
                            std::string* error);
 bool WriteFrame(const std::string& root, const std::string& name,
-                const Image& image, const std::vector<uint8_t>* mask,
-                const Image* elevation, std::string* error);
+                const Image& image, const Mask* mask, const Image* elevation,
+                std::string* error);
 
 }  // namespace fls3d
 

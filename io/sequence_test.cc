@@ -60,7 +60,7 @@ class SequenceTest : public TempDirTest {
   std::string root_;
   SonarGeometry sonar_;
   std::vector<FramePose> frames_;
-  std::vector<uint8_t> mask_ = std::vector<uint8_t>(24, 1);
+  Mask mask_ = Mask(6, 4, 1);
   Image elevation_ = Image(6, 4, 0.05f);
 };
 
@@ -136,7 +136,7 @@ TEST_F(SequenceTest, LoadsImageMaskAndElevation) {
   ASSERT_TRUE(LoadImage(sequence, "f1", &image, &error)) << error;
   EXPECT_EQ(image.values(), TestImage().values());
 
-  std::vector<uint8_t> mask;
+  Mask mask;
   ASSERT_TRUE(LoadMask(sequence, "f1", image, &mask, &error)) << error;
   EXPECT_EQ(mask, mask_);  // from masks/f1.png: all ones
   ASSERT_TRUE(LoadMask(sequence, "f0", image, &mask, &error)) << error;
@@ -165,11 +165,11 @@ TEST_F(SequenceTest, ThresholdMaskSeparatesSignal) {
   Image image(6, 4, 0.0f);
   image(2, 3) = 0.5f;
   image(4, 1) = 0.009f;  // below the threshold
-  std::vector<uint8_t> mask;
+  Mask mask;
   std::string error;
   ASSERT_TRUE(LoadMask(sequence, "f2", image, &mask, &error)) << error;
-  std::vector<uint8_t> expected(24, 0);
-  expected[2 * 4 + 3] = 1;
+  Mask expected(6, 4);
+  expected(2, 3) = 1;
   EXPECT_EQ(mask, expected);
 }
 
@@ -234,10 +234,10 @@ TEST_F(SequenceTest, ImageSizeDiffersFromSonarJson) {
 TEST_F(SequenceTest, MaskSizeDiffersFromSonarJson) {
   WriteSequence();
   std::string error;
-  ASSERT_TRUE(WritePngMask(root_ + "/masks/f2.png", 2, 2, {1, 1, 1, 1}, &error))
+  ASSERT_TRUE(WritePngMask(root_ + "/masks/f2.png", Mask(2, 2, 1), &error))
       << error;
   const Sequence sequence = Load();
-  std::vector<uint8_t> mask;
+  Mask mask;
   EXPECT_FALSE(LoadMask(sequence, "f2", TestImage(), &mask, &error));
   EXPECT_TRUE(Contains(error, root_ + "/masks/f2.png"));
   EXPECT_TRUE(Contains(error, "expected 6 x 4"));
@@ -271,7 +271,7 @@ TEST_F(SequenceTest, ElevationShapeDiffersFromSonarJson) {
 TEST_F(SequenceTest, WriteFrameChecksSizesAndName) {
   std::string error;
   const Image image = TestImage();
-  const std::vector<uint8_t> short_mask(3, 1);
+  const Mask short_mask(1, 3, 1);
   EXPECT_FALSE(WriteFrame(root_, "f0", image, &short_mask, nullptr, &error));
   EXPECT_TRUE(Contains(error, "masks/f0.png"));
   const Image wrong(2, 2);

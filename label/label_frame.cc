@@ -35,12 +35,10 @@ std::string LabelReportJson(const LabelRecord& record,
 
 // Training mask: solved ∧ confident ∧ converged, empty unless the frame's
 // status is ok (a degenerate frame or an unusable solve trains nothing).
-std::vector<uint8_t> TrainingMask(const LabelFrameOptions& options,
-                                  const SonarModel& sonar,
-                                  const ElevationSolution& solution,
-                                  const ElevationDiagnosis& diagnosis,
-                                  LabelRecord* record) {
-  std::vector<uint8_t> training(solution.solved.size(), 0);
+Mask TrainingMask(const LabelFrameOptions& options, const SonarModel& sonar,
+                  const ElevationSolution& solution,
+                  const ElevationDiagnosis& diagnosis, LabelRecord* record) {
+  Mask training(solution.solved.rows(), solution.solved.cols());
   if (record->status != kLabelOk) return training;
   const double max_sigma_rad =
       options.max_sigma_fraction * 2.0 * sonar.max_elevation_rad();
@@ -58,9 +56,8 @@ bool WriteLabels(const LabelFrameOptions& options,
                  const ElevationSolverOptions& solver_options,
                  const std::string& output, const TripletData& data,
                  const ElevationSolution& solution, const SolveSummary& summary,
-                 const ElevationDiagnosis& diagnosis,
-                 const std::vector<uint8_t>& training, LabelRecord* record,
-                 std::string* error) {
+                 const ElevationDiagnosis& diagnosis, const Mask& training,
+                 LabelRecord* record, std::string* error) {
   ElevationErrorStats stats;
   DiagnosisContext diagnosis_context;
   SigmaCalibration calibration;

@@ -55,7 +55,7 @@ TEST_F(LabelFrameTest, LabelsAFrameAndRecordsItLast) {
   // of the aperture) of a usable, non-degenerate solve, the same in the PNG
   // and the .npy; σ finite and positive on it.
   Image elevation, mask_values, sigma;
-  std::vector<uint8_t> mask;
+  Mask mask;
   ASSERT_TRUE(ReadNpyFloat32(Path("out/" + record.elevation), 128, 32,
                              &elevation, &error));
   ASSERT_TRUE(ReadNpyFloat32(Path("out/" + record.mask_npy), 128, 32,
@@ -105,10 +105,10 @@ TEST_F(LabelFrameTest, ADegenerateFrameIsLabelledWithAnEmptyTrainingMask) {
   EXPECT_EQ(record.num_training_pixels, 0);
   EXPECT_GE(record.observable_fraction, 0.0);
   EXPECT_LT(record.observable_fraction, 0.02);
-  std::vector<uint8_t> mask;
+  Mask mask;
   std::string error;
   ASSERT_TRUE(ReadPngMask(Path("out/" + record.mask), 128, 32, &mask, &error));
-  EXPECT_EQ(std::count(mask.begin(), mask.end(), 1), 0);
+  EXPECT_EQ(std::count(mask.values().begin(), mask.values().end(), 1), 0);
   // Labelled, not dropped: elevation and σ are there, and it is finished.
   Image sigma;
   EXPECT_TRUE(

@@ -62,8 +62,8 @@ bool WriteFrameLabels(const std::string& folder, const std::string& name,
                       std::string* error) {
   CHECK(files.elevation_rad != nullptr && files.training_mask != nullptr);
   const Image& elevation = *files.elevation_rad;
-  const std::vector<uint8_t>& mask = *files.training_mask;
-  CHECK_EQ(mask.size(), elevation.size());
+  const Mask& mask = *files.training_mask;
+  CHECK(mask.SameShape(elevation.rows(), elevation.cols()));
   Image mask_values(elevation.rows(), elevation.cols(), 0.0f);
   for (size_t p = 0; p < mask.size(); ++p) {
     mask_values.data()[p] = mask[p] != 0 ? 1.0f : 0.0f;
@@ -89,8 +89,7 @@ bool WriteFrameLabels(const std::string& folder, const std::string& name,
                            files.diagnosis_json, error)) {
     return false;
   }
-  return WritePngMask(JoinPath(folder, record->mask), elevation.rows(),
-                      elevation.cols(), mask, error) &&
+  return WritePngMask(JoinPath(folder, record->mask), mask, error) &&
          WriteNpyFloat32(JoinPath(folder, record->mask_npy), mask_values,
                          error) &&
          WriteFileAtomically(JoinPath(folder, record->report),

@@ -25,6 +25,7 @@
 
 #include "label/label_manifest.h"
 #include "solver/image.h"
+#include "solver/mask.h"
 
 namespace fls3d {
 
@@ -43,7 +44,7 @@ std::string CompletionRecordPath(const std::string& folder,
 struct FrameLabelFiles {
   const Image* elevation_rad = nullptr;
   const Image* sigma_rad = nullptr;
-  const std::vector<uint8_t>* training_mask = nullptr;  // row-major, 0/1
+  const Mask* training_mask = nullptr;  // 0/1, elevation's shape
   std::string report_json;
   std::string diagnosis_json;
 };

@@ -18,8 +18,8 @@ TEST_F(LabelOutputsTest, WritesTheLabelFilesAndARecordThatReadsBack) {
   Image elevation(3, 4, std::nanf(""));
   elevation(1, 2) = 0.05f;
   Image sigma(3, 4, 0.01f);
-  std::vector<uint8_t> mask(12, 0);
-  mask[6] = 1;
+  Mask mask(3, 4);
+  mask(1, 2) = 1;
   FrameLabelFiles files;
   files.elevation_rad = &elevation;
   files.sigma_rad = &sigma;
@@ -43,7 +43,7 @@ TEST_F(LabelOutputsTest, WritesTheLabelFilesAndARecordThatReadsBack) {
   ASSERT_TRUE(ReadNpyFloat32(Path("f.mask.npy"), 3, 4, &read, &error));
   EXPECT_EQ(read(1, 2), 1.0f);
   EXPECT_EQ(read(0, 0), 0.0f);
-  std::vector<uint8_t> png;
+  Mask png;
   ASSERT_TRUE(ReadPngMask(Path("f.mask.png"), 3, 4, &png, &error)) << error;
   EXPECT_EQ(png, mask);
   // Not finished before its record exists.

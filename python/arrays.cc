@@ -50,23 +50,21 @@ py::array_t<float> ArrayFromImage(Image image) {
                             free_when_done);
 }
 
-std::vector<uint8_t> MaskFromArray(const py::array& array,
-                                   const SonarModel& sonar,
-                                   const std::string& what) {
+Mask MaskFromArray(const py::array& array, const SonarModel& sonar,
+                   const std::string& what) {
   CheckShape(array, sonar, what);
   const auto values =
       py::array_t<double, py::array::c_style | py::array::forcecast>(array);
-  std::vector<uint8_t> mask(values.size());
+  Mask mask(sonar.rows(), sonar.cols());
   for (py::ssize_t k = 0; k < values.size(); ++k) {
     mask[k] = values.data()[k] != 0.0 ? 1 : 0;
   }
   return mask;
 }
 
-py::array_t<uint8_t> ArrayFromMask(const std::vector<uint8_t>& mask, int rows,
-                                   int cols) {
-  py::array_t<uint8_t> array({rows, cols});
-  std::copy(mask.begin(), mask.end(), array.mutable_data());
+py::array_t<uint8_t> ArrayFromMask(const Mask& mask) {
+  py::array_t<uint8_t> array({mask.rows(), mask.cols()});
+  std::copy(mask.values().begin(), mask.values().end(), array.mutable_data());
   return array;
 }
 
@@ -117,7 +115,7 @@ ElevationProblemData ProblemFromArrays(const FloatArray& target,
   data.sonar = &sonar;
   data.target = ImageFromArray(target, sonar, "target");
   if (mask.is_none()) {  // as a sequence without masks/NAME.png
-    data.mask.resize(data.target.size());
+    data.mask = Mask(data.target.rows(), data.target.cols());
     for (size_t k = 0; k < data.target.size(); ++k) {
       data.mask[k] = data.target.data()[k] > kDefaultMaskThreshold ? 1 : 0;
     }

@@ -50,13 +50,13 @@ py::array_t<float> FrameImage(const PySequence& s, const std::string& name) {
 py::array_t<uint8_t> FrameMask(const PySequence& s, const std::string& name) {
   RequireFrame(s, name);
   Image image;
-  std::vector<uint8_t> mask;
+  Mask mask;
   std::string error;
   if (!LoadImage(s.sequence, name, &image, &error) ||
       !LoadMask(s.sequence, name, image, &mask, &error)) {
     throw py::value_error(error);
   }
-  return ArrayFromMask(mask, image.rows(), image.cols());
+  return ArrayFromMask(mask);
 }
 
 py::object FrameElevation(const PySequence& s, const std::string& name) {
@@ -107,8 +107,7 @@ py::dict TripletArrays(const PySequence& s, const py::object& which) {
   py::dict d;
   d["target_name"] = triplet->target;
   d["source_names"] = py::make_tuple(triplet->prev, triplet->next);
-  d["mask"] =
-      ArrayFromMask(data.problem.mask, s.sonar->rows(), s.sonar->cols());
+  d["mask"] = ArrayFromMask(data.problem.mask);
   d["target"] = ArrayFromImage(std::move(data.problem.target));
   d["sources"] = sources;
   d["source_from_target"] = source_from_target;

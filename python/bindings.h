@@ -12,6 +12,7 @@
 
 #include "solver/elevation_problem.h"
 #include "solver/image.h"
+#include "solver/mask.h"
 #include "solver/rigid_motion.h"
 #include "solver/sonar_model.h"
 
@@ -31,11 +32,9 @@ Image ImageFromArray(const FloatArray& array, const SonarModel& sonar,
 // The image as a float32 H x W array that owns it (no copy of the pixels).
 py::array_t<float> ArrayFromImage(Image image);
 // Non-zero pixels of an H x W array (any numeric dtype), as the solver's mask.
-std::vector<uint8_t> MaskFromArray(const py::array& array,
-                                   const SonarModel& sonar,
-                                   const std::string& what);
-py::array_t<uint8_t> ArrayFromMask(const std::vector<uint8_t>& mask, int rows,
-                                   int cols);
+Mask MaskFromArray(const py::array& array, const SonarModel& sonar,
+                   const std::string& what);
+py::array_t<uint8_t> ArrayFromMask(const Mask& mask);
 // A 4 x 4 homogeneous transform <-> Rigid3d; ValueError naming `what` unless
 // finite with a rotation block that is a rotation.
 Rigid3d RigidFromMatrix(const py::array_t<double>& matrix,

@@ -31,13 +31,11 @@ bool ElevationProblemData::Check(std::string* error) const {
     return fail("target image is " + size(target) + ", sonar is " + expected);
   }
   if (!FiniteImage(target)) return fail("target image has non-finite values");
-  if (mask.size() != target.size()) {
-    return fail("mask has " + std::to_string(mask.size()) + " pixels, image " +
-                std::to_string(target.size()));
+  if (!mask.SameShape(rows, cols)) {
+    return fail("mask is " + std::to_string(mask.rows()) + "x" +
+                std::to_string(mask.cols()) + ", sonar is " + expected);
   }
-  bool any = false;
-  for (uint8_t m : mask) any = any || m != 0;
-  if (!any) return fail("mask is empty: no pixel to solve");
+  if (mask.Count() == 0) return fail("mask is empty: no pixel to solve");
   if (sources.empty()) return fail("no source image");
   for (size_t s = 0; s < sources.size(); ++s) {
     const std::string name = "source " + std::to_string(s);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solver/image.h"
+#include "solver/mask.h"
 #include "solver/rigid_motion.h"
 #include "solver/sonar_model.h"
 
@@ -25,7 +26,7 @@ struct ElevationSource {
 struct ElevationProblemData {
   const SonarModel* sonar = nullptr;  // must outlive the solve
   Image target;                       // intensities in [0, 1]
-  std::vector<uint8_t> mask;          // rows * cols; non-zero = solve here
+  Mask mask;                          // target's shape; non-zero = solve here
   std::vector<ElevationSource> sources;
 
   // False, naming the field, when sizes disagree with the sonar, values are

@@ -40,7 +40,7 @@ bool HalveProblem(const ElevationProblemData& fine, CoarseProblem* coarse) {
   ElevationProblemData& data = coarse->data;
   data.sonar = coarse->sonar.get();
   data.target = Halve(fine.target, rows, cols);
-  data.mask.assign(static_cast<size_t>(rows) * cols, 0);
+  data.mask = Mask(rows, cols);
   const int fine_cols = sonar.cols();
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {

@@ -397,7 +397,7 @@ void ExtractElevation(const ElevationObjective& objective,
   const double bound = objective.data().sonar->max_elevation_rad();
   solution->elevation_rad = Image(index.rows(), index.cols(),
                                   std::numeric_limits<float>::quiet_NaN());
-  solution->solved.assign(index.size(), 0);
+  solution->solved = Mask(index.rows(), index.cols());
   for (int v = 0; v < index.num_unknowns(); ++v) {
     const double phi = objective.phi()[v];
     if (!std::isfinite(phi)) {

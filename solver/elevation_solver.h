@@ -143,8 +143,8 @@ struct ElevationSolverOptions {
 };
 
 struct ElevationSolution {
-  Image elevation_rad;          // NaN outside the solved pixels
-  std::vector<uint8_t> solved;  // 1 where φ was estimated
+  Image elevation_rad;  // NaN outside the solved pixels
+  Mask solved;          // 1 where φ was estimated
   int num_mask_pixels = 0;
   int num_solved_pixels = 0;
   // Mask pixels no source sees at any elevation (left NaN and reported).

@@ -30,8 +30,7 @@ bool ElevationSweepOptions::Check(std::string* error) const {
 }
 
 void FindSeenPixels(const ElevationSweepOptions& options,
-                    const ElevationProblemData& data,
-                    std::vector<uint8_t>* seen) {
+                    const ElevationProblemData& data, Mask* seen) {
   const SonarModel& sonar = *data.sonar;
   const int rows = sonar.rows(), cols = sonar.cols();
   const double bound = sonar.max_elevation_rad();
@@ -40,7 +39,7 @@ void FindSeenPixels(const ElevationSweepOptions& options,
   for (const ElevationSource& s : data.sources) {
     warps.emplace_back(sonar, s.source_from_target);
   }
-  seen->assign(static_cast<size_t>(rows) * cols, 0);
+  *seen = Mask(rows, cols);
   ParallelFor(rows, options.num_threads, [&](int i) {
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;
@@ -165,7 +164,7 @@ void SweepElevation(const ElevationSweepOptions& options,
   const int radius = options.window_radius;
   result->elevation_rad =
       Image(rows, cols, std::numeric_limits<float>::quiet_NaN());
-  result->seen.assign(static_cast<size_t>(rows) * cols, 0);
+  result->seen = Mask(rows, cols);
   ParallelFor(rows, options.num_threads, [&](int i) {
     std::vector<float> window(k_count);
     for (int j = 0; j < cols; ++j) {

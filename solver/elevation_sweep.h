@@ -25,8 +25,8 @@ struct ElevationSweepOptions {
 };
 
 struct ElevationSweepResult {
-  Image elevation_rad;        // NaN where no source sees the pixel
-  std::vector<uint8_t> seen;  // 1 where some hypothesis is seen by a source
+  Image elevation_rad;  // NaN where no source sees the pixel
+  Mask seen;            // 1 where some hypothesis is seen by a source
   // Per pixel, how many hypotheses leave the pixel inside some source fan.
   std::vector<int> num_valid_hypotheses;
 };
@@ -34,8 +34,7 @@ struct ElevationSweepResult {
 // Only which mask pixels some source sees at some of the K hypotheses (the
 // sweep's `seen`, without its costs): for initializations from elsewhere.
 void FindSeenPixels(const ElevationSweepOptions& options,
-                    const ElevationProblemData& data,
-                    std::vector<uint8_t>* seen);
+                    const ElevationProblemData& data, Mask* seen);
 
 // Requires options.Check() and data.Check().
 void SweepElevation(const ElevationSweepOptions& options,

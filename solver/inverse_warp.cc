@@ -7,15 +7,14 @@
 namespace fls3d {
 
 void WarpImage(const InverseWarp& warp, const Image& source,
-               const Image& elevation_rad, Image* synthetic,
-               std::vector<uint8_t>* valid) {
+               const Image& elevation_rad, Image* synthetic, Mask* valid) {
   const SonarModel& sonar = warp.sonar();
   CHECK_EQ(source.rows(), sonar.rows());
   CHECK_EQ(source.cols(), sonar.cols());
   CHECK_EQ(elevation_rad.rows(), sonar.rows());
   CHECK_EQ(elevation_rad.cols(), sonar.cols());
   *synthetic = Image(sonar.rows(), sonar.cols(), 0.0f);
-  if (valid != nullptr) valid->assign(synthetic->size(), 0);
+  if (valid != nullptr) *valid = Mask(sonar.rows(), sonar.cols());
   for (int i = 0; i < sonar.rows(); ++i) {
     for (int j = 0; j < sonar.cols(); ++j) {
       const double phi = elevation_rad(i, j);
@@ -23,8 +22,7 @@ void WarpImage(const InverseWarp& warp, const Image& source,
       double intensity = 0.0;
       if (!warp.WarpAndSample(source, i, j, phi, &intensity)) continue;
       (*synthetic)(i, j) = static_cast<float>(intensity);
-      if (valid != nullptr)
-        (*valid)[static_cast<size_t>(i) * sonar.cols() + j] = 1;
+      if (valid != nullptr) (*valid)(i, j) = 1;
     }
   }
 }

@@ -12,6 +12,7 @@
 
 #include "solver/bilinear_sampler.h"
 #include "solver/image.h"
+#include "solver/mask.h"
 #include "solver/rigid_motion.h"
 #include "solver/sonar_model.h"
 
@@ -92,8 +93,7 @@ class InverseWarp {
 // not finite, or whose warp leaves the source fan, get 0 in `synthetic` and 0
 // in `valid` (1 elsewhere). `valid` may be null.
 void WarpImage(const InverseWarp& warp, const Image& source,
-               const Image& elevation_rad, Image* synthetic,
-               std::vector<uint8_t>* valid);
+               const Image& elevation_rad, Image* synthetic, Mask* valid);
 
 }  // namespace fls3d
 

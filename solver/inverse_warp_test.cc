@@ -40,7 +40,7 @@ TEST(InverseWarpTest, IdentityMotionWarpsAnImageOntoItself) {
     }
   }
   Image synthetic;
-  std::vector<uint8_t> valid;
+  Mask valid;
   WarpImage(InverseWarp(sonar, Rigid3d()), source, elevation, &synthetic,
             &valid);
   for (int i = 0; i < sonar.rows(); ++i) {

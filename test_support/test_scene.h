@@ -82,7 +82,7 @@ inline void MakePlaneTriplet(const SonarModel& sonar, const Twist& twist,
   data->sonar = &sonar;
   Image unused;
   scene.Render(sonar, Rigid3d(), &data->target, truth);
-  data->mask.assign(data->target.size(), 0);
+  data->mask = Mask(data->target.rows(), data->target.cols());
   for (size_t p = 0; p < data->target.size(); ++p) {
     data->mask[p] = std::isfinite(truth->data()[p]) ? 1 : 0;
   }

@@ -114,7 +114,7 @@ TEST(LabelCliTest, KilledPartWayAndResumedLosesAndRedoesNothing) {
     EXPECT_EQ(row.status, roll ? kLabelOk : kLabelDegenerate)
         << row.frame << ": " << row.error;
     Image elevation, mask_values;
-    std::vector<uint8_t> mask;
+    Mask mask;
     EXPECT_TRUE(
         ReadNpyFloat32(out + "/" + row.elevation, 128, 32, &elevation, &error))
         << error;
