@@ -41,6 +41,7 @@ fls3d_public_library(fls3d_solver solver HEADERS
   solver/elevation_sweep.h
   solver/frame_verdict.h
   solver/image.h
+  solver/mask.h
   solver/motion_field.h
   solver/motion_field_sweep.h
   solver/motion_observability.h
