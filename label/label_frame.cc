@@ -147,7 +147,7 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   record->status = !summary.usable        ? kLabelNotConverged
                    : diagnosis.degenerate ? kLabelDegenerate
                                           : kLabelOk;
-  const std::vector<uint8_t> training =
+  const Mask training =
       TrainingMask(options, sonar, solution, diagnosis, record);
   if (!WriteLabels(options, solver_options, output, data, solution, summary,
                    diagnosis, training, record, &error)) {
