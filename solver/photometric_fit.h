@@ -28,12 +28,9 @@ struct PhotometricFitOptions {
   // Poor fit: the robust residual scale above this many times the images'
   // noise floor (the residual of two views holds the noise of both, so a
   // perfect model gives ~1), or more than max_flat_share of the pixels no
-  // better explained than by a flat elevation map.
-  // Measured (benchmarks/robustness_matrix.cc, 512x128, per-case medians):
-  // flat share 0.02-0.20 and ratio 0.3-2.2 where the default's MAE was
-  // <= 0.011 rad; t_z with beam pattern, gain jitter and speckle, MAE
-  // 0.026 rad: flat share 0.37, ratio 1.2. The ratio alone does not
-  // separate them; the flat share does.
+  // better explained than by a flat elevation map. The ratio alone does not
+  // separate good fits from poor ones, the flat share does (the figures are
+  // in docs/solver_defaults.md, "The fit's self-check").
   double max_scale_ratio = 3.0;  // > 0
   double max_flat_share = 0.3;   // in (0, 1]
   int window_radius = 2;         // >= 0 [pixels], the cost's aggregation

@@ -16,12 +16,10 @@
 // elimination tree), so Z is only ever needed, and stored, on L's pattern.
 // The cost is Σ_j Σ_{k∈S_j} |S_k|, of the order of the factorization itself.
 //
-// Only Eigen is used (solver/ depends on Eigen and Ceres only). Measured
-// (benchmarks/selected_inversion_benchmark.cc, shared 2-core machine) at
-// 512x128 with the 8-neighbour stencil: 2.7M factor nonzeros, ~0.4 s for the
-// factorization and ~0.65 s for the sweep, ~1 s in all (single-threaded),
-// which meets the ~1 s goal, so CHOLMOD's supernodal factor (and a layering
-// exception for it) is not needed.
+// Only Eigen is used (solver/ depends on Eigen and Ceres only): its
+// simplicial factor is fast enough at our sizes that CHOLMOD's supernodal
+// one is not needed (figures in docs/solver_defaults.md, "Selected
+// inversion").
 #ifndef FLS3D_SOLVER_SELECTED_INVERSION_H_
 #define FLS3D_SOLVER_SELECTED_INVERSION_H_
 
