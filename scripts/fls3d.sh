@@ -183,9 +183,14 @@ case "${1:-}" in
     configure_and_build "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
       -DFLS3D_SANITIZE=ON -DFLS3D_WITH_PYTHON=OFF
+    # Every unit test but the two label soaks: they check that 20 SIGKILLs
+    # leave byte-identical labels (crash consistency, which `test` covers;
+    # the resume path stays here in LabelCliTest.KilledPartWayAndResumed...),
+    # and under ASan they took 478 s and 501 s of the step's 709 s.
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir "$ROOT/build-asan" --output-on-failure -j"$JOBS" -L unit
+      ctest --test-dir "$ROOT/build-asan" --output-on-failure -j"$JOBS" -L unit \
+      -E '^LabelSoakTest\.'
     ;;
   format)
     ensure_packages clang-format
