@@ -1,18 +1,15 @@
 // The bounds of the flags that size allocations (apps/command.h), apart
 // from gflags so that the Python module applies the same rule and message.
-#include <algorithm>
 #include <charconv>
-#include <thread>
 
 #include "apps/command.h"
 #include "io/excerpt.h"
 #include "solver/sonar_model.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 
-int MaxThreads() {
-  return 8 * std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
+int MaxThreads() { return 8 * ResolveThreadCount(0); }
 
 const std::vector<FlagBound>& FlagBounds() {
   static const std::vector<FlagBound> bounds = {

@@ -3,18 +3,17 @@
 #include <gflags/gflags.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 #include "apps/flag_errors.h"
 #include "apps/flags.h"
 #include "solver/sonar_model.h"
 #include "util/check_error.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 namespace {
@@ -39,12 +38,7 @@ bool Checked(const ElevationSolverOptions& options, std::string* error) {
 
 }  // namespace
 
-int ThreadsFromFlags() {
-  return FLAGS_threads > 0
-             ? FLAGS_threads
-             : std::max(1,
-                        static_cast<int>(std::thread::hardware_concurrency()));
-}
+int ThreadsFromFlags() { return ResolveThreadCount(FLAGS_threads); }
 
 bool SolverOptionsFromFlags(ElevationSolverOptions* options,
                             std::string* error) {

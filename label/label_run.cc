@@ -215,11 +215,9 @@ void LabelFrames(const LabelRunOptions& options, const Sequence& sequence,
                  std::chrono::steady_clock::time_point start, LabelPlan* plan,
                  LabelRunSummary* summary) {
   const SonarModel sonar(sequence.sonar);
-  const int workers = std::max(
-      1, std::min(options.num_workers > 0
-                      ? options.num_workers
-                      : static_cast<int>(std::thread::hardware_concurrency()),
-                  static_cast<int>(plan->todo.size())));
+  const int workers =
+      std::max(1, std::min(ResolveThreadCount(options.num_workers),
+                           static_cast<int>(plan->todo.size())));
   std::mutex mutex;
   std::condition_variable changed;
   int done = summary->num_resumed, failed = 0;

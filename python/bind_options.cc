@@ -5,11 +5,11 @@
 // "fls3d solve: error: ". python/tests/solve_test.py checks that every flag
 // of `fls3d solve` and `fls3d diagnose` is here.
 #include <algorithm>
-#include <thread>
 
 #include "apps/command.h"
 #include "apps/flag_errors.h"
 #include "python/options.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 namespace python {
@@ -142,10 +142,7 @@ void CheckSolverOptions(ElevationSolverOptions* options) {
       throw py::value_error(error);
     }
   }
-  if (options->num_threads <= 0) {
-    options->num_threads =
-        std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  }
+  options->num_threads = ResolveThreadCount(options->num_threads);
   std::string error;
   if (!options->Check(&error)) {
     throw py::value_error(FlagError(
