@@ -44,7 +44,7 @@ void BM_WarpImage(benchmark::State& state) {
   const InverseWarp warp(*t.sonar,
                          t.data.problem.sources[0].source_from_target);
   Image synthetic;
-  std::vector<uint8_t> valid;
+  Mask valid;
   for (auto _ : state) {
     WarpImage(warp, t.data.problem.sources[0].image, t.data.truth_elevation_rad,
               &synthetic, &valid);
