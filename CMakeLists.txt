@@ -39,7 +39,7 @@ endif()
 find_package(Ceres 2.1 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(gflags REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
 # Header-only k-d tree for the evaluation's nearest neighbours (eval/).

@@ -15,7 +15,7 @@ get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(PNG REQUIRED)
 find_package(glog REQUIRED)
 
@@ -30,6 +30,7 @@ add_library(fuzz_parsers STATIC
   ${ROOT}/label/label_manifest.cc
   ${ROOT}/label/label_outputs.cc
   ${ROOT}/io/npy_file.cc
+  ${ROOT}/io/png_encoder.cc
   ${ROOT}/io/png_image.cc
   ${ROOT}/io/sonar_json.cc
   ${ROOT}/io/triplets_csv.cc

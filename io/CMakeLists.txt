@@ -9,6 +9,7 @@ add_library(fls3d_io
   frames_csv.cc
   npy_file.cc
   pictures.cc
+  png_encoder.cc
   png_image.cc
   sequence.cc
   sonar_json.cc
@@ -17,8 +18,9 @@ add_library(fls3d_io
 )
 target_include_directories(fls3d_io PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-# libpng directly for decoding: OpenCV's decoder lets libpng print its own
-# messages to stderr before ours (issue 21, case 17).
+# libpng directly for decoding and encoding: OpenCV's decoder lets libpng
+# print its own messages to stderr before ours (issue 21, case 17), and its
+# imgcodecs module loads GDAL's ~150 shared libraries at every start.
 find_package(PNG REQUIRED)
 target_link_libraries(fls3d_io
   PUBLIC fls3d_solver fls3d_eval
@@ -33,10 +35,11 @@ if(BUILD_TESTING)
       frames_csv_test.cc
       npy_file_test.cc
       pictures_test.cc
+      png_encoder_test.cc
       png_image_test.cc
       sequence_test.cc
       surface_ply_test.cc
       sonar_json_test.cc
       triplets_csv_test.cc
-    LIBS fls3d_io)
+    LIBS fls3d_io PNG::PNG)
 endif()

@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "io/atomic_file.h"
+#include "io/png_image.h"
 #include "solver/bilinear_sampler.h"
 
 namespace fls3d {
@@ -298,12 +297,12 @@ bool WritePicture(const std::string& path, const Picture& picture,
     if (error != nullptr) *error = path + ": picture has inconsistent size";
     return false;
   }
-  std::vector<uint8_t> png;
-  if (!cv::imencode(".png", ToMat(picture), png)) {
-    if (error != nullptr) *error = path + ": PNG encoding failed";
+  std::string why;
+  if (!WritePngRgb(path, picture.rows, picture.cols, picture.bgr, &why)) {
+    if (error != nullptr) *error = why;
     return false;
   }
-  return WriteFileAtomically(path, std::string(png.begin(), png.end()), error);
+  return true;
 }
 
 }  // namespace fls3d

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <cstring>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "io/atomic_file.h"
+#include "io/png_encoder.h"
 
 namespace fls3d {
 namespace {
@@ -167,21 +167,23 @@ bool DecodeGreyPng(const std::string& path, int expected_rows,
                                  error);
 }
 
-bool EncodeAndWrite(const std::string& path, const cv::Mat& mat,
+bool EncodeAndWrite(const std::string& path, const PngPixels& pixels,
                     std::string* error) {
-  std::vector<uchar> buffer;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", mat, buffer);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) {
-    *error = path + ": PNG encoding failed";
+  std::string png, why;
+  if (!EncodePng(pixels, &png, &why)) {
+    *error = path + ": PNG encoding failed (" + why + ")";
     return false;
   }
-  return WriteFileAtomically(path, std::string(buffer.begin(), buffer.end()),
-                             error);
+  return WriteFileAtomically(path, png, error);
+}
+
+PngPixels GreyPixels(int rows, int cols, int bits, const void* data) {
+  PngPixels pixels;
+  pixels.rows = rows;
+  pixels.cols = cols;
+  pixels.bits = bits;
+  pixels.data = data;
+  return pixels;
 }
 
 bool CheckWriteSize(const std::string& path, int rows, int cols, size_t size,
@@ -244,20 +246,22 @@ bool WritePngImage(const std::string& path, const Image& image, int bits,
     return false;
   }
   const double max_value = bits == 8 ? 255.0 : 65535.0;
-  cv::Mat mat(image.rows(), image.cols(), bits == 8 ? CV_8UC1 : CV_16UC1);
-  for (int r = 0; r < image.rows(); ++r) {
-    for (int c = 0; c < image.cols(); ++c) {
-      const float v = image(r, c);
-      const double clamped = std::isfinite(v) ? std::clamp<double>(v, 0, 1) : 0;
-      const long level = std::lround(clamped * max_value);
-      if (bits == 8) {
-        mat.at<uint8_t>(r, c) = static_cast<uint8_t>(level);
-      } else {
-        mat.at<uint16_t>(r, c) = static_cast<uint16_t>(level);
-      }
+  std::vector<uint8_t> levels8(bits == 8 ? image.size() : 0);
+  std::vector<uint16_t> levels16(bits == 16 ? image.size() : 0);
+  for (size_t p = 0; p < image.size(); ++p) {
+    const float v = image.data()[p];
+    const double clamped = std::isfinite(v) ? std::clamp<double>(v, 0, 1) : 0;
+    const long level = std::lround(clamped * max_value);
+    if (bits == 8) {
+      levels8[p] = static_cast<uint8_t>(level);
+    } else {
+      levels16[p] = static_cast<uint16_t>(level);
     }
   }
-  return EncodeAndWrite(path, mat, error);
+  const void* data = bits == 8 ? static_cast<const void*>(levels8.data())
+                               : static_cast<const void*>(levels16.data());
+  return EncodeAndWrite(
+      path, GreyPixels(image.rows(), image.cols(), bits, data), error);
 }
 
 bool ReadPngMask(const std::string& path, int expected_rows, int expected_cols,
@@ -285,22 +289,21 @@ bool WritePngMask(const std::string& path, const Mask& mask,
     return false;
   }
   // 255 rather than 1 so that the mask is visible in an image viewer.
-  cv::Mat mat(mask.rows(), mask.cols(), CV_8UC1);
-  for (int r = 0; r < mask.rows(); ++r) {
-    for (int c = 0; c < mask.cols(); ++c) {
-      mat.at<uint8_t>(r, c) = mask(r, c) != 0 ? 255 : 0;
-    }
+  std::vector<uint8_t> levels(mask.size());
+  for (size_t p = 0; p < mask.size(); ++p) {
+    levels[p] = mask.data()[p] != 0 ? 255 : 0;
   }
-  return EncodeAndWrite(path, mat, error);
+  return EncodeAndWrite(
+      path, GreyPixels(mask.rows(), mask.cols(), 8, levels.data()), error);
 }
 
 bool WritePngRgb(const std::string& path, int rows, int cols,
                  const std::vector<uint8_t>& bgr, std::string* error) {
   if (!CheckWriteSize(path, rows, cols, bgr.size(), 3, error)) return false;
-  // imencode reads the Mat without modifying it; the const_cast only adapts
-  // the constructor's signature.
-  const cv::Mat mat(rows, cols, CV_8UC3, const_cast<uint8_t*>(bgr.data()));
-  return EncodeAndWrite(path, mat, error);
+  PngPixels pixels = GreyPixels(rows, cols, 8, bgr.data());
+  pixels.channels = 3;
+  pixels.bgr = true;
+  return EncodeAndWrite(path, pixels, error);
 }
 
 }  // namespace fls3d

@@ -1,7 +1,7 @@
 // Single-channel 8- and 16-bit PNG images and masks (FORMAT.md): decoded
 // with libpng directly (its own stderr messages silenced, every error one
-// line naming the file; at most 2^25 pixels), encoded with OpenCV's
-// imgcodecs. Intensity = pixel value / type maximum, in [0, 1].
+// line naming the file; at most 2^25 pixels), encoded with libpng too
+// (io/png_encoder.h). Intensity = pixel value / type maximum, in [0, 1].
 #ifndef FLS3D_IO_PNG_IMAGE_H_
 #define FLS3D_IO_PNG_IMAGE_H_
 

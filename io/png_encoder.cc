@@ -1,0 +1,94 @@
+#include "io/png_encoder.h"
+
+#include <png.h>
+
+#include <cstdio>
+#include <vector>
+
+namespace fls3d {
+namespace {
+
+// Where libpng's output and error message go (its own handlers would print
+// to stderr and abort the process).
+struct PngSink {
+  std::string* bytes = nullptr;
+  char message[128] = "";
+};
+
+void SinkError(png_structp png, png_const_charp message) {
+  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
+  std::snprintf(sink->message, sizeof(sink->message), "%s", message);
+  png_longjmp(png, 1);
+}
+
+void SinkWarning(png_structp, png_const_charp) {}
+
+void SinkWrite(png_structp png, png_bytep data, size_t n) {
+  auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
+  sink->bytes->append(reinterpret_cast<const char*>(data), n);
+}
+
+void SinkFlush(png_structp) {}
+
+// The libpng calls between one setjmp and the end of the image: only plain
+// locals here, since a longjmp out of libpng skips destructors. `rows`
+// points at each row's first byte.
+bool WriteRows(png_structp png, png_infop info, const PngPixels& pixels,
+               png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_IHDR(png, info, pixels.cols, pixels.rows, pixels.bits,
+               pixels.channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  // The fastest zlib level: fls3d's images are written once per run and
+  // read rarely, and level 1 is what OpenCV's encoder used.
+  png_set_compression_level(png, 1);
+  png_write_info(png, info);
+  if (pixels.bgr) png_set_bgr(png);
+  const uint16_t probe = 1;
+  const bool little_endian = *reinterpret_cast<const uint8_t*>(&probe) == 1;
+  if (pixels.bits == 16 && little_endian) png_set_swap(png);
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  return true;
+}
+
+}  // namespace
+
+bool EncodePng(const PngPixels& pixels, std::string* png, std::string* why) {
+  if (pixels.rows <= 0 || pixels.cols <= 0 || pixels.data == nullptr ||
+      (pixels.channels != 1 && pixels.channels != 3) ||
+      (pixels.bits != 8 && pixels.bits != 16) ||
+      (pixels.bgr && pixels.channels != 3)) {
+    *why = "unsupported PNG shape";
+    return false;
+  }
+  const size_t row_bytes =
+      static_cast<size_t>(pixels.cols) * pixels.channels * (pixels.bits / 8);
+  std::vector<png_bytep> rows(pixels.rows);
+  // libpng takes non-const row pointers; with the transforms above it only
+  // reads them.
+  auto* first = static_cast<png_bytep>(const_cast<void*>(pixels.data));
+  for (int r = 0; r < pixels.rows; ++r) rows[r] = first + r * row_bytes;
+
+  std::string bytes;
+  PngSink sink;
+  sink.bytes = &bytes;
+  png_structp writer = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink,
+                                               SinkError, SinkWarning);
+  png_infop info = writer != nullptr ? png_create_info_struct(writer) : nullptr;
+  bool ok = info != nullptr;
+  if (ok) {
+    png_set_write_fn(writer, &sink, SinkWrite, SinkFlush);
+    ok = WriteRows(writer, info, pixels, rows.data());
+  }
+  png_destroy_write_struct(&writer, &info);
+  if (!ok) {
+    *why = sink.message[0] != '\0' ? sink.message : "libpng out of memory";
+    return false;
+  }
+  *png = std::move(bytes);
+  return true;
+}
+
+}  // namespace fls3d
