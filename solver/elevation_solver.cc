@@ -322,6 +322,11 @@ ceres::Solver::Options CeresOptions(const ElevationSolverOptions& options) {
   }
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = options.function_tolerance;
+  // With bounds on the elevations, Ceres follows every trust-region step
+  // with a projected Armijo line search, one or more extra cost evaluations
+  // per iteration (15% of a solve). Plus() projects onto the bounds anyway,
+  // and the line search changed no solution we measured (docs/speed.md).
+  solver_options.max_num_line_search_step_size_iterations = 0;
   solver_options.num_threads = options.num_threads;
   solver_options.minimizer_progress_to_stdout = options.verbose;
   solver_options.logging_type =
