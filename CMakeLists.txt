@@ -15,6 +15,8 @@ option(FLS3D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(FLS3D_WITH_TORCH "Build the optional LibTorch network" OFF)
 option(FLS3D_WITH_PYTHON "Build the Python module fls3d (pybind11)" ON)
 option(FLS3D_INSTALL "Generate the install rules (cmake --install)" ON)
+option(FLS3D_WITH_JEMALLOC
+  "Link the fls3d program and the benchmarks with jemalloc (docs/speed.md)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(FLS3D_WITH_PYTHON)
@@ -44,6 +46,19 @@ find_package(nlohmann_json 3.9 REQUIRED)
 find_package(Threads REQUIRED)
 # Header-only k-d tree for the evaluation's nearest neighbours (eval/).
 find_package(nanoflann REQUIRED)
+# The program's allocator (apps/jemalloc_config.cc says why). Not under the
+# sanitizers, which bring their own; without the package fls3d still builds,
+# with glibc's malloc and slower solves.
+if(FLS3D_WITH_JEMALLOC AND NOT FLS3D_SANITIZE)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(JEMALLOC IMPORTED_TARGET jemalloc)
+  endif()
+  if(NOT JEMALLOC_FOUND)
+    message(WARNING "jemalloc not found (Debian: libjemalloc-dev): fls3d "
+                    "uses glibc's malloc, and solves take ~20% more CPU")
+  endif()
+endif()
 
 include(cmake/Fls3dHelpers.cmake)
 if(BUILD_TESTING)

@@ -27,8 +27,17 @@ if(FLS3D_WITH_TORCH)
   target_link_libraries(fls3d_cli PUBLIC fls3d_distill)
 endif()
 
+# The allocator of the programs (not of the libraries or the Python
+# module): jemalloc with transparent huge pages, apps/jemalloc_config.cc.
+add_library(fls3d_allocator INTERFACE)
+if(JEMALLOC_FOUND)
+  target_sources(fls3d_allocator INTERFACE
+    ${CMAKE_CURRENT_SOURCE_DIR}/jemalloc_config.cc)
+  target_link_libraries(fls3d_allocator INTERFACE PkgConfig::JEMALLOC)
+endif()
+
 add_executable(fls3d main.cc)
-target_link_libraries(fls3d PRIVATE fls3d_cli)
+target_link_libraries(fls3d PRIVATE fls3d_cli fls3d_allocator)
 
 if(BUILD_TESTING)
   fls3d_add_test(NAME command_test

@@ -23,5 +23,7 @@ endfunction()
 function(fls3d_add_benchmark)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
-  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  # The program's allocator, so that a benchmark measures what fls3d runs.
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} benchmark::benchmark
+    fls3d_allocator)
 endfunction()
