@@ -158,7 +158,7 @@ double ElevationObjective::EdgeWeight(int v, int u) const {
 void ElevationObjective::AddPerPixelBlocks() {
   for (int v = 0; v < index_.num_unknowns(); ++v) {
     if (!seen_by_[v].empty()) AddPixelDataBlock(v);
-    if (options_.lambda_s > 0.0) AddSmoothnessStencil(v);
+    if (options_.lambda_s > 0.0) AddSmoothnessEdges(v);
   }
 }
 
@@ -203,26 +203,14 @@ void ElevationObjective::AddPixelDataBlock(int v) {
 
 // Eq. 16 towards the next pixel in range (row) and azimuth (column), one
 // block.
-void ElevationObjective::AddSmoothnessStencil(int v) {
-  std::array<double, 2> edge;
-  std::array<double*, 2> next;
-  int num_next = 0;
+void ElevationObjective::AddSmoothnessEdges(int v) {
   for (const auto& [row_step, col_step] : {std::pair<int, int>{1, 0}, {0, 1}}) {
     const int u = NextUnknown(v, row_step, col_step);
     if (u < 0) continue;
-    edge[num_next] = EdgeWeight(v, u);
-    next[num_next++] = &phi_[u];
-  }
-  if (num_next == 1) {
     smoothness_blocks_.push_back(problem_->AddResidualBlock(
-        SmoothnessStencilCost<1>::Create({edge[0]}, options_.lambda_s,
-                                         options_.smoothness_l1_scale),
-        nullptr, &phi_[v], next[0]));
-  } else if (num_next == 2) {
-    smoothness_blocks_.push_back(problem_->AddResidualBlock(
-        SmoothnessStencilCost<2>::Create(edge, options_.lambda_s,
-                                         options_.smoothness_l1_scale),
-        nullptr, &phi_[v], next[0], next[1]));
+        SmoothnessEdgeCost::Create(EdgeWeight(v, u), options_.lambda_s,
+                                   options_.smoothness_l1_scale),
+        nullptr, &phi_[v], &phi_[u]));
   }
 }
 

@@ -24,13 +24,14 @@
 namespace fls3d {
 
 // Two layouts of the same cost. Per-pixel blocks (the default): one data
-// block (PixelDataCost, or MotionDataCost with refine_motion) and one
-// smoothness block (SmoothnessStencilCost) per pixel, the L1 folded into the
-// residuals. Per-term blocks: one block per term, source and neighbour, with
-// Ceres loss functions; they hold the plain autodiff functors (without the
-// warp cache, the independent reference the cache is tested against) and the
-// 9-parameter SSIM windows (ssim_constant_elevation_window off), which the
-// per-pixel blocks cannot express.
+// block (PixelDataCost, or MotionDataCost with refine_motion) per pixel and
+// one smoothness block (SmoothnessEdgeCost) per edge to the next pixel in
+// range and in azimuth, the L1 folded into the residuals. Per-term blocks: one
+// block per term, source and neighbour, with Ceres loss functions; they hold
+// the plain autodiff functors (without the warp cache, the independent
+// reference the cache is tested against) and the 9-parameter SSIM windows
+// (ssim_constant_elevation_window off), which the per-pixel blocks cannot
+// express.
 class ElevationObjective {
  public:
   // `index`: the unknowns (image pixels -> index into `phi`); `phi`: their
@@ -117,7 +118,7 @@ class ElevationObjective {
   ceres::LossFunction* NewL1Loss(double weight, double scale);
   // Per-pixel blocks of unknown v.
   void AddPixelDataBlock(int v);
-  void AddSmoothnessStencil(int v);
+  void AddSmoothnessEdges(int v);
   // Per-term blocks of unknown v.
   void AddPhotometricTerms(int v, ceres::LossFunction* loss);
   void AddSsimTerms(int v);

@@ -137,9 +137,10 @@ TEST(ElevationSolverTest, PerPixelAndPerTermBlocksHaveTheSameCost) {
   }
   EXPECT_NEAR(summaries[0].initial_cost, summaries[1].initial_cost,
               1e-9 * summaries[1].initial_cost);
-  // Two blocks per pixel instead of four (no SSIM here).
+  // Three blocks per pixel (the data and two edges) instead of four (a
+  // photometric block per source and two edges; no SSIM here).
   EXPECT_LT(summaries[0].num_residual_blocks,
-            0.55 * summaries[1].num_residual_blocks);
+            0.8 * summaries[1].num_residual_blocks);
   EXPECT_NEAR(summaries[0].smoothness_cost + summaries[0].photometric_cost,
               summaries[0].final_cost, 1e-9 * summaries[0].final_cost);
 }

@@ -11,7 +11,6 @@
 
 #include <ceres/autodiff_cost_function.h>
 
-#include <array>
 #include <cmath>
 
 #include "solver/robust_l1.h"
@@ -42,52 +41,32 @@ struct SmoothnessCost {
   double edge_weight;
 };
 
-// The smoothness of one pixel p towards its N = 1 or 2 solved forward
-// neighbours (the next pixel in range and in azimuth), with the L1 folded
-// into the residuals (robust_l1.h) so that one block serves a pixel:
-// residual k is the robust L1 of edge_weight_k (φ_p - φ_k), weight λ_s.
-template <int N>
-struct SmoothnessStencilCost {
-  static_assert(N == 1 || N == 2, "a pixel has 1 or 2 forward neighbours");
-
-  SmoothnessStencilCost(const std::array<double, N>& edge_weight,
-                        double lambda_s, double scale)
+// The same edge with the L1 folded into the residual (robust_l1.h), for the
+// per-pixel layout: residual = the robust L1 of edge_weight (φ_a - φ_b),
+// weight λ_s. One block per edge, not one per pixel for both its forward
+// edges: a block over (p, next in range, next in azimuth) would couple the
+// two neighbours in JᵀJ, a 7-point stencil whose Cholesky factor costs 40%
+// more than the 5-point one of separate edges (docs/speed.md).
+struct SmoothnessEdgeCost {
+  SmoothnessEdgeCost(double edge_weight, double lambda_s, double scale)
       : edge_weight(edge_weight), lambda_s(lambda_s), scale(scale) {}
 
   template <typename T>
-  bool operator()(const T* p, const T* a, T* residual) const {
-    const T* neighbours[] = {a};
-    return Residuals(p, neighbours, residual);
-  }
-  template <typename T>
-  bool operator()(const T* p, const T* a, const T* b, T* residual) const {
-    const T* neighbours[] = {a, b};
-    return Residuals(p, neighbours, residual);
-  }
-  template <typename T>
-  bool Residuals(const T* p, const T* const* neighbours, T* residual) const {
-    for (int k = 0; k < N; ++k) {
-      residual[k] = RobustL1Residual(
-          T(edge_weight[k]) * (p[0] - neighbours[k][0]), lambda_s, scale);
-    }
+  bool operator()(const T* a, const T* b, T* residual) const {
+    residual[0] =
+        RobustL1Residual(T(edge_weight) * (a[0] - b[0]), lambda_s, scale);
     return true;
   }
 
-  static ceres::CostFunction* Create(const std::array<double, N>& edge_weight,
-                                     double lambda_s, double scale) {
-    auto* functor = new SmoothnessStencilCost(edge_weight, lambda_s, scale);
-    if constexpr (N == 1) {
-      return new ceres::AutoDiffCostFunction<SmoothnessStencilCost, 1, 1, 1>(
-          functor);
-    } else {
-      return new ceres::AutoDiffCostFunction<SmoothnessStencilCost, 2, 1, 1, 1>(
-          functor);
-    }
+  static ceres::CostFunction* Create(double edge_weight, double lambda_s,
+                                     double scale) {
+    return new ceres::AutoDiffCostFunction<SmoothnessEdgeCost, 1, 1, 1>(
+        new SmoothnessEdgeCost(edge_weight, lambda_s, scale));
   }
 
-  std::array<double, N> edge_weight;  // EdgeWeight(...) / aperture [1/rad]
-  double lambda_s;                    // λ_s
-  double scale;                       // loss scale [aperture fraction]
+  double edge_weight;  // EdgeWeight(...) / aperture [1/rad]
+  double lambda_s;     // λ_s
+  double scale;        // loss scale [aperture fraction]
 };
 
 }  // namespace fls3d

@@ -22,24 +22,28 @@ TEST(SmoothnessCostTest, WeightedDifferenceAndGradients) {
   EXPECT_TRUE(test_util::GradientsMatch(*cost, {a, b}, 1e-8));
 }
 
-// The stencil block's residuals are the robust L1 of the pairwise costs, so
-// its cost equals the pair blocks' with the ScaledLoss(SoftLOne) they use.
-TEST(SmoothnessCostTest, StencilIsTheRobustL1OfThePairs) {
+// The edge block's residual is the robust L1 of the pairwise cost, so its
+// cost equals the pair block's with the ScaledLoss(SoftLOne) that one uses.
+TEST(SmoothnessCostTest, EdgeIsTheRobustL1OfThePair) {
   const double p = 0.05, a = -0.02, b = 0.051;
-  const std::array<double, 2> w = {0.7, 0.3};
-  std::unique_ptr<ceres::CostFunction> two(
-      SmoothnessStencilCost<2>::Create(w, 1.0, 4e-3));
-  const double* params[] = {&p, &a, &b};
-  double r[2];
-  ASSERT_TRUE(two->Evaluate(params, r, nullptr));
-  EXPECT_NEAR(0.5 * r[0] * r[0], RobustL1Cost(0.7 * (p - a), 1.0, 4e-3), 1e-15);
-  EXPECT_NEAR(0.5 * r[1] * r[1], RobustL1Cost(0.3 * (p - b), 1.0, 4e-3), 1e-15);
-  EXPECT_TRUE(test_util::GradientsMatch(*two, {p, a, b}, 1e-7));
-  std::unique_ptr<ceres::CostFunction> one(
-      SmoothnessStencilCost<1>::Create({0.9}, 2.0, 4e-3));
-  ASSERT_TRUE(one->Evaluate(params, r, nullptr));
-  EXPECT_NEAR(0.5 * r[0] * r[0], RobustL1Cost(0.9 * (p - a), 2.0, 4e-3), 1e-15);
-  EXPECT_TRUE(test_util::GradientsMatch(*one, {p, a}, 1e-7));
+  const double* params[] = {&p, &a};
+  const double* params_b[] = {&p, &b};
+  double r = 0.0;
+  std::unique_ptr<ceres::CostFunction> edge(
+      SmoothnessEdgeCost::Create(0.7, 1.0, 4e-3));
+  ASSERT_TRUE(edge->Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(0.5 * r * r, RobustL1Cost(0.7 * (p - a), 1.0, 4e-3), 1e-15);
+  EXPECT_TRUE(test_util::GradientsMatch(*edge, {p, a}, 1e-7));
+  std::unique_ptr<ceres::CostFunction> other(
+      SmoothnessEdgeCost::Create(0.3, 1.0, 4e-3));
+  ASSERT_TRUE(other->Evaluate(params_b, &r, nullptr));
+  EXPECT_NEAR(0.5 * r * r, RobustL1Cost(0.3 * (p - b), 1.0, 4e-3), 1e-15);
+  EXPECT_TRUE(test_util::GradientsMatch(*other, {p, b}, 1e-7));
+  std::unique_ptr<ceres::CostFunction> heavier(
+      SmoothnessEdgeCost::Create(0.9, 2.0, 4e-3));
+  ASSERT_TRUE(heavier->Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(0.5 * r * r, RobustL1Cost(0.9 * (p - a), 2.0, 4e-3), 1e-15);
+  EXPECT_TRUE(test_util::GradientsMatch(*heavier, {p, a}, 1e-7));
 }
 
 }  // namespace
