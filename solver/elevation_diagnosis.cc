@@ -288,9 +288,41 @@ struct DataLinearization {
   double sum_squares = 0.0;
 };
 
-// The objective at the point (the solver's, photometric model included,
-// its gain fields fitted at the point), data rows first, then the
-// smoothness rows; linearized with the robust L1 folded in.
+// A residual block's loss applied to its residuals and (one-column)
+// Jacobians as Ceres's corrector does for Problem::Evaluate with
+// apply_loss_function: r ← √ρ' r / (1 − α), J ← √ρ' (J − α r rᵀJ / |r|²),
+// α = 1 − √(1 + 2 |r|² ρ'' / ρ') (α = 0 where ρ'' <= 0: the robust losses).
+void ApplyLoss(const ceres::LossFunction* loss, int num_blocks,
+               std::vector<double>* residuals,
+               std::vector<double*>* jacobians) {
+  if (loss == nullptr) return;
+  double sq_norm = 0.0;
+  for (double r : *residuals) sq_norm += r * r;
+  double rho[3];
+  loss->Evaluate(sq_norm, rho);
+  const double sqrt_rho1 = std::sqrt(rho[1]);
+  double residual_scaling = sqrt_rho1, alpha_sq_norm = 0.0;
+  if (sq_norm > 0.0 && rho[2] > 0.0) {
+    const double alpha = 1.0 - std::sqrt(1.0 + 2.0 * sq_norm * rho[2] / rho[1]);
+    residual_scaling = sqrt_rho1 / (1.0 - alpha);
+    alpha_sq_norm = alpha / sq_norm;
+  }
+  const int m = static_cast<int>(residuals->size());
+  for (int i = 0; i < num_blocks; ++i) {
+    double* j = (*jacobians)[i];
+    if (j == nullptr) continue;
+    double r_dot_j = 0.0;
+    for (int r = 0; r < m; ++r) r_dot_j += (*residuals)[r] * j[r];
+    for (int r = 0; r < m; ++r) {
+      j[r] = sqrt_rho1 * (j[r] - alpha_sq_norm * (*residuals)[r] * r_dot_j);
+    }
+  }
+  for (double& r : *residuals) r *= residual_scaling;
+}
+
+// The objective's data rows at the point (the solver's, photometric model
+// included, its gain fields fitted at the point), linearized with the
+// robust L1 folded in.
 bool LinearizeData(const ElevationSolverOptions& solver_options,
                    const ElevationProblemData& data,
                    ElevationObjective* objective,
@@ -302,32 +334,46 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
                   &objective->cache(), &gain_fields);
   }
   objective->cache().Update();
-  ceres::Problem::EvaluateOptions evaluate;
-  evaluate.apply_loss_function = true;
-  evaluate.num_threads = solver_options.num_threads;
-  evaluate.residual_blocks = objective->data_blocks();
-  evaluate.residual_blocks.insert(evaluate.residual_blocks.end(),
-                                  objective->smoothness_blocks().begin(),
-                                  objective->smoothness_blocks().end());
-  for (double& v : objective->phi()) evaluate.parameter_blocks.push_back(&v);
-  double cost = 0.0;
-  std::vector<double> residuals;
-  ceres::CRSMatrix jacobian;
-  if (!objective->problem().Evaluate(evaluate, &cost, &residuals, nullptr,
-                                     &jacobian)) {
-    return false;
-  }
+  // Each block evaluated directly (as SmoothnessAtZero does): the cache is
+  // current, and Problem::Evaluate would warp the frame again and build a
+  // sparse Jacobian only to sum its squares.
+  ceres::Problem& problem = objective->problem();
+  const std::vector<double>& phi = objective->phi();
   const std::vector<uint8_t>& observed = objective->data_row_observed();
-  const int data_rows = static_cast<int>(observed.size());
-  linearization->information.assign(objective->phi().size(), 0.0);
-  for (int row = 0; row < data_rows; ++row) {
-    for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
-      const double j = jacobian.values[k];
-      linearization->information[jacobian.cols[k]] += j * j;
+  linearization->information.assign(phi.size(), 0.0);
+  std::vector<double> residuals, values;
+  std::vector<double*> blocks, jacobians;
+  size_t row = 0;
+  for (ceres::ResidualBlockId block : objective->data_blocks()) {
+    const ceres::CostFunction* cost =
+        problem.GetCostFunctionForResidualBlock(block);
+    problem.GetParameterBlocksForResidualBlock(block, &blocks);
+    const int m = cost->num_residuals();
+    const int k = static_cast<int>(blocks.size());
+    residuals.resize(m);
+    values.assign(static_cast<size_t>(m) * k, 0.0);
+    jacobians.assign(k, nullptr);
+    for (int i = 0; i < k; ++i) {
+      // Only the elevations are linearized (motion blocks stay fixed).
+      const bool is_phi =
+          blocks[i] >= phi.data() && blocks[i] < phi.data() + phi.size();
+      if (is_phi) jacobians[i] = values.data() + static_cast<size_t>(i) * m;
     }
-    if (observed[row]) {
-      ++linearization->num_observed_rows;
-      linearization->sum_squares += residuals[row] * residuals[row];
+    if (!cost->Evaluate(blocks.data(), residuals.data(), jacobians.data())) {
+      return false;
+    }
+    ApplyLoss(problem.GetLossFunctionForResidualBlock(block), k, &residuals,
+              &jacobians);
+    for (int r = 0; r < m; ++r, ++row) {
+      for (int i = 0; i < k; ++i) {
+        if (jacobians[i] == nullptr) continue;
+        const double j = jacobians[i][r];
+        linearization->information[blocks[i] - phi.data()] += j * j;
+      }
+      if (row < observed.size() && observed[row]) {
+        ++linearization->num_observed_rows;
+        linearization->sum_squares += residuals[r] * residuals[r];
+      }
     }
   }
   return true;
@@ -411,7 +457,12 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
     return Fail(error, "no mask pixel has a finite elevation to diagnose");
   }
 
-  ElevationObjective objective(solver_options, data, std::move(index),
+  // σ_data is the data's information alone: without the posterior the
+  // objective needs no smoothness blocks (a third of its build and
+  // evaluation time at 512x128).
+  ElevationSolverOptions objective_options = solver_options;
+  if (!options.posterior) objective_options.lambda_s = 0.0;
+  ElevationObjective objective(objective_options, data, std::move(index),
                                std::move(phi));
   DataLinearization linearization;
   if (!LinearizeData(solver_options, data, &objective, &linearization)) {

@@ -132,6 +132,68 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   EXPECT_LT(informed, checked);
 }
 
+// σ_data is the cost's own curvature: sqrt(s² / Σ J²) with J and the
+// residuals as Problem::Evaluate gives them (the robust loss applied by
+// Ceres's corrector), s² over the observed rows; the diagnosis evaluates
+// the blocks itself, in both layouts (per-term blocks carry Ceres losses).
+TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  Twist roll;
+  roll.rotation_rad.x() = DegToRad(8.0);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::AddGaussianNoise(0.02, 5, &data);
+  for (int per_term = 0; per_term < 2; ++per_term) {
+    ElevationSolverOptions solver_options;
+    solver_options.use_warp_cache = per_term == 0;
+    solver_options.photometric_model = false;
+    DiagnosisOptions options;
+    options.posterior = false;
+    ElevationDiagnosis diagnosis;
+    std::string error;
+    ASSERT_TRUE(DiagnoseElevation(options, solver_options, data, truth,
+                                  &diagnosis, &error))
+        << error;
+    UnknownIndex index;
+    std::vector<double> phi;
+    test_util::UnknownsAtTruth(data, truth, &index, &phi);
+    ElevationObjective objective(solver_options, data, index, phi);
+    objective.cache().Update();
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.residual_blocks = objective.data_blocks();
+    for (double& v : objective.phi()) evaluate.parameter_blocks.push_back(&v);
+    double cost;
+    std::vector<double> residuals;
+    ceres::CRSMatrix jacobian;
+    ASSERT_TRUE(objective.problem().Evaluate(evaluate, &cost, &residuals,
+                                             nullptr, &jacobian));
+    const std::vector<uint8_t>& observed = objective.data_row_observed();
+    std::vector<double> information(phi.size(), 0.0);
+    double sum_squares = 0.0;
+    int m = 0;
+    for (size_t row = 0; row < observed.size(); ++row) {
+      for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
+        information[jacobian.cols[k]] +=
+            jacobian.values[k] * jacobian.values[k];
+      }
+      if (observed[row]) sum_squares += residuals[row] * residuals[row], ++m;
+    }
+    const double s2 = sum_squares / (m - static_cast<int>(phi.size()));
+    EXPECT_NEAR(diagnosis.residual_variance, s2, 1e-9 * s2) << per_term;
+    int checked = 0;
+    for (size_t p = 0; p < truth.size(); ++p) {
+      const int v = index[p];
+      if (v < 0 || !(information[v] > 0.0)) continue;
+      const double expected = std::sqrt(s2 / information[v]);
+      EXPECT_NEAR(diagnosis.sigma_data_rad.data()[p], expected, 1e-5 * expected)
+          << per_term << " " << p;
+      ++checked;
+    }
+    EXPECT_GT(checked, 100) << per_term;
+  }
+}
+
 // The bounds as a uniform prior: a narrow posterior keeps its variance, a
 // flat one becomes the uniform's mean square about the estimate.
 TEST(ElevationDiagnosisTest, BoundedMeanSquareLimits) {
