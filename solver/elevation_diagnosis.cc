@@ -41,19 +41,23 @@ bool SmoothnessAtZero(ElevationObjective* objective,
   const double* base = objective->phi().data();
   std::vector<Eigen::Triplet<double>> entries;
   int rows = 0;
+  // Buffers reused across the blocks (one per pixel).
+  std::vector<double*> blocks, jacobians;
+  std::vector<const double*> parameters;
+  std::vector<double> zero, residuals, values;
   for (ceres::ResidualBlockId block : objective->smoothness_blocks()) {
     const ceres::CostFunction* cost =
         problem.GetCostFunctionForResidualBlock(block);
     const ceres::LossFunction* loss =
         problem.GetLossFunctionForResidualBlock(block);
-    std::vector<double*> blocks;
     problem.GetParameterBlocksForResidualBlock(block, &blocks);
     const int k = static_cast<int>(blocks.size());
     const int m = cost->num_residuals();
-    const std::vector<double> zero(k, 0.0);
-    std::vector<const double*> parameters(k);
-    std::vector<double> residuals(m), values(static_cast<size_t>(m) * k);
-    std::vector<double*> jacobians(k);
+    zero.assign(k, 0.0);
+    parameters.resize(k);
+    residuals.resize(m);
+    values.resize(static_cast<size_t>(m) * k);
+    jacobians.resize(k);
     for (int i = 0; i < k; ++i) {
       parameters[i] = &zero[i];
       jacobians[i] = values.data() + static_cast<size_t>(i) * m;
@@ -333,7 +337,9 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
     FitGainFields(solver_options.gain_field, data, objective->warps(),
                   &objective->cache(), &gain_fields);
   }
-  objective->cache().Update();
+  // Setting the gains refreshed the cache at the point; without them it is
+  // filled now.
+  if (!solver_options.photometric_model) objective->cache().Update();
   // Each block evaluated directly (as SmoothnessAtZero does): the cache is
   // current, and Problem::Evaluate would warp the frame again and build a
   // sparse Jacobian only to sum its squares.
