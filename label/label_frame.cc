@@ -7,6 +7,7 @@
 #include "label/label_outputs.h"
 #include "solver/motion_field.h"
 #include "solver/motion_observability.h"
+#include "solver/photometric_fit.h"
 #include "util/check_error.h"
 #include "writers/diagnosis_outputs.h"
 #include "writers/solve_outputs.h"
@@ -143,6 +144,12 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
     return fail("diagnosis: " + error);
   }
   record->observable_fraction = diagnosis.observable_fraction;
+  // A frame the photometric model does not explain has no confident pixel.
+  if (VerdictWithFit(diagnosis.verdict, summary.fit) ==
+      FrameVerdict::kUnexplained) {
+    DiscardDataInformation(solution.elevation_rad, sonar.max_elevation_rad(),
+                           &diagnosis);
+  }
 
   record->status = !summary.usable        ? kLabelNotConverged
                    : diagnosis.degenerate ? kLabelDegenerate

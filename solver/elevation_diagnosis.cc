@@ -217,6 +217,22 @@ double BoundedMeanSquare(double estimate, double variance, double lo,
   return variance * (1.0 + (alpha * density(alpha) - beta * density(beta)) / z);
 }
 
+void DiscardDataInformation(const Image& elevation_rad, double bound_rad,
+                            ElevationDiagnosis* diagnosis) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> sigma;
+  for (size_t p = 0; p < diagnosis->sigma_rad.size(); ++p) {
+    float& s = diagnosis->sigma_rad.data()[p];
+    if (std::isnan(s)) continue;
+    const double phi =
+        std::clamp<double>(elevation_rad.data()[p], -bound_rad, bound_rad);
+    s = static_cast<float>(
+        std::sqrt(BoundedMeanSquare(phi, inf, -bound_rad, bound_rad)));
+    sigma.push_back(s);
+  }
+  diagnosis->median_sigma_rad = MedianWithoutNaN(sigma);
+}
+
 bool DiagnosisOptions::Check(std::string* error) const {
   if (!(observable_sigma_fraction > 0.0 && observable_sigma_fraction <= 1.0)) {
     return Fail(

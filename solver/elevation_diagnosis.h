@@ -127,6 +127,17 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
                        const Image& elevation_rad,
                        ElevationDiagnosis* diagnosis, std::string* error);
 
+// Where the photometric model does not explain the frame (the verdict
+// kUnexplained of VerdictWithFit, photometric_fit.h) the Laplace
+// approximation of its likelihood is no posterior: the data are taken to
+// say nothing, as on a degenerate frame, and σ becomes the bounds' prior,
+// the RMS distance from φ̂ (`elevation_rad`) to a point uniform in the
+// aperture (measured: σ from the data claimed 0.006-0.018 rad where the
+// error was 0.02-0.04 on such frames, docs/sigma.md). Leaves unsolved
+// pixels NaN.
+void DiscardDataInformation(const Image& elevation_rad, double bound_rad,
+                            ElevationDiagnosis* diagnosis);
+
 // E[(φ − φ̂)²] for φ ~ N(φ̂, v) truncated to [lo, hi], the bounds taken as
 // a uniform prior: v (1 + (α ϕ(α) − β ϕ(β)) / Z), α = (lo − φ̂) / √v,
 // β = (hi − φ̂) / √v, Z = Φ(β) − Φ(α). It is v where the bounds are far,

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
@@ -192,6 +193,45 @@ TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
     }
     EXPECT_GT(checked, 100) << per_term;
   }
+}
+
+// A frame the model does not explain keeps no information: σ is the
+// bounds' prior everywhere (aperture / √12 at the centre, more towards a
+// bound), NaN where not solved, whatever the data said.
+TEST(ElevationDiagnosisTest, DiscardDataInformationLeavesTheBoundsPrior) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  Twist roll;
+  roll.rotation_rad.x() = DegToRad(8.0);
+  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
+  test_util::AddGaussianNoise(0.02, 3, &data);
+  Image elevation = truth;
+  elevation.data()[0] = std::numeric_limits<float>::quiet_NaN();
+  ElevationDiagnosis diagnosis;
+  std::string error;
+  ASSERT_TRUE(DiagnoseElevation(DiagnosisOptions(), ElevationSolverOptions(),
+                                data, elevation, &diagnosis, &error))
+      << error;
+  const double bound = sonar.max_elevation_rad();
+  const double centre = 2.0 * bound / std::sqrt(12.0);
+  ASSERT_LT(diagnosis.median_sigma_rad, 0.75 * centre);  // the data told
+  DiscardDataInformation(elevation, bound, &diagnosis);
+  int checked = 0;
+  for (size_t p = 0; p < elevation.size(); ++p) {
+    const double s = diagnosis.sigma_rad.data()[p];
+    if (!std::isfinite(elevation.data()[p]) || !data.mask[p]) {
+      EXPECT_TRUE(std::isnan(s)) << p;
+      continue;
+    }
+    const double phi = elevation.data()[p];
+    const double a = phi + bound, b = bound - phi;
+    EXPECT_NEAR(s, std::sqrt((a * a * a + b * b * b) / (6.0 * bound)), 1e-6);
+    EXPECT_GE(s, centre * (1.0 - 1e-6));
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GE(diagnosis.median_sigma_rad, centre * (1.0 - 1e-6));
 }
 
 // The bounds as a uniform prior: a narrow posterior keeps its variance, a
