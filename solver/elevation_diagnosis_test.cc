@@ -22,6 +22,29 @@ SonarGeometry Geometry(int rows, int cols) {
   return g;
 }
 
+// A 24x12 plane seen with an 8° roll, Gaussian noise 0.02 (seed `seed`).
+void NoisyRollScene(const SonarModel& sonar, int seed,
+                    ElevationProblemData* data, Image* truth) {
+  Twist roll;
+  roll.rotation_rad.x() = DegToRad(8.0);
+  test_util::MakePlaneTriplet(sonar, roll, data, truth);
+  test_util::AddGaussianNoise(0.02, seed, data);
+}
+
+// The objective's data rows at its elevations, as Problem::Evaluate gives
+// them (the columns: the elevations in order).
+bool EvaluateDataRows(ElevationObjective* objective,
+                      std::vector<double>* residuals,
+                      ceres::CRSMatrix* jacobian) {
+  objective->cache().Update();
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.residual_blocks = objective->data_blocks();
+  for (double& v : objective->phi()) evaluate.parameter_blocks.push_back(&v);
+  double cost;
+  return objective->problem().Evaluate(evaluate, &cost, residuals, nullptr,
+                                       jacobian);
+}
+
 // A per-pixel Gaussian prior residual weight φ, so that a problem with it
 // has JᵀJ = JᵀJ_objective + weight² on that pixel's diagonal.
 struct PriorCost {
@@ -43,10 +66,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   const SonarModel sonar(Geometry(24, 12));
   ElevationProblemData data;
   Image truth;
-  Twist roll;
-  roll.rotation_rad.x() = DegToRad(8.0);
-  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
-  test_util::AddGaussianNoise(0.02, 3, &data);
+  NoisyRollScene(sonar, 3, &data, &truth);
   DiagnosisOptions options;
   ElevationSolverOptions solver_options;
   ElevationDiagnosis diagnosis;
@@ -141,10 +161,7 @@ TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
   const SonarModel sonar(Geometry(24, 12));
   ElevationProblemData data;
   Image truth;
-  Twist roll;
-  roll.rotation_rad.x() = DegToRad(8.0);
-  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
-  test_util::AddGaussianNoise(0.02, 5, &data);
+  NoisyRollScene(sonar, 5, &data, &truth);
   for (int per_term = 0; per_term < 2; ++per_term) {
     ElevationSolverOptions solver_options;
     solver_options.use_warp_cache = per_term == 0;
@@ -160,15 +177,9 @@ TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
     std::vector<double> phi;
     test_util::UnknownsAtTruth(data, truth, &index, &phi);
     ElevationObjective objective(solver_options, data, index, phi);
-    objective.cache().Update();
-    ceres::Problem::EvaluateOptions evaluate;
-    evaluate.residual_blocks = objective.data_blocks();
-    for (double& v : objective.phi()) evaluate.parameter_blocks.push_back(&v);
-    double cost;
     std::vector<double> residuals;
     ceres::CRSMatrix jacobian;
-    ASSERT_TRUE(objective.problem().Evaluate(evaluate, &cost, &residuals,
-                                             nullptr, &jacobian));
+    ASSERT_TRUE(EvaluateDataRows(&objective, &residuals, &jacobian));
     const std::vector<uint8_t>& observed = objective.data_row_observed();
     std::vector<double> information(phi.size(), 0.0);
     double sum_squares = 0.0;
@@ -202,10 +213,7 @@ TEST(ElevationDiagnosisTest, DiscardDataInformationLeavesTheBoundsPrior) {
   const SonarModel sonar(Geometry(24, 12));
   ElevationProblemData data;
   Image truth;
-  Twist roll;
-  roll.rotation_rad.x() = DegToRad(8.0);
-  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
-  test_util::AddGaussianNoise(0.02, 3, &data);
+  NoisyRollScene(sonar, 3, &data, &truth);
   Image elevation = truth;
   elevation.data()[0] = std::numeric_limits<float>::quiet_NaN();
   ElevationDiagnosis diagnosis;
@@ -405,14 +413,9 @@ TEST(ElevationObjectiveTest, SaysWhichDataRowsAreObserved) {
     options.use_warp_cache = per_term == 0;
     options.photometric_model = false;
     ElevationObjective objective(options, data, index, phi);
-    objective.cache().Update();
-    ceres::Problem::EvaluateOptions evaluate;
-    evaluate.residual_blocks = objective.data_blocks();
-    double cost;
     std::vector<double> residuals;
     ceres::CRSMatrix jacobian;
-    ASSERT_TRUE(objective.problem().Evaluate(evaluate, &cost, &residuals,
-                                             nullptr, &jacobian));
+    ASSERT_TRUE(EvaluateDataRows(&objective, &residuals, &jacobian));
     const std::vector<uint8_t>& observed = objective.data_row_observed();
     ASSERT_EQ(observed.size(), residuals.size());
     int padding = 0;
