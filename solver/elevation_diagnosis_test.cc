@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
@@ -19,6 +20,29 @@ SonarGeometry Geometry(int rows, int cols) {
   g.num_range_bins = rows;
   g.num_beams = cols;
   return g;
+}
+
+// A 24x12 plane seen with an 8° roll, Gaussian noise 0.02 (seed `seed`).
+void NoisyRollScene(const SonarModel& sonar, int seed,
+                    ElevationProblemData* data, Image* truth) {
+  Twist roll;
+  roll.rotation_rad.x() = DegToRad(8.0);
+  test_util::MakePlaneTriplet(sonar, roll, data, truth);
+  test_util::AddGaussianNoise(0.02, seed, data);
+}
+
+// The objective's data rows at its elevations, as Problem::Evaluate gives
+// them (the columns: the elevations in order).
+bool EvaluateDataRows(ElevationObjective* objective,
+                      std::vector<double>* residuals,
+                      ceres::CRSMatrix* jacobian) {
+  objective->cache().Update();
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.residual_blocks = objective->data_blocks();
+  for (double& v : objective->phi()) evaluate.parameter_blocks.push_back(&v);
+  double cost;
+  return objective->problem().Evaluate(evaluate, &cost, residuals, nullptr,
+                                       jacobian);
 }
 
 // A per-pixel Gaussian prior residual weight φ, so that a problem with it
@@ -42,10 +66,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   const SonarModel sonar(Geometry(24, 12));
   ElevationProblemData data;
   Image truth;
-  Twist roll;
-  roll.rotation_rad.x() = DegToRad(8.0);
-  test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
-  test_util::AddGaussianNoise(0.02, 3, &data);
+  NoisyRollScene(sonar, 3, &data, &truth);
   DiagnosisOptions options;
   ElevationSolverOptions solver_options;
   ElevationDiagnosis diagnosis;
@@ -130,6 +151,95 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   // observable).
   EXPECT_GT(informed, 10);
   EXPECT_LT(informed, checked);
+}
+
+// σ_data is the cost's own curvature: sqrt(s² / Σ J²) with J and the
+// residuals as Problem::Evaluate gives them (the robust loss applied by
+// Ceres's corrector), s² over the observed rows; the diagnosis evaluates
+// the blocks itself, in both layouts (per-term blocks carry Ceres losses).
+TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  NoisyRollScene(sonar, 5, &data, &truth);
+  for (int per_term = 0; per_term < 2; ++per_term) {
+    ElevationSolverOptions solver_options;
+    solver_options.use_warp_cache = per_term == 0;
+    solver_options.photometric_model = false;
+    DiagnosisOptions options;
+    options.posterior = false;
+    ElevationDiagnosis diagnosis;
+    std::string error;
+    ASSERT_TRUE(DiagnoseElevation(options, solver_options, data, truth,
+                                  &diagnosis, &error))
+        << error;
+    UnknownIndex index;
+    std::vector<double> phi;
+    test_util::UnknownsAtTruth(data, truth, &index, &phi);
+    ElevationObjective objective(solver_options, data, index, phi);
+    std::vector<double> residuals;
+    ceres::CRSMatrix jacobian;
+    ASSERT_TRUE(EvaluateDataRows(&objective, &residuals, &jacobian));
+    const std::vector<uint8_t>& observed = objective.data_row_observed();
+    std::vector<double> information(phi.size(), 0.0);
+    double sum_squares = 0.0;
+    int m = 0;
+    for (size_t row = 0; row < observed.size(); ++row) {
+      for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
+        information[jacobian.cols[k]] +=
+            jacobian.values[k] * jacobian.values[k];
+      }
+      if (observed[row]) sum_squares += residuals[row] * residuals[row], ++m;
+    }
+    const double s2 = sum_squares / (m - static_cast<int>(phi.size()));
+    EXPECT_NEAR(diagnosis.residual_variance, s2, 1e-9 * s2) << per_term;
+    int checked = 0;
+    for (size_t p = 0; p < truth.size(); ++p) {
+      const int v = index[p];
+      if (v < 0 || !(information[v] > 0.0)) continue;
+      const double expected = std::sqrt(s2 / information[v]);
+      EXPECT_NEAR(diagnosis.sigma_data_rad.data()[p], expected, 1e-5 * expected)
+          << per_term << " " << p;
+      ++checked;
+    }
+    EXPECT_GT(checked, 100) << per_term;
+  }
+}
+
+// A frame the model does not explain keeps no information: σ is the
+// bounds' prior everywhere (aperture / √12 at the centre, more towards a
+// bound), NaN where not solved, whatever the data said.
+TEST(ElevationDiagnosisTest, DiscardDataInformationLeavesTheBoundsPrior) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  NoisyRollScene(sonar, 3, &data, &truth);
+  Image elevation = truth;
+  elevation.data()[0] = std::numeric_limits<float>::quiet_NaN();
+  ElevationDiagnosis diagnosis;
+  std::string error;
+  ASSERT_TRUE(DiagnoseElevation(DiagnosisOptions(), ElevationSolverOptions(),
+                                data, elevation, &diagnosis, &error))
+      << error;
+  const double bound = sonar.max_elevation_rad();
+  const double centre = 2.0 * bound / std::sqrt(12.0);
+  ASSERT_LT(diagnosis.median_sigma_rad, 0.75 * centre);  // the data told
+  DiscardDataInformation(elevation, bound, &diagnosis);
+  int checked = 0;
+  for (size_t p = 0; p < elevation.size(); ++p) {
+    const double s = diagnosis.sigma_rad.data()[p];
+    if (!std::isfinite(elevation.data()[p]) || !data.mask[p]) {
+      EXPECT_TRUE(std::isnan(s)) << p;
+      continue;
+    }
+    const double phi = elevation.data()[p];
+    const double a = phi + bound, b = bound - phi;
+    EXPECT_NEAR(s, std::sqrt((a * a * a + b * b * b) / (6.0 * bound)), 1e-6);
+    EXPECT_GE(s, centre * (1.0 - 1e-6));
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GE(diagnosis.median_sigma_rad, centre * (1.0 - 1e-6));
 }
 
 // The bounds as a uniform prior: a narrow posterior keeps its variance, a
@@ -303,14 +413,9 @@ TEST(ElevationObjectiveTest, SaysWhichDataRowsAreObserved) {
     options.use_warp_cache = per_term == 0;
     options.photometric_model = false;
     ElevationObjective objective(options, data, index, phi);
-    objective.cache().Update();
-    ceres::Problem::EvaluateOptions evaluate;
-    evaluate.residual_blocks = objective.data_blocks();
-    double cost;
     std::vector<double> residuals;
     ceres::CRSMatrix jacobian;
-    ASSERT_TRUE(objective.problem().Evaluate(evaluate, &cost, &residuals,
-                                             nullptr, &jacobian));
+    ASSERT_TRUE(EvaluateDataRows(&objective, &residuals, &jacobian));
     const std::vector<uint8_t>& observed = objective.data_row_observed();
     ASSERT_EQ(observed.size(), residuals.size());
     int padding = 0;
