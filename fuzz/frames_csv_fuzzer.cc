@@ -19,6 +19,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         std::abs(f.world_from_sonar.rotation.norm() - 1.0) > 1e-9) {
       std::abort();
     }
+    // Navigation σ: absent (0) or within the documented bounds.
+    const double rot_deg = f.rot_sigma_rad * 180.0 / 3.14159265358979323846;
+    if ((f.rot_sigma_rad == 0.0) != (f.trans_sigma_m == 0.0) || rot_deg < 0.0 ||
+        rot_deg > kMaxRotSigmaDeg + 1e-9 || f.trans_sigma_m < 0.0 ||
+        f.trans_sigma_m > kMaxTransSigmaM) {
+      std::abort();
+    }
   }
   return 0;
 }

@@ -41,5 +41,6 @@ if(BUILD_TESTING)
       surface_ply_test.cc
       sonar_json_test.cc
       triplets_csv_test.cc
+      triplet_problem_test.cc
     LIBS fls3d_io PNG::PNG)
 endif()

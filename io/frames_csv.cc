@@ -28,6 +28,60 @@ const std::vector<std::string>& FrameColumns() {
 // than rounding in the writer.
 constexpr double kQuaternionNormTolerance = 1e-3;
 
+constexpr double kPi = 3.14159265358979323846;
+const char kRotSigmaColumn[] = "rot_sigma_deg";
+const char kTransSigmaColumn[] = "trans_sigma_m";
+
+// The index of optional column `name` in the header, -1 when absent; false
+// with a message when it is there twice.
+bool FindOptionalColumn(const CsvTable& table, const std::string& path,
+                        const std::string& name, int* column,
+                        std::string* error) {
+  *column = -1;
+  for (size_t i = 0; i < table.header.size(); ++i) {
+    if (table.header[i] != name) continue;
+    if (*column >= 0) {
+      *error = path + ": header names column '" + name + "' twice";
+      return false;
+    }
+    *column = static_cast<int>(i);
+  }
+  return true;
+}
+
+// The σ columns (rot, trans; -1 when absent): both or neither.
+bool FindSigmaColumns(const CsvTable& table, const std::string& path, int* rot,
+                      int* trans, std::string* error) {
+  if (!FindOptionalColumn(table, path, kRotSigmaColumn, rot, error) ||
+      !FindOptionalColumn(table, path, kTransSigmaColumn, trans, error)) {
+    return false;
+  }
+  if ((*rot < 0) != (*trans < 0)) {
+    *error = path + ": header has column '" +
+             std::string(*rot < 0 ? kTransSigmaColumn : kRotSigmaColumn) +
+             "' without '" +
+             std::string(*rot < 0 ? kRotSigmaColumn : kTransSigmaColumn) +
+             "' (the navigation σ columns go together)";
+    return false;
+  }
+  return true;
+}
+
+// A σ field: finite, in (0, max].
+bool ParseSigma(const CsvRow& row, int column, const std::string& path,
+                const std::string& name, double max, double* value,
+                std::string* error) {
+  if (!ParseFiniteDouble(row.fields[column], path, row.line, name, value,
+                         error)) {
+    return false;
+  }
+  if (*value > 0.0 && *value <= max) return true;
+  *error = path + ":" + std::to_string(row.line) + ": column '" + name +
+           "': " + FormatDouble(*value) + " must be in (0, " +
+           FormatDouble(max) + "]";
+  return false;
+}
+
 }  // namespace
 
 bool CheckFrameName(const std::string& name, std::string* error) {
@@ -62,6 +116,10 @@ bool ReadFramesCsv(const std::string& path, std::vector<FramePose>* frames,
   CsvTable table;
   if (!ParseCsvTable(text, path, FrameColumns(), &table, error)) return false;
 
+  int rot_column = -1, trans_column = -1;
+  if (!FindSigmaColumns(table, path, &rot_column, &trans_column, error)) {
+    return false;
+  }
   std::vector<FramePose> result;
   std::map<std::string, int> line_of_name;
   for (const CsvRow& row : table.rows) {
@@ -104,6 +162,16 @@ bool ReadFramesCsv(const std::string& path, std::vector<FramePose>* frames,
       q.normalize();
     }
     frame.world_from_sonar = Rigid3d(q, Eigen::Vector3d(v[0], v[1], v[2]));
+    if (rot_column >= 0) {
+      double rot_deg = 0.0;
+      if (!ParseSigma(row, rot_column, path, kRotSigmaColumn, kMaxRotSigmaDeg,
+                      &rot_deg, error) ||
+          !ParseSigma(row, trans_column, path, kTransSigmaColumn,
+                      kMaxTransSigmaM, &frame.trans_sigma_m, error)) {
+        return false;
+      }
+      frame.rot_sigma_rad = rot_deg * kPi / 180.0;
+    }
     result.push_back(std::move(frame));
   }
   if (result.empty()) {
@@ -116,12 +184,31 @@ bool ReadFramesCsv(const std::string& path, std::vector<FramePose>* frames,
 
 bool WriteFramesCsv(const std::string& path,
                     const std::vector<FramePose>& frames, std::string* error) {
-  std::string text = csv::JoinNames(FrameColumns()) + "\n";
+  bool with_sigma = false;
+  for (const FramePose& frame : frames) {
+    with_sigma |= frame.rot_sigma_rad != 0.0 || frame.trans_sigma_m != 0.0;
+  }
+  std::string text = csv::JoinNames(FrameColumns());
+  if (with_sigma) {
+    text += std::string(",") + kRotSigmaColumn + "," + kTransSigmaColumn;
+  }
+  text += "\n";
   for (size_t i = 0; i < frames.size(); ++i) {
     const FramePose& frame = frames[i];
     std::string name_error;
     if (!CheckFrameName(frame.name, &name_error)) {
       *error = path + ": frame " + std::to_string(i) + ": " + name_error;
+      return false;
+    }
+    const double rot_sigma_deg = frame.rot_sigma_rad * 180.0 / kPi;
+    if (with_sigma &&
+        !(rot_sigma_deg > 0.0 && rot_sigma_deg <= kMaxRotSigmaDeg &&
+          frame.trans_sigma_m > 0.0 &&
+          frame.trans_sigma_m <= kMaxTransSigmaM)) {
+      *error = path + ": frame '" + frame.name + "': navigation σ (" +
+               FormatDouble(rot_sigma_deg) + " deg, " +
+               FormatDouble(frame.trans_sigma_m) +
+               " m) out of bounds; with σ columns every frame needs both";
       return false;
     }
     const Eigen::Vector3d& t = frame.world_from_sonar.translation;
@@ -135,6 +222,10 @@ bool WriteFramesCsv(const std::string& path,
         return false;
       }
       text += "," + FormatDouble(value);
+    }
+    if (with_sigma) {
+      text += "," + FormatDouble(rot_sigma_deg) + "," +
+              FormatDouble(frame.trans_sigma_m);
     }
     text += "\n";
   }

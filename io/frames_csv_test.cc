@@ -215,3 +215,83 @@ TEST_F(FramesCsvTest, WriteRejectsUnreadableNames) {
 
 }  // namespace
 }  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+// docs/format_extensions.md: the optional navigation σ columns.
+TEST_F(FramesCsvTest, ReadsTheNavigationSigmaColumns) {
+  const std::string path =
+      WriteText("frames.csv",
+                "name,tx,ty,tz,qx,qy,qz,qw,trans_sigma_m,rot_sigma_deg\n"
+                "f0,0,0,0,0,0,0,1,0.005,0.3\n"
+                "f1,0,0,0,0,0,0,1,0.002,0.1\n");
+  std::vector<FramePose> frames;
+  std::string error;
+  ASSERT_TRUE(ReadFramesCsv(path, &frames, &error)) << error;
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_NEAR(frames[0].rot_sigma_rad, 0.3 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(frames[0].trans_sigma_m, 0.005);
+  EXPECT_NEAR(frames[1].rot_sigma_rad, 0.1 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(frames[1].trans_sigma_m, 0.002);
+}
+
+TEST_F(FramesCsvTest, WithoutSigmaColumnsTheSigmaIsZero) {
+  const std::string path =
+      WriteText("frames.csv", std::string(kHeader) + "f0,0,0,0,0,0,0,1\n");
+  std::vector<FramePose> frames;
+  std::string error;
+  ASSERT_TRUE(ReadFramesCsv(path, &frames, &error)) << error;
+  EXPECT_EQ(frames[0].rot_sigma_rad, 0.0);
+  EXPECT_EQ(frames[0].trans_sigma_m, 0.0);
+}
+
+TEST_F(FramesCsvTest, BadSigmaIsAnErrorNamingLineAndColumn) {
+  const std::string header =
+      "name,tx,ty,tz,qx,qy,qz,qw,rot_sigma_deg,trans_sigma_m\n";
+  std::string error = ReadError(header + "f0,0,0,0,0,0,0,1,0.3,0.005\n" +
+                                "f1,0,0,0,0,0,0,1,0,0.005\n");
+  EXPECT_TRUE(Contains(error, ":3: column 'rot_sigma_deg'")) << error;
+  EXPECT_TRUE(Contains(error, "(0, 30]")) << error;
+  error = ReadError(header + "f0,0,0,0,0,0,0,1,0.3,11\n");
+  EXPECT_TRUE(Contains(error, ":2: column 'trans_sigma_m'")) << error;
+  error = ReadError(header + "f0,0,0,0,0,0,0,1,0.3,-1e-3\n");
+  EXPECT_TRUE(Contains(error, "'trans_sigma_m'")) << error;
+  error = ReadError(header + "f0,0,0,0,0,0,0,1,nan,0.005\n");
+  EXPECT_TRUE(Contains(error, "'rot_sigma_deg'")) << error;
+  error = ReadError(header + "f0,0,0,0,0,0,0,1,x,0.005\n");
+  EXPECT_TRUE(Contains(error, "'rot_sigma_deg'")) << error;
+  error = ReadError(
+      "name,tx,ty,tz,qx,qy,qz,qw,rot_sigma_deg\n"
+      "f0,0,0,0,0,0,0,1,0.3\n");
+  EXPECT_TRUE(Contains(error, "'rot_sigma_deg' without 'trans_sigma_m'"))
+      << error;
+  error = ReadError(
+      "name,tx,ty,tz,qx,qy,qz,qw,rot_sigma_deg,trans_sigma_m,rot_sigma_deg\n"
+      "f0,0,0,0,0,0,0,1,0.3,0.005,0.3\n");
+  EXPECT_TRUE(Contains(error, "'rot_sigma_deg' twice")) << error;
+}
+
+TEST_F(FramesCsvTest, SigmaRoundTripsAndIsAllOrNothingOnWrite) {
+  std::vector<FramePose> frames(2);
+  frames[0].name = "a";
+  frames[1].name = "b";
+  frames[0].rot_sigma_rad = 0.001;
+  frames[0].trans_sigma_m = 0.004;
+  frames[1].rot_sigma_rad = 0.002;
+  frames[1].trans_sigma_m = 0.003;
+  const std::string path = Path("out.csv");
+  std::string error;
+  ASSERT_TRUE(WriteFramesCsv(path, frames, &error)) << error;
+  std::vector<FramePose> read;
+  ASSERT_TRUE(ReadFramesCsv(path, &read, &error)) << error;
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_NEAR(read[0].rot_sigma_rad, 0.001, 1e-17);
+  EXPECT_EQ(read[1].trans_sigma_m, 0.003);
+  frames[1].trans_sigma_m = 0.0;  // one frame without: refused
+  EXPECT_FALSE(WriteFramesCsv(path, frames, &error));
+  EXPECT_TRUE(Contains(error, "'b'")) << error;
+}
+
+}  // namespace
+}  // namespace fls3d

@@ -82,6 +82,11 @@ bool LoadSequence(const std::string& root, Sequence* sequence,
   } else {
     result.triplets = DefaultTriplets(result.frames);
   }
+  const std::string true_frames_path = JoinPath(root, "frames_true.csv");
+  if (FileExists(true_frames_path) &&
+      !ReadFramesCsv(true_frames_path, &result.true_frames, error)) {
+    return false;
+  }
   *sequence = std::move(result);
   return true;
 }

@@ -26,6 +26,9 @@ struct Sequence {
   SonarGeometry sonar;            // sonar.json
   std::vector<FramePose> frames;  // frames.csv, in time order
   std::vector<Triplet> triplets;  // triplets.csv, or the default triplets
+  // frames_true.csv (docs/format_extensions.md: a simulated sequence's true
+  // poses under navigation noise), empty when absent.
+  std::vector<FramePose> true_frames;
 
   // Index of a frame by name, or -1.
   int FrameIndex(const std::string& name) const;
