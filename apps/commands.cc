@@ -112,7 +112,8 @@ Command SimulateCommand() {
       "val|all] [--scale default|table1] [--seed N] [--triplets N] "
       "[--threads N] --output DIR",
       {"recipe", "split", "scale", "seed", "triplets", "speckle_sigma",
-       "gaussian_sigma", "output", "threads"},
+       "gaussian_sigma", "pose_noise_rot_deg", "pose_noise_trans_m", "output",
+       "threads"},
       &RunSimulate};
 }
 

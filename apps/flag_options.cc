@@ -163,6 +163,10 @@ bool GenerateOptionsFromFlags(GenerateOptions* options, std::string* error) {
   options->table1_size = FLAGS_scale == "table1";
   options->triplets = FLAGS_triplets;  // >= 0 by its bound (FlagBounds)
   options->num_threads = ThreadsFromFlags();
+  options->pose_noise_rot_deg = FLAGS_pose_noise_rot_deg;
+  options->pose_noise_trans_m = FLAGS_pose_noise_trans_m;
+  std::string why;
+  if (!options->Check(&why)) return Fail(error, "--" + why);
   return true;
 }
 

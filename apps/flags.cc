@@ -101,6 +101,14 @@ DEFINE_double(speckle_sigma, -1.0,
 DEFINE_double(gaussian_sigma, -1.0,
               "Overrides the recipe's additive Gaussian noise [intensity]; "
               "0 = none; -1 = keep.");
+DEFINE_double(pose_noise_rot_deg, 0.0,
+              "Navigation noise: frames.csv's poses perturbed per axis by "
+              "Gaussian rotations of this sigma [deg] (with "
+              "--pose_noise_trans_m; the frames are rendered from the true "
+              "poses, kept in frames_true.csv). 0 = exact poses.");
+DEFINE_double(pose_noise_trans_m, 0.0,
+              "Navigation noise: per-axis Gaussian translation sigma [m] of "
+              "frames.csv's poses (with --pose_noise_rot_deg). 0 = exact.");
 
 // motion-field.
 DEFINE_string(sonar, "",

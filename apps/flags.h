@@ -55,6 +55,8 @@ DECLARE_string(scale);
 DECLARE_int64(seed);
 DECLARE_int32(triplets);
 DECLARE_double(speckle_sigma);
+DECLARE_double(pose_noise_rot_deg);
+DECLARE_double(pose_noise_trans_m);
 DECLARE_double(gaussian_sigma);
 
 // motion-field.

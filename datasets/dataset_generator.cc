@@ -12,6 +12,7 @@
 #include "datasets/sensor_noise.h"
 #include "datasets/sonar_renderer.h"
 #include "io/atomic_file.h"
+#include "io/csv_table.h"
 #include "io/npy_file.h"
 #include "io/pictures.h"
 #include "io/sequence.h"
@@ -171,17 +172,39 @@ struct SequenceContext {
   const SonarModel& sonar;
   const RendererOptions& renderer;
   const std::string& output_dir;
+  const GenerateOptions& options;
   uint64_t split_seed;
   // Horizontal distance from the sonar to the middle of the imaged range on
   // a flat seabed: the seabed is put at mount height below the sonar there.
   double d_mid;
 };
 
+// The pose frames.csv records for a frame rendered at `world_from_sonar`:
+// itself, or with options' navigation noise (dataset_generator.h).
+FramePose NavigationPose(const GenerateOptions& options,
+                         const std::string& name,
+                         const Rigid3d& world_from_sonar, uint64_t seed) {
+  FramePose frame{name, world_from_sonar};
+  if (options.pose_noise_rot_deg == 0.0) return frame;
+  Random random(seed);
+  const double rot_rad = options.pose_noise_rot_deg * kPi / 180.0;
+  Eigen::Vector3d w, t;
+  for (int k = 0; k < 3; ++k) w[k] = rot_rad * random.Normal();
+  for (int k = 0; k < 3; ++k)
+    t[k] = options.pose_noise_trans_m * random.Normal();
+  frame.world_from_sonar = world_from_sonar * RigidFromRotationVector(w, t);
+  frame.rot_sigma_rad = rot_rad;
+  frame.trans_sigma_m = options.pose_noise_trans_m;
+  return frame;
+}
+
 // Samples triplet i's pose and motions over `scene`, renders and writes its
 // three frames (and the target's sensed surface), and records their poses
-// in frames[3i..3i+2] and the triplet in *triplet.
+// in frames[3i..3i+2] (as navigation records them) and true_frames[3i..3i+2]
+// and the triplet in *triplet.
 bool RenderTriplet(const SequenceContext& c, const Scene& scene, int i,
-                   std::vector<FramePose>* frames, Triplet* triplet,
+                   std::vector<FramePose>* frames,
+                   std::vector<FramePose>* true_frames, Triplet* triplet,
                    GenerateSummary* summary, std::string* error) {
   const Recipe& recipe = c.recipe;
   const double lo = recipe.pose_margin_m;
@@ -215,8 +238,11 @@ bool RenderTriplet(const SequenceContext& c, const Scene& scene, int i,
                              outputs[f], error))) {
       return false;
     }
-    (*frames)[3 * i + f] =
+    (*true_frames)[3 * i + f] =
         FramePose{outputs[f].name, outputs[f].world_from_sonar};
+    (*frames)[3 * i + f] =
+        NavigationPose(c.options, outputs[f].name, outputs[f].world_from_sonar,
+                       DeriveSeed(sample_seed, 200 + f));
   }
   *triplet = Triplet{base, base + "_prev", base + "_next"};
   return true;
@@ -236,6 +262,21 @@ bool GenerateOptions::Check(std::string* error) const {
   }
   if (num_threads < 0) {
     *error = "num_threads = " + std::to_string(num_threads) + " must be >= 0";
+    return false;
+  }
+  if (!(pose_noise_rot_deg >= 0.0 && pose_noise_rot_deg <= kMaxRotSigmaDeg)) {
+    *error = "pose_noise_rot_deg = " + csv::FormatDouble(pose_noise_rot_deg) +
+             " must be in [0, " + csv::FormatDouble(kMaxRotSigmaDeg) + "]";
+    return false;
+  }
+  if (!(pose_noise_trans_m >= 0.0 && pose_noise_trans_m <= kMaxTransSigmaM)) {
+    *error = "pose_noise_trans_m = " + csv::FormatDouble(pose_noise_trans_m) +
+             " must be in [0, " + csv::FormatDouble(kMaxTransSigmaM) + "]";
+    return false;
+  }
+  if ((pose_noise_rot_deg > 0.0) != (pose_noise_trans_m > 0.0)) {
+    *error =
+        "pose_noise_rot_deg and pose_noise_trans_m must be both 0 or both > 0";
     return false;
   }
   return true;
@@ -266,11 +307,13 @@ bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
       sonar,
       renderer,
       output_dir,
+      options,
       DeriveSeed(recipe.seed, SplitIndex(split->name)),
       std::sqrt(std::max(
           0.0, r_mid * r_mid - recipe.mount.height_m * recipe.mount.height_m))};
 
   std::vector<FramePose> frames(3 * num_triplets);
+  std::vector<FramePose> true_frames(3 * num_triplets);
   std::vector<Triplet> triplets(num_triplets);
   *summary = GenerateSummary();
   // Triplets take the split's terrains in turn; each terrain is built once.
@@ -279,13 +322,17 @@ bool GenerateSequence(const Recipe& recipe, const GenerateOptions& options,
     const Scene scene =
         BuildScene(recipe, split->terrain_seeds[t], options.num_threads);
     for (int i = t; i < num_triplets; i += num_terrains) {
-      if (!RenderTriplet(context, scene, i, &frames, &triplets[i], summary,
-                         error)) {
+      if (!RenderTriplet(context, scene, i, &frames, &true_frames, &triplets[i],
+                         summary, error)) {
         return false;
       }
     }
   }
-  if (!WriteSequenceMetadata(output_dir, recipe.sonar, frames, triplets,
+  // frames_true.csv before the metadata that completes the sequence.
+  if ((options.pose_noise_rot_deg > 0.0 &&
+       !WriteFramesCsv(JoinPath(output_dir, kTrueFramesFile), true_frames,
+                       error)) ||
+      !WriteSequenceMetadata(output_dir, recipe.sonar, frames, triplets,
                              error)) {
     return false;
   }

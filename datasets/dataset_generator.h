@@ -19,6 +19,14 @@
 //                              surface of eval (datasets/sensed_surface.h)
 // sonar.json, frames.csv and triplets.csv are written last, so an interrupted
 // run never looks like a complete sequence.
+//
+// Navigation noise (GenerateOptions::pose_noise_*, issue 16): the frames are
+// rendered from their true poses, and frames.csv holds each pose perturbed
+// on the right, world_from_sonar Exp(ω, δt), ω and δt per axis Gaussian
+// (σ_rot, σ_trans) in the frame's own axes, seeded from the triplet's seed;
+// its navigation σ columns (frames_csv.h) say σ. Every frame is perturbed,
+// so each source_from_target errs by about √2 σ per axis. The true poses go
+// to frames_true.csv (same format, no σ columns), for eval and benchmarks.
 #ifndef FLS3D_DATASETS_DATASET_GENERATOR_H_
 #define FLS3D_DATASETS_DATASET_GENERATOR_H_
 
@@ -28,11 +36,18 @@
 
 namespace fls3d {
 
+// With navigation noise, the true poses (dataset_generator.h above).
+constexpr char kTrueFramesFile[] = "frames_true.csv";
+
 struct GenerateOptions {
   std::string split = "test";  // "train", "val" or "test"
   bool table1_size = false;    // use the split's table1_triplets
   int triplets = 0;            // > 0 overrides the split's size
   int num_threads = 0;         // 0 = all cores; output does not depend on it
+  // Navigation noise of frames.csv, per axis σ (both 0 = exact poses, or
+  // both > 0; at most frames_csv.h's bounds).
+  double pose_noise_rot_deg = 0.0;
+  double pose_noise_trans_m = 0.0;
 
   bool Check(std::string* error) const;
 };

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 
 #include "io/atomic_file.h"
@@ -134,6 +135,66 @@ TEST(DatasetGeneratorTest, RefusesToOverwriteAndRejectsUnknownSplit) {
   EXPECT_FALSE(
       GenerateSequence(recipe, options, TempFolder("x"), &summary, &error));
   EXPECT_NE(error.find("splits.train"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+// Navigation noise: images from the true poses (as without noise),
+// frames.csv perturbed with its σ columns, frames_true.csv the truth.
+TEST(DatasetGeneratorTest, PoseNoiseRendersTruthAndWritesPerturbedPoses) {
+  Recipe recipe;
+  std::string error;
+  ASSERT_TRUE(
+      ReadRecipe(SourcePath("datasets/recipes/sample.json"), &recipe, &error))
+      << error;
+  const std::string exact = TempFolder("exact"), noisy = TempFolder("noisy");
+  GenerateOptions options;
+  options.triplets = 1;
+  GenerateSummary summary;
+  ASSERT_TRUE(GenerateSequence(recipe, options, exact, &summary, &error))
+      << error;
+  options.pose_noise_rot_deg = 0.3;
+  options.pose_noise_trans_m = 0.005;
+  ASSERT_TRUE(GenerateSequence(recipe, options, noisy, &summary, &error))
+      << error;
+  Sequence given, truth;
+  ASSERT_TRUE(LoadSequence(noisy, &given, &error)) << error;
+  ASSERT_TRUE(LoadSequence(exact, &truth, &error)) << error;
+  std::vector<FramePose> true_frames;
+  ASSERT_TRUE(
+      ReadFramesCsv(JoinPath(noisy, kTrueFramesFile), &true_frames, &error))
+      << error;
+  EXPECT_FALSE(std::filesystem::exists(JoinPath(exact, kTrueFramesFile)));
+  ASSERT_EQ(given.frames.size(), 3u);
+  ASSERT_EQ(true_frames.size(), 3u);
+  for (size_t f = 0; f < 3; ++f) {
+    const std::string& name = truth.frames[f].name;
+    EXPECT_EQ(Read(JoinPath(exact, "images/" + name + ".png")),
+              Read(JoinPath(noisy, "images/" + name + ".png")))
+        << name;
+    EXPECT_EQ(true_frames[f].world_from_sonar.translation,
+              truth.frames[f].world_from_sonar.translation);
+    EXPECT_EQ(truth.frames[f].rot_sigma_rad, 0.0);
+    EXPECT_NEAR(given.frames[f].rot_sigma_rad, 0.3 * M_PI / 180.0, 1e-12);
+    EXPECT_NEAR(given.frames[f].trans_sigma_m, 0.005, 1e-15);
+    // The error in the frame's own axes: (true)⁻¹ · given = Exp(ω, δt).
+    const Rigid3d error_pose = SourceFromTarget(
+        true_frames[f].world_from_sonar, given.frames[f].world_from_sonar);
+    const double angle =
+        Eigen::AngleAxisd(error_pose.rotation).angle() * 180.0 / M_PI;
+    const double shift = error_pose.translation.norm();
+    EXPECT_GT(angle, 1e-4) << name;
+    EXPECT_LT(angle, 6 * 0.3 * std::sqrt(3.0)) << name;
+    EXPECT_GT(shift, 1e-6) << name;
+    EXPECT_LT(shift, 6 * 0.005 * std::sqrt(3.0)) << name;
+  }
+  options.pose_noise_trans_m = 0.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("both 0 or both > 0"), std::string::npos) << error;
 }
 
 }  // namespace
