@@ -42,6 +42,7 @@ DEFINE_int32(seed, 16, "Seed of the pose perturbations.");
 DEFINE_int32(threads, 2, "Solver threads.");
 DEFINE_double(prior_weight, 1.0,
               "ElevationSolverOptions::motion_prior_weight.");
+DEFINE_bool(calibrate, true, "ElevationSolverOptions::calibrate_motion_prior.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
 
@@ -119,6 +120,7 @@ void RunMotion(const std::string& motion, const std::string& folder) {
         options.photometric_compensation = motion == "tz";
         options.refine_motion = refine;
         options.motion_prior_weight = FLAGS_prior_weight;
+        options.calibrate_motion_prior = FLAGS_calibrate;
         ElevationSolution solution;
         SolveSummary summary;
         const double t0 = Now();

@@ -16,6 +16,7 @@ add_library(fls3d_solver
   motion_field.cc
   motion_field_sweep.cc
   motion_posterior.cc
+  motion_prior_weight.cc
   pixel_data_cost.cc
   rigid_motion.cc
   sonar_model.cc

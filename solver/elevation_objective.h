@@ -5,6 +5,7 @@
 #ifndef FLS3D_SOLVER_ELEVATION_OBJECTIVE_H_
 #define FLS3D_SOLVER_ELEVATION_OBJECTIVE_H_
 
+#include <ceres/loss_function.h>
 #include <ceres/problem.h>
 
 #include <array>
@@ -83,6 +84,12 @@ class ElevationObjective {
   const std::vector<MotionVector>& motion_prior_sigma() const {
     return motion_prior_sigma_;
   }
+  // Multiplies source s's prior cost by weight[s] > 0 (on top of
+  // options.motion_prior_weight); motion_prior_weight.h chooses it.
+  void SetMotionPriorWeights(const std::vector<double>& weight);
+  const std::vector<double>& motion_prior_weights() const {
+    return motion_prior_weights_;
+  }
   const ElevationProblemData& data() const { return data_; }
 
   // Fits the photometric compensation's gains at the current elevations
@@ -157,6 +164,8 @@ class ElevationObjective {
   std::unique_ptr<SE3Manifold> motion_manifold_;
   std::vector<ceres::ResidualBlockId> motion_prior_blocks_;
   std::vector<MotionVector> motion_prior_sigma_;
+  std::vector<ceres::LossFunctionWrapper*> motion_prior_losses_;  // in losses_
+  std::vector<double> motion_prior_weights_;
   std::vector<const MotionDataCost*> motion_costs_;
 };
 

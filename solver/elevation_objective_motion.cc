@@ -27,14 +27,34 @@ void ElevationObjective::AddMotionBlocks(
       sigma.tail<3>().setConstant(options_.motion_prior_translation_m);
     }
     motion_prior_sigma_.push_back(sigma);
-    // The weight w scales the cost ½ |ξ/σ|²: residuals ξ / (σ / √w).
+    // The weight w scales the cost ½ |ξ/σ|²: residuals ξ / (σ / √w). The
+    // wrapper's scale (1 until SetMotionPriorWeights) multiplies it further.
+    auto* loss = new ceres::LossFunctionWrapper(
+        new ceres::ScaledLoss(nullptr, 1.0, ceres::TAKE_OWNERSHIP),
+        ceres::TAKE_OWNERSHIP);
+    losses_.emplace_back(loss);
+    motion_prior_losses_.push_back(loss);
+    motion_prior_weights_.push_back(1.0);
     motion_prior_blocks_.push_back(problem_->AddResidualBlock(
-        MotionPriorCost::Create(source.source_from_target,
-                                sigma / std::sqrt(options_.motion_prior_weight)),
-        nullptr, block));
+        MotionPriorCost::Create(
+            source.source_from_target,
+            sigma / std::sqrt(options_.motion_prior_weight)),
+        loss, block));
     blocks.push_back(block);
   }
   cache_->EnableMotion(std::move(blocks));
+}
+
+void ElevationObjective::SetMotionPriorWeights(
+    const std::vector<double>& weight) {
+  CHECK_EQ(weight.size(), motion_prior_losses_.size());
+  for (size_t s = 0; s < weight.size(); ++s) {
+    CHECK_GT(weight[s], 0.0);
+    motion_prior_losses_[s]->Reset(
+        new ceres::ScaledLoss(nullptr, weight[s], ceres::TAKE_OWNERSHIP),
+        ceres::TAKE_OWNERSHIP);
+    motion_prior_weights_[s] = weight[s];
+  }
 }
 
 ceres::CostFunction* ElevationObjective::NewMotionDataCost(

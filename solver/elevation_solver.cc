@@ -14,6 +14,7 @@
 #include "solver/enum_names.h"
 #include "solver/inverse_warp.h"
 #include "solver/motion_posterior.h"
+#include "solver/motion_prior_weight.h"
 #include "solver/photometric_cost.h"
 #include "solver/pixel_data_cost.h"
 #include "solver/smoothness_cost.h"
@@ -446,6 +447,9 @@ bool SolveLevel(const ElevationSolverOptions& options,
   if (options.photometric_model) {
     FitGainFields(options.gain_field, data, objective.warps(),
                   &objective.cache(), &gain_fields);
+  }
+  if (options.refine_motion && options.calibrate_motion_prior) {
+    CalibrateMotionPrior(&objective);
   }
   summary->num_parameters = static_cast<int>(objective.phi().size());
   summary->num_residual_blocks = objective.problem().NumResidualBlocks();

@@ -138,6 +138,10 @@ struct ElevationSolverOptions {
   // likelihood, so a unit weight understates the prior against it
   // (docs/motion_refinement.md).
   double motion_prior_weight = 1.0;
+  // Also weight each source's prior by its measured data noise, F s², at
+  // every pyramid level's start (motion_prior_weight.h), so that the prior
+  // and the data are weighed as the likelihoods they stand for.
+  bool calibrate_motion_prior = true;
 
   bool Check(std::string* error) const;
 };

@@ -1,0 +1,74 @@
+#include "solver/motion_prior_weight.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/residual_noise.h"
+
+namespace fls3d {
+namespace {
+
+// s² = Σ r² / m over the observed data rows; 0 when none is observed or the
+// cost cannot be evaluated.
+double DataResidualVariance(ElevationObjective* objective) {
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.apply_loss_function = true;
+  evaluate.residual_blocks = objective->data_blocks();
+  double cost = 0.0;
+  std::vector<double> residuals;
+  if (!objective->problem().Evaluate(evaluate, &cost, &residuals, nullptr,
+                                     nullptr)) {
+    return 0.0;
+  }
+  const std::vector<uint8_t>& observed = objective->data_row_observed();
+  const size_t rows = std::min(observed.size(), residuals.size());
+  double sum_squares = 0.0;
+  int m = 0;
+  for (size_t row = 0; row < rows; ++row) {
+    if (!observed[row]) continue;
+    sum_squares += residuals[row] * residuals[row];
+    ++m;
+  }
+  return m > 0 ? sum_squares / m : 0.0;
+}
+
+}  // namespace
+
+MotionPriorWeights MeasureMotionPriorWeights(ElevationObjective* objective) {
+  MotionPriorWeights result;
+  objective->cache().Update();
+  result.residual_variance = DataResidualVariance(objective);
+  ResidualNoise noise;
+  MeasureResidualNoise(objective->data(), objective->index(), objective->phi(),
+                       objective->cache(), &noise);
+  const size_t num_sources = objective->motion_blocks().size();
+  const double s2 = result.residual_variance;
+  const bool usable = std::isfinite(s2) && s2 > 0.0;
+  for (size_t s = 0; s < num_sources; ++s) {
+    const double f = s < noise.num_seen.size() && noise.num_seen[s] > 0
+                         ? PoolingInflation(noise, noise.num_seen[s])
+                         : 1.0;
+    result.inflation.push_back(f);
+    result.weight.push_back(usable ? std::max(1.0, f * s2) : 1.0);
+  }
+  return result;
+}
+
+MotionPriorWeights CalibrateMotionPrior(ElevationObjective* objective) {
+  MotionPriorWeights weights = MeasureMotionPriorWeights(objective);
+  objective->SetMotionPriorWeights(weights.weight);
+  for (size_t s = 0; s < weights.weight.size(); ++s) {
+    VLOG(1) << "motion prior of source " << s << " ("
+            << objective->data().target.rows() << "x"
+            << objective->data().target.cols()
+            << "): s² = " << weights.residual_variance
+            << ", F = " << weights.inflation[s]
+            << ", weight = " << weights.weight[s];
+  }
+  return weights;
+}
+
+}  // namespace fls3d
