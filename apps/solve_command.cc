@@ -44,7 +44,10 @@ int RunSolve(int /*argc*/, char** /*argv*/) {
         !WriteSolveOutputs(FLAGS_output, triplet.target, sonar,
                            data.problem.target, solution, summary,
                            data.has_truth ? &data.truth_elevation_rad : nullptr,
-                           options, &error)) {
+                           options, &error,
+                           data.true_motion_correction.empty()
+                               ? nullptr
+                               : &data.true_motion_correction)) {
       ReportFrameError(kName, triplet.target, error);
       ++failures;
       continue;

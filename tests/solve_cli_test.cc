@@ -2,6 +2,7 @@
 // and rejects bad input with a one-line error and no output.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -76,6 +77,42 @@ TEST(SolveCliTest, RefineMotionReportsTheRefinedMotionsAndTheirSigma) {
             std::string::npos)
       << bad.err;
   EXPECT_FALSE(std::filesystem::exists(out + "2"));
+}
+
+// Issue 16: simulate with navigation noise, solve with refine_motion: the
+// prior σ comes from frames.csv's σ columns (over the flags), and
+// NAME.motion.png shows the correction against frames_true.csv's truth.
+TEST(SolveCliTest, NavigationNoiseFromTheSimulatorSetsThePriorPerFrame) {
+  const std::string dir = MakeTempDir("solve_pose_noise");
+  const CliResult simulated = RunFls3d(
+      "simulate --recipe " + std::string(FLS3D_SOURCE_DIR) +
+      "/datasets/recipes/sample.json --triplets 1 --pose_noise_rot_deg 0.2 "
+      "--pose_noise_trans_m 0.003 --output " +
+      dir + "/seq");
+  ASSERT_EQ(simulated.exit_code, 0) << simulated.err;
+  ASSERT_TRUE(std::filesystem::exists(dir + "/seq/frames_true.csv"));
+  const CliResult r = RunFls3d("solve --dataset " + dir + "/seq --output " +
+                               dir + "/out --refine_motion --max_iterations 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadWholeFile(dir + "/out/000000.report.json"));
+  const nlohmann::json& motions = report["refined_motions"];
+  ASSERT_EQ(motions.size(), 2u) << report.dump();
+  for (const nlohmann::json& m : motions) {
+    for (int k = 0; k < 6; ++k) {
+      // Both poses perturbed: σ = √2 σ_frame, not the flags' 0.3° / 5 mm
+      // (the report's rotations are in degrees).
+      EXPECT_NEAR(m["prior_sigma"][k].get<double>(),
+                  std::sqrt(2.0) * (k < 3 ? 0.2 : 0.003), 1e-9)
+          << k;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/000000.motion.png"));
+  // Without refine_motion there is no correction to picture.
+  const CliResult plain = RunFls3d("solve --dataset " + dir + "/seq --output " +
+                                   dir + "/plain --max_iterations 1");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plain/000000.motion.png"));
 }
 
 TEST(SolveCliTest, BadInputIsAOneLineErrorWithoutOutput) {

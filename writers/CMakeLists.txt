@@ -5,6 +5,7 @@
 add_library(fls3d_writers
   diagnosis_outputs.cc
   eval_outputs.cc
+  motion_picture.cc
   motion_verdict.cc
   network_outputs.cc
   solve_outputs.cc

@@ -12,6 +12,7 @@
 #include "io/motion_json.h"
 #include "io/npy_file.h"
 #include "io/pictures.h"
+#include "writers/motion_picture.h"
 
 namespace fls3d {
 
@@ -109,6 +110,7 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("", "motion_prior_rotation_rad", o.motion_prior_rotation_rad);
   visit("", "motion_prior_translation_m", o.motion_prior_translation_m);
   visit("", "motion_prior_weight", o.motion_prior_weight);
+  visit("", "calibrate_motion_prior", o.calibrate_motion_prior);
 }
 
 template <typename T>
@@ -239,12 +241,12 @@ std::string SolvedPointCloudPly(const SonarModel& sonar, const Image& target,
   return header.str() + body;
 }
 
-bool WriteSolveOutputs(const std::string& folder, const std::string& name,
-                       const SonarModel& sonar, const Image& target,
-                       const ElevationSolution& solution,
-                       const SolveSummary& summary, const Image* truth,
-                       const ElevationSolverOptions& options,
-                       std::string* error) {
+bool WriteSolveOutputs(
+    const std::string& folder, const std::string& name, const SonarModel& sonar,
+    const Image& target, const ElevationSolution& solution,
+    const SolveSummary& summary, const Image* truth,
+    const ElevationSolverOptions& options, std::string* error,
+    const std::vector<MotionVector>* true_motion_correction) {
   ElevationErrorStats stats;
   if (truth != nullptr)
     stats = CompareElevation(solution.elevation_rad, *truth);
@@ -281,6 +283,11 @@ bool WriteSolveOutputs(const std::string& folder, const std::string& name,
                              error) &&
          WritePicture(JoinPath(folder, name + ".solve.png"),
                       Montage(pictures, titles), error) &&
+         (solution.motion_correction.empty() ||
+          WritePicture(
+              JoinPath(folder, name + ".motion.png"),
+              MotionCorrectionPicture(solution, true_motion_correction),
+              error)) &&
          WriteFileAtomically(
              JoinPath(folder, name + ".report.json"),
              SolveReportJson(name, summary, solution,

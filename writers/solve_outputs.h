@@ -43,13 +43,15 @@ bool ReadSolveReportOptions(const std::string& path,
 std::string SolvedPointCloudPly(const SonarModel& sonar, const Image& target,
                                 const ElevationSolution& solution);
 
-// Writes the four files into `folder`, each atomically. `truth` may be null.
-bool WriteSolveOutputs(const std::string& folder, const std::string& name,
-                       const SonarModel& sonar, const Image& target,
-                       const ElevationSolution& solution,
-                       const SolveSummary& summary, const Image* truth,
-                       const ElevationSolverOptions& options,
-                       std::string* error);
+// Writes the four files into `folder`, each atomically, and with refined
+// motions NAME.motion.png (motion_picture.h; `true_motion_correction`, one
+// per source, or null). `truth` may be null.
+bool WriteSolveOutputs(
+    const std::string& folder, const std::string& name, const SonarModel& sonar,
+    const Image& target, const ElevationSolution& solution,
+    const SolveSummary& summary, const Image* truth,
+    const ElevationSolverOptions& options, std::string* error,
+    const std::vector<MotionVector>* true_motion_correction = nullptr);
 
 }  // namespace fls3d
 

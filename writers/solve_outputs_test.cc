@@ -163,3 +163,46 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
 
 }  // namespace
 }  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+// refine_motion's correction picture joins the frame's files, and only then.
+TEST_F(SolveOutputsTest, RefinedMotionsAddTheMotionPicture) {
+  SonarGeometry geometry;
+  geometry.num_range_bins = 8;
+  geometry.num_beams = 4;
+  const SonarModel sonar(geometry);
+  ElevationSolution solution;
+  solution.elevation_rad = Image(8, 4, 0.01f);
+  SolveSummary summary;
+  std::string error;
+  ASSERT_TRUE(WriteSolveOutputs(Path(""), "plain", sonar, Image(8, 4, 0.5f),
+                                solution, summary, nullptr,
+                                ElevationSolverOptions(), &error))
+      << error;
+  EXPECT_FALSE(std::filesystem::exists(Path("plain.motion.png")));
+  for (int s = 0; s < 2; ++s) {
+    solution.source_from_target.push_back(Rigid3d());
+    MotionVector correction;
+    correction << 0.001, -0.002, 0.0, 0.004, 0.0, -0.001;
+    solution.motion_correction.push_back(correction);
+    SourceMotionPosterior posterior;
+    posterior.prior_sigma << 0.005, 0.005, 0.005, 0.005, 0.005, 0.005;
+    posterior.posterior_sigma = 0.5 * posterior.prior_sigma;
+    posterior.sigma_given_elevation = 0.25 * posterior.prior_sigma;
+    posterior.correlation_with_elevation.setConstant(0.5);
+    solution.motion_posterior.push_back(posterior);
+  }
+  const std::vector<MotionVector> truth(2, MotionVector::Constant(0.002));
+  ASSERT_TRUE(WriteSolveOutputs(Path(""), "refined", sonar, Image(8, 4, 0.5f),
+                                solution, summary, nullptr,
+                                ElevationSolverOptions(), &error, &truth))
+      << error;
+  const std::string picture = ReadText(Path("refined.motion.png"));
+  ASSERT_GT(picture.size(), 8u);
+  EXPECT_EQ(picture.substr(1, 3), "PNG");
+}
+
+}  // namespace
+}  // namespace fls3d
