@@ -14,7 +14,21 @@
 namespace fls3d {
 namespace {
 
-class SolveOutputsTest : public TempDirTest {};
+class SolveOutputsTest : public TempDirTest {
+ protected:
+  // An 8x4 sonar, and a solution of that size at 0.01 rad.
+  static SonarGeometry SmallGeometry() {
+    SonarGeometry geometry;
+    geometry.num_range_bins = 8;
+    geometry.num_beams = 4;
+    return geometry;
+  }
+  static ElevationSolution SmallSolution() {
+    ElevationSolution solution;
+    solution.elevation_rad = Image(8, 4, 0.01f);
+    return solution;
+  }
+};
 
 TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
   SonarGeometry geometry;
@@ -70,12 +84,8 @@ TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
 
 // Issue 21, case 4: a full disk left an .elevation.npy without its report.
 TEST_F(SolveOutputsTest, AFullDiskWritesNoneOfTheFiles) {
-  SonarGeometry geometry;
-  geometry.num_range_bins = 8;
-  geometry.num_beams = 4;
-  const SonarModel sonar(geometry);
-  ElevationSolution solution;
-  solution.elevation_rad = Image(8, 4, 0.01f);
+  const SonarModel sonar(SmallGeometry());
+  ElevationSolution solution = SmallSolution();
   SolveSummary summary;
   summary.termination = "CONVERGENCE";
   std::string error;
@@ -169,12 +179,8 @@ namespace {
 
 // refine_motion's correction picture joins the frame's files, and only then.
 TEST_F(SolveOutputsTest, RefinedMotionsAddTheMotionPicture) {
-  SonarGeometry geometry;
-  geometry.num_range_bins = 8;
-  geometry.num_beams = 4;
-  const SonarModel sonar(geometry);
-  ElevationSolution solution;
-  solution.elevation_rad = Image(8, 4, 0.01f);
+  const SonarModel sonar(SmallGeometry());
+  ElevationSolution solution = SmallSolution();
   SolveSummary summary;
   std::string error;
   ASSERT_TRUE(WriteSolveOutputs(Path(""), "plain", sonar, Image(8, 4, 0.5f),
