@@ -21,6 +21,7 @@ target_link_libraries(fls3d_label
 if(BUILD_TESTING)
   fls3d_add_test(NAME label_test
     SOURCES
+      label_fingerprint_test.cc
       label_frame_test.cc
       label_manifest_test.cc
       label_outputs_test.cc

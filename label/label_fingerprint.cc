@@ -48,6 +48,12 @@ std::string PoseText(const FramePose& frame) {
                    pose.rotation.z(), pose.rotation.w()}) {
     s << "," << FormatDouble(v);
   }
+  // frames.csv's navigation σ sets refine_motion's prior; only when given,
+  // so that fingerprints of frames without it stay as they were.
+  if (frame.rot_sigma_rad != 0.0 || frame.trans_sigma_m != 0.0) {
+    s << ",sigma," << FormatDouble(frame.rot_sigma_rad) << ","
+      << FormatDouble(frame.trans_sigma_m);
+  }
   return s.str();
 }
 
@@ -93,6 +99,15 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << " degenerate_below=" << FormatDouble(d.degenerate_below)
     << " effective_from=" << FormatDouble(d.effective_from)
     << " posterior=" << d.posterior;
+  // Only with refine_motion, so that the default's fingerprints stay.
+  if (s.refine_motion) {
+    t << " refine_motion=1 motion_prior_rotation_rad="
+      << FormatDouble(s.motion_prior_rotation_rad)
+      << " motion_prior_translation_m="
+      << FormatDouble(s.motion_prior_translation_m)
+      << " motion_prior_weight=" << FormatDouble(s.motion_prior_weight)
+      << " calibrate_motion_prior=" << s.calibrate_motion_prior;
+  }
   return t.str();
 }
 

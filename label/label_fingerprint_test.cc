@@ -1,0 +1,25 @@
+#include "label/label_fingerprint.h"
+
+#include <gtest/gtest.h>
+
+namespace fls3d {
+namespace {
+
+// Issue 16: refine_motion's options change the labels, so they belong in
+// the fingerprint; without refine_motion the text is what it was.
+TEST(LabelFingerprintTest, RefineMotionOptionsChangeTheOptionsText) {
+  LabelFrameOptions options;
+  const std::string plain = LabelOptionsText(options);
+  EXPECT_EQ(plain.find("refine_motion"), std::string::npos) << plain;
+  options.solver.refine_motion = true;
+  const std::string refined = LabelOptionsText(options);
+  EXPECT_NE(refined, plain);
+  options.solver.calibrate_motion_prior = false;
+  EXPECT_NE(LabelOptionsText(options), refined);
+  options.solver.calibrate_motion_prior = true;
+  options.solver.motion_prior_translation_m = 0.002;
+  EXPECT_NE(LabelOptionsText(options), refined);
+}
+
+}  // namespace
+}  // namespace fls3d
