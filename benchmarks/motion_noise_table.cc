@@ -42,6 +42,8 @@ DEFINE_int32(seed, 16, "Seed of the pose perturbations.");
 DEFINE_int32(threads, 2, "Solver threads.");
 DEFINE_double(prior_weight, 1.0,
               "ElevationSolverOptions::motion_prior_weight.");
+DEFINE_double(prior_scale, 1.0,
+              "Multiplies the prior's sigma (e.g. 1e-3: a tight prior).");
 DEFINE_bool(calibrate, true, "ElevationSolverOptions::calibrate_motion_prior.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
@@ -121,6 +123,8 @@ void RunMotion(const std::string& motion, const std::string& folder) {
         options.refine_motion = refine;
         options.motion_prior_weight = FLAGS_prior_weight;
         options.calibrate_motion_prior = FLAGS_calibrate;
+        options.motion_prior_rotation_rad *= FLAGS_prior_scale;
+        options.motion_prior_translation_m *= FLAGS_prior_scale;
         ElevationSolution solution;
         SolveSummary summary;
         const double t0 = Now();
