@@ -14,7 +14,21 @@
 namespace fls3d {
 namespace {
 
-class SolveOutputsTest : public TempDirTest {};
+class SolveOutputsTest : public TempDirTest {
+ protected:
+  // An 8x4 sonar, and a solution of that size at 0.01 rad.
+  static SonarGeometry SmallGeometry() {
+    SonarGeometry geometry;
+    geometry.num_range_bins = 8;
+    geometry.num_beams = 4;
+    return geometry;
+  }
+  static ElevationSolution SmallSolution() {
+    ElevationSolution solution;
+    solution.elevation_rad = Image(8, 4, 0.01f);
+    return solution;
+  }
+};
 
 TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
   SonarGeometry geometry;
@@ -70,12 +84,8 @@ TEST_F(SolveOutputsTest, WritesTheFourFilesWithConsistentContents) {
 
 // Issue 21, case 4: a full disk left an .elevation.npy without its report.
 TEST_F(SolveOutputsTest, AFullDiskWritesNoneOfTheFiles) {
-  SonarGeometry geometry;
-  geometry.num_range_bins = 8;
-  geometry.num_beams = 4;
-  const SonarModel sonar(geometry);
-  ElevationSolution solution;
-  solution.elevation_rad = Image(8, 4, 0.01f);
+  const SonarModel sonar(SmallGeometry());
+  ElevationSolution solution = SmallSolution();
   SolveSummary summary;
   summary.termination = "CONVERGENCE";
   std::string error;
@@ -159,6 +169,45 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
     EXPECT_EQ(error, path + ": " + expected) << json;
     EXPECT_EQ(o.beta, ElevationSolverOptions().beta);
   }
+}
+
+}  // namespace
+}  // namespace fls3d
+
+namespace fls3d {
+namespace {
+
+// refine_motion's correction picture joins the frame's files, and only then.
+TEST_F(SolveOutputsTest, RefinedMotionsAddTheMotionPicture) {
+  const SonarModel sonar(SmallGeometry());
+  ElevationSolution solution = SmallSolution();
+  SolveSummary summary;
+  std::string error;
+  ASSERT_TRUE(WriteSolveOutputs(Path(""), "plain", sonar, Image(8, 4, 0.5f),
+                                solution, summary, nullptr,
+                                ElevationSolverOptions(), &error))
+      << error;
+  EXPECT_FALSE(std::filesystem::exists(Path("plain.motion.png")));
+  for (int s = 0; s < 2; ++s) {
+    solution.source_from_target.push_back(Rigid3d());
+    MotionVector correction;
+    correction << 0.001, -0.002, 0.0, 0.004, 0.0, -0.001;
+    solution.motion_correction.push_back(correction);
+    SourceMotionPosterior posterior;
+    posterior.prior_sigma << 0.005, 0.005, 0.005, 0.005, 0.005, 0.005;
+    posterior.posterior_sigma = 0.5 * posterior.prior_sigma;
+    posterior.sigma_given_elevation = 0.25 * posterior.prior_sigma;
+    posterior.correlation_with_elevation.setConstant(0.5);
+    solution.motion_posterior.push_back(posterior);
+  }
+  const std::vector<MotionVector> truth(2, MotionVector::Constant(0.002));
+  ASSERT_TRUE(WriteSolveOutputs(Path(""), "refined", sonar, Image(8, 4, 0.5f),
+                                solution, summary, nullptr,
+                                ElevationSolverOptions(), &error, &truth))
+      << error;
+  const std::string picture = ReadText(Path("refined.motion.png"));
+  ASSERT_GT(picture.size(), 8u);
+  EXPECT_EQ(picture.substr(1, 3), "PNG");
 }
 
 }  // namespace
