@@ -38,6 +38,7 @@ if(BUILD_TESTING)
       residual_noise_test.cc
       elevation_pyramid_test.cc
       elevation_solver_test.cc
+      elevation_sweep_test.cc
       gain_field_test.cc
       inverse_warp_test.cc
       motion_field_test.cc

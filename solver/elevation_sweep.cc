@@ -6,11 +6,28 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/enum_names.h"
 #include "solver/inverse_warp.h"
 #include "util/check_error.h"
 #include "util/thread_pool.h"
 
 namespace fls3d {
+
+namespace {
+
+constexpr EnumNames<SweepCost, 2> kSweepCostNames = {{
+    {SweepCost::kL1, "l1"},
+    {SweepCost::kZncc, "zncc"},
+}};
+
+}  // namespace
+
+const char* ToString(SweepCost cost) { return NameOf(kSweepCostNames, cost); }
+
+bool SweepCostFromString(const std::string& name, SweepCost* cost,
+                         std::string* error) {
+  return ValueOf(kSweepCostNames, "sweep_cost", name, cost, error);
+}
 
 bool ElevationSweepOptions::Check(std::string* error) const {
   using check::Fail;
@@ -25,6 +42,19 @@ bool ElevationSweepOptions::Check(std::string* error) const {
   if (num_threads < 1) {
     return Fail(error, "num_threads = " + std::to_string(num_threads) +
                            " must be >= 1");
+  }
+  SweepCost known;
+  if (!SweepCostFromString(ToString(cost), &known, nullptr)) {
+    return Fail(error, "cost = " + std::to_string(static_cast<int>(cost)) +
+                           " is not a SweepCost");
+  }
+  if (zncc_radius < 1) {
+    return Fail(error, "zncc_radius = " + std::to_string(zncc_radius) +
+                           " must be >= 1");
+  }
+  if (!(zncc_min_share > 0.0 && zncc_min_share <= 1.0)) {
+    return Fail(error, "zncc_min_share = " + std::to_string(zncc_min_share) +
+                           " must be in (0, 1]");
   }
   return true;
 }
@@ -63,9 +93,9 @@ namespace {
 // L1 error over the sources that see the pixel at φ_k; a hypothesis no
 // source sees costs the largest possible error, so that it loses against
 // any seen one but the pixel is still defined. Counts the seen hypotheses.
-std::vector<float> HypothesisCosts(const ElevationSweepOptions& options,
-                                   const ElevationProblemData& data,
-                                   std::vector<int>* num_valid_hypotheses) {
+std::vector<float> L1HypothesisCosts(const ElevationSweepOptions& options,
+                                     const ElevationProblemData& data,
+                                     std::vector<int>* num_valid_hypotheses) {
   const SonarModel& sonar = *data.sonar;
   const int rows = sonar.rows(), cols = sonar.cols();
   const int k_count = options.num_hypotheses;
@@ -93,6 +123,111 @@ std::vector<float> HypothesisCosts(const ElevationSweepOptions& options,
           if (warps[s].WarpAndSample(data.sources[s].image, i, j, phi,
                                      &intensity)) {
             sum += std::abs(target - intensity);
+            ++seen;
+          }
+        }
+        if (seen > 0) {
+          cost[p * k_count + k] = static_cast<float>(sum / seen);
+          ++(*num_valid_hypotheses)[p];
+        }
+      }
+    }
+  });
+  return cost;
+}
+
+// Per mask pixel p and hypothesis k, samples[p * K + k]: the source's
+// intensity warped from p at φ_k, NaN where the warp leaves the fan.
+std::vector<float> WarpedSamples(const ElevationSweepOptions& options,
+                                 const ElevationProblemData& data,
+                                 const ElevationSource& source) {
+  const SonarModel& sonar = *data.sonar;
+  const int rows = sonar.rows(), cols = sonar.cols();
+  const int k_count = options.num_hypotheses;
+  const double bound = sonar.max_elevation_rad();
+  const double step = 2.0 * bound / (k_count - 1);
+  const InverseWarp warp(sonar, source.source_from_target);
+  std::vector<float> samples(static_cast<size_t>(rows) * cols * k_count,
+                             std::numeric_limits<float>::quiet_NaN());
+  ParallelFor(rows, options.num_threads, [&](int i) {
+    for (int j = 0; j < cols; ++j) {
+      const size_t p = static_cast<size_t>(i) * cols + j;
+      if (!data.mask[p]) continue;
+      for (int k = 0; k < k_count; ++k) {
+        double intensity;
+        if (warp.WarpAndSample(source.image, i, j, -bound + k * step,
+                               &intensity)) {
+          samples[p * k_count + k] = static_cast<float>(intensity);
+        }
+      }
+    }
+  });
+  return samples;
+}
+
+// The ZNCC of the patch of radius r around (i, j) at hypothesis k: target
+// mask pixels against their samples. False when the centre is not seen or
+// fewer than min_count patch pixels are; a patch without contrast (in
+// either image) correlates 0, so that it neither wins nor loses.
+bool PatchZncc(const ElevationProblemData& data,
+               const std::vector<float>& samples, int i, int j, int k,
+               int k_count, int r, int min_count, double* zncc) {
+  const int rows = data.target.rows(), cols = data.target.cols();
+  const size_t centre = (static_cast<size_t>(i) * cols + j) * k_count + k;
+  if (std::isnan(samples[centre])) return false;
+  double n = 0, st = 0, sw = 0, stt = 0, sww = 0, stw = 0;
+  for (int ii = std::max(i - r, 0); ii <= std::min(i + r, rows - 1); ++ii) {
+    for (int jj = std::max(j - r, 0); jj <= std::min(j + r, cols - 1); ++jj) {
+      const size_t q = static_cast<size_t>(ii) * cols + jj;
+      const float w = samples[q * k_count + k];
+      if (!data.mask[q] || std::isnan(w)) continue;
+      const double t = data.target(ii, jj);
+      n += 1;
+      st += t, sw += w, stt += t * t, sww += w * w, stw += t * w;
+    }
+  }
+  if (n < min_count) return false;
+  const double var_t = stt - st * st / n, var_w = sww - sw * sw / n;
+  // Below an intensity spread of 1e-4 per pixel a patch has no contrast.
+  constexpr double kMinVariancePerPixel = 1e-8;
+  if (var_t <= kMinVariancePerPixel * n || var_w <= kMinVariancePerPixel * n) {
+    *zncc = 0.0;
+  } else {
+    *zncc = (stw - st * sw / n) / std::sqrt(var_t * var_w);
+  }
+  return true;
+}
+
+// As L1HypothesisCosts with the cost (1 - ZNCC) / 2 in [0, 1], the mean
+// over the sources whose patch counts.
+std::vector<float> ZnccHypothesisCosts(const ElevationSweepOptions& options,
+                                       const ElevationProblemData& data,
+                                       std::vector<int>* num_valid_hypotheses) {
+  const int rows = data.target.rows(), cols = data.target.cols();
+  const int k_count = options.num_hypotheses;
+  const int r = options.zncc_radius;
+  const int min_count =
+      std::max(2, static_cast<int>(std::ceil(options.zncc_min_share *
+                                             (2 * r + 1) * (2 * r + 1))));
+  std::vector<std::vector<float>> samples;
+  for (const ElevationSource& s : data.sources) {
+    samples.push_back(WarpedSamples(options, data, s));
+  }
+  constexpr float kUnseenCost = 1.0f;
+  const size_t n = static_cast<size_t>(rows) * cols;
+  std::vector<float> cost(n * k_count, kUnseenCost);
+  num_valid_hypotheses->assign(n, 0);
+  ParallelFor(rows, options.num_threads, [&](int i) {
+    for (int j = 0; j < cols; ++j) {
+      const size_t p = static_cast<size_t>(i) * cols + j;
+      if (!data.mask[p]) continue;
+      for (int k = 0; k < k_count; ++k) {
+        double sum = 0.0, zncc;
+        int seen = 0;
+        for (const std::vector<float>& source_samples : samples) {
+          if (PatchZncc(data, source_samples, i, j, k, k_count, r, min_count,
+                        &zncc)) {
+            sum += 0.5 * (1.0 - zncc);
             ++seen;
           }
         }
@@ -158,7 +293,9 @@ void SweepElevation(const ElevationSweepOptions& options,
   const double bound = sonar.max_elevation_rad();
   const double step = 2.0 * bound / (k_count - 1);
   const std::vector<float> cost =
-      HypothesisCosts(options, data, &result->num_valid_hypotheses);
+      options.cost == SweepCost::kZncc
+          ? ZnccHypothesisCosts(options, data, &result->num_valid_hypotheses)
+          : L1HypothesisCosts(options, data, &result->num_valid_hypotheses);
   // Box aggregation over mask pixels: separable sums, rows then columns.
   const std::vector<float> horizontal = SumAlongRows(options, data, cost);
   const int radius = options.window_radius;

@@ -5,6 +5,13 @@
 // hypothesis of least aggregated cost, refined to sub-step precision by a
 // parabola through its neighbours. The cost is non-convex in φ; the sweep
 // gives the refinement a start within its basin.
+//
+// Brightness changes between views (beam pattern, receiver gain, heave)
+// bias the L1 cost towards hypotheses that land on similarly bright pixels.
+// SweepCost::kZncc instead scores each hypothesis by the zero-mean
+// normalized cross-correlation of a (2r+1)² patch of target pixels against
+// their warped source samples, which is invariant to an affine brightness
+// change I' = a I + b (a > 0) of a source within the patch.
 #ifndef FLS3D_SOLVER_ELEVATION_SWEEP_H_
 #define FLS3D_SOLVER_ELEVATION_SWEEP_H_
 
@@ -16,10 +23,26 @@
 
 namespace fls3d {
 
+// The per-pixel cost of a hypothesis, before the window aggregation.
+enum class SweepCost {
+  kL1,    // |I_t - Ĩ_s|: needs brightness constancy
+  kZncc,  // (1 - ZNCC) / 2 over a (2 zncc_radius + 1)² patch
+};
+const char* ToString(SweepCost cost);
+// Else false with "sweep_cost = 'NAME' must be 'l1' or 'zncc'".
+bool SweepCostFromString(const std::string& name, SweepCost* cost,
+                         std::string* error);
+
 struct ElevationSweepOptions {
   int num_hypotheses = 57;  // K >= 2, spanning [-aperture/2, +aperture/2]
-  int window_radius = 2;    // R >= 0 [pixels]
+  int window_radius = 2;    // R >= 0 [pixels], the cost aggregation window
   int num_threads = 2;      // >= 1
+  SweepCost cost = SweepCost::kL1;
+  // kZncc: the patch radius r >= 1 [pixels], and the least share of the
+  // patch that a source must see (mask pixels warped inside its fan) for
+  // its correlation to count, in (0, 1].
+  int zncc_radius = 2;
+  double zncc_min_share = 0.5;
 
   bool Check(std::string* error) const;
 };
