@@ -106,6 +106,11 @@ TEST(FlagOptionsTest, ErrorsNameTheFlagNotTheField) {
     EXPECT_EQ(error, "flag --sweep_hypotheses = 1 must be >= 2");
   }
   {
+    FlagSaver saver("sweep_cost", "census");
+    EXPECT_FALSE(SolverOptionsFromFlags(&solver, &error));
+    EXPECT_EQ(error, "flag --sweep_cost = 'census' must be 'l1' or 'zncc'");
+  }
+  {
     // In the flag's units (deg), not the field's (rad).
     FlagSaver saver("motion_prior_rot_deg", "0");
     EXPECT_FALSE(SolverOptionsFromFlags(&solver, &error));

@@ -31,6 +31,7 @@ const FieldFlags& SolverFieldFlags() {
       {"use_sweep", "sweep"},
       {"use_refinement", "refine"},
       {"sweep.num_hypotheses", "sweep_hypotheses"},
+      {"sweep_cost", "sweep_cost"},
       {"photometric_compensation", "compensation"},
       {"photometric_model", "photometric_model"},
       {"max_iterations", "max_iterations"},

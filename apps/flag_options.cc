@@ -57,7 +57,8 @@ bool SolverOptionsFromFlags(ElevationSolverOptions* options,
   options->photometric_model = FLAGS_photometric_model;
   std::string why;
   if (!LinearSolverFromString(FLAGS_linear_solver, &options->linear_solver,
-                              &why)) {
+                              &why) ||
+      !SweepCostFromString(FLAGS_sweep_cost, &options->sweep.cost, &why)) {
     return check::Fail(error, FlagError(SolverFieldFlags(), why, CurrentValue));
   }
   ApplyMotionFlags(options);

@@ -25,6 +25,7 @@ DECLARE_bool(refine);
 DECLARE_int32(sweep_hypotheses);
 DECLARE_bool(compensation);
 DECLARE_bool(photometric_model);
+DECLARE_string(sweep_cost);
 DECLARE_int32(max_iterations);
 DECLARE_string(linear_solver);
 

@@ -81,6 +81,15 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
         .Member("refine", &O::use_refinement)
         .Add<int>("sweep_hypotheses",
                   [](O& o) -> int& { return o.sweep.num_hypotheses; })
+        .Converted<std::string>(
+            "sweep_cost",
+            [](O& o, const std::string& name) {
+              std::string error;
+              if (!SweepCostFromString(name, &o.sweep.cost, &error)) {
+                throw py::value_error("flag --" + error);
+              }
+            },
+            [](const O& o) { return std::string(ToString(o.sweep.cost)); })
         .Member("compensation", &O::photometric_compensation)
         .Member("photometric_model", &O::photometric_model)
         // the motion flags (apps/flags.cc)

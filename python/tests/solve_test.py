@@ -45,6 +45,7 @@ def test_solve_beats_a_constant_guess(sample, triplet):
 def test_bad_option_raises_the_commands_message(sample, triplet, tmp_path):
     for flag, value in (("beta", 2.0), ("pyramid_levels", 0),
                         ("linear_solver", "dense_qr"), ("sweep_hypotheses", 1),
+                        ("sweep_cost", "census"),
                         ("threads", -1)):
         cli = run_cli("solve", "--dataset", SAMPLE, "--output", tmp_path,
                       f"--{flag}={value}", check=False)
