@@ -1,11 +1,14 @@
 // The photometric robustness matrix (issue 14): for ω_x and t_z, a few test
 // triplets per case at 512x128, every simulated brightness effect alone and
 // combined, and the median MAE of two solver settings side by side in one
-// run: the default ElevationSolverOptions and the previous default (no
-// photometric model, the L1 sweep), with their median solve times.
+// run (--settings): `default` (ElevationSolverOptions()), `previous` (the
+// solver before issue 14: no photometric model, the L1 sweep), `l1` and
+// `zncc` (the default with that sweep cost), with their median solve times.
 //
 //   build/benchmarks/robustness_matrix              # 5 triplets per case
 //   build/benchmarks/robustness_matrix --triplets 2 --cases clean,all
+//   build/benchmarks/robustness_matrix --settings default,l1,previous
+//   build/benchmarks/robustness_matrix --seed_offset 100 --alt_terrain
 //
 // Cases (recipe overrides of datasets/recipes/{wx,tz}.json; t_z's
 // heave-dependent brightness is the renderer's physics in every case):
@@ -39,11 +42,27 @@ DEFINE_int32(triplets, 5, "Test triplets per case.");
 DEFINE_string(motions, "wx,tz", "Comma-separated recipe names.");
 DEFINE_string(cases, "clean,beam,gain,tvg,speckle,bgs,all",
               "Comma-separated cases (see the file comment).");
-DEFINE_bool(previous, true,
-            "Also solve with the previous default (no photometric model).");
+DEFINE_string(settings, "default,previous",
+              "Comma-separated solver settings, one MAE and one time column "
+              "each (see the file comment).");
 DEFINE_int32(threads, 2, "Threads for simulator and solver.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
+DEFINE_int32(seed_offset, 0,
+             "Added to the recipe's seed and its test terrain seeds: another "
+             "set of the same recipe, so that defaults are not tuned to one.");
+DEFINE_bool(alt_terrain, false,
+            "Another terrain recipe: twice the relief, half the feature "
+            "size, stronger albedo patches.");
+// Candidate defaults, applied to the `default` setting only.
+DEFINE_double(lambda_s, -1.0,
+              "The default setting's smoothness weight (< 0 = the library's).");
+DEFINE_int32(gain_range_nodes, 0,
+             "The default setting's gain-field nodes along range (0 = the "
+             "library's).");
+DEFINE_int32(max_iterations, -1,
+             "The default setting's iterations per level (< 0 = the "
+             "library's).");
 
 namespace fls3d {
 namespace {
@@ -79,16 +98,34 @@ bool ApplyCase(const std::string& name, Recipe* recipe) {
   return true;
 }
 
-// main's default before the photometric model (issue 14).
-ElevationSolverOptions PreviousDefault(int num_threads) {
-  ElevationSolverOptions options = PreviousSolverDefaults();
-  options.num_threads = num_threads;
-  return options;
+// The solver options of setting `name`; false for an unknown name.
+bool SettingOptions(const std::string& name, ElevationSolverOptions* options) {
+  *options = ElevationSolverOptions();
+  if (name == "default") {
+    if (FLAGS_lambda_s >= 0.0) options->lambda_s = FLAGS_lambda_s;
+    if (FLAGS_gain_range_nodes > 0) {
+      options->gain_field.range_nodes = FLAGS_gain_range_nodes;
+    }
+    if (FLAGS_max_iterations >= 0) {
+      options->max_iterations = FLAGS_max_iterations;
+    }
+  } else if (name == "previous") {
+    *options = PreviousSolverDefaults();
+  } else if (name == "l1") {
+    options->sweep.cost = SweepCost::kL1;
+  } else if (name == "zncc") {
+    options->sweep.cost = SweepCost::kZncc;
+  } else {
+    return false;
+  }
+  options->num_threads = FLAGS_threads;
+  return true;
 }
 
 struct CaseResult {
-  std::vector<double> mae_rad[2], seconds[2];
-  // The default's self-check (solver/photometric_fit.h).
+  // Per setting, per triplet.
+  std::vector<std::vector<double>> mae_rad, seconds;
+  // The first setting's self-check (solver/photometric_fit.h).
   std::vector<double> scale_ratio, flat_share;
   int poor = 0;
 };
@@ -104,6 +141,15 @@ bool RunCase(const std::string& motion, const std::string& name,
   }
   recipe.sonar.num_range_bins = 512;
   recipe.sonar.num_beams = 128;
+  recipe.seed += FLAGS_seed_offset;
+  for (SplitSpec& split : recipe.splits) {
+    for (uint64_t& seed : split.terrain_seeds) seed += FLAGS_seed_offset;
+  }
+  if (FLAGS_alt_terrain) {
+    recipe.terrain.relief_m *= 2.0;
+    recipe.terrain.feature_size_m *= 0.5;
+    recipe.albedo.patch_amplitude *= 1.5;
+  }
   if (!ApplyCase(name, &recipe)) {
     *error = "--cases: unknown case '" + name + "'";
     return false;
@@ -118,13 +164,20 @@ bool RunCase(const std::string& motion, const std::string& name,
   Sequence sequence;
   if (!LoadSequence(folder, &sequence, error)) return false;
   const SonarModel sonar(sequence.sonar);
-  ElevationSolverOptions settings[2] = {ElevationSolverOptions(),
-                                        PreviousDefault(FLAGS_threads)};
-  settings[0].num_threads = FLAGS_threads;
+  std::vector<ElevationSolverOptions> settings;
+  for (const std::string& setting : SplitList(FLAGS_settings)) {
+    settings.emplace_back();
+    if (!SettingOptions(setting, &settings.back())) {
+      *error = "--settings: unknown setting '" + setting + "'";
+      return false;
+    }
+  }
+  result->mae_rad.assign(settings.size(), {});
+  result->seconds.assign(settings.size(), {});
   for (const Triplet& triplet : sequence.triplets) {
     TripletData data;
     if (!LoadTripletData(sequence, triplet, sonar, &data, error)) return false;
-    for (int k = 0; k < (FLAGS_previous ? 2 : 1); ++k) {
+    for (size_t k = 0; k < settings.size(); ++k) {
       ElevationSolution solution;
       SolveSummary summary;
       const double t0 = Now();
@@ -152,6 +205,40 @@ std::string Fixed(double v, int digits) {
   return buffer;
 }
 
+// The table's header: an MAE and a solve-time column per setting, the
+// first setting's time over the second's (median of the per-triplet
+// ratios, solved back to back) and the first setting's self-check.
+std::string Header(const std::vector<std::string>& settings) {
+  std::string names = "| motion | case |", rule = "|---|---|";
+  for (const std::string& s : settings) names += " " + s + " MAE [rad] |";
+  for (const std::string& s : settings) names += " " + s + " solve [s] |";
+  if (settings.size() > 1) names += " time ratio |";
+  names += " fit scale ratio | flat share | poor fits |\n";
+  const size_t columns = 2 * settings.size() + (settings.size() > 1) + 3;
+  for (size_t c = 0; c < columns; ++c) rule += "---|";
+  return names + rule + "\n";
+}
+
+std::string Row(const std::string& motion, const std::string& name,
+                const CaseResult& r) {
+  auto cell = [&](const std::vector<double>& v, int digits) {
+    return v.empty() ? std::string("-") : Fixed(MedianOf(v), digits);
+  };
+  std::string row = "| " + motion + " | " + name + " |";
+  for (const auto& mae : r.mae_rad) row += " " + cell(mae, 4) + " |";
+  for (const auto& seconds : r.seconds) row += " " + cell(seconds, 2) + " |";
+  if (r.seconds.size() > 1) {
+    std::vector<double> ratios;
+    for (size_t t = 0; t < r.seconds[0].size(); ++t) {
+      ratios.push_back(r.seconds[0][t] / r.seconds[1][t]);
+    }
+    row += " " + cell(ratios, 2) + " |";
+  }
+  return row + " " + cell(r.scale_ratio, 2) + " | " + cell(r.flat_share, 3) +
+         " | " + std::to_string(r.poor) + "/" +
+         std::to_string(r.scale_ratio.size()) + " |\n";
+}
+
 int Run() {
   if (FLAGS_triplets < 1 || FLAGS_threads < 1) {
     std::cerr << "robustness_matrix: error: --triplets and --threads must be "
@@ -164,9 +251,7 @@ int Run() {
                             ("fls3d_robustness_" + std::to_string(::getpid())))
                                .string();
   std::ostringstream md;
-  md << "| motion | case | default MAE [rad] | previous MAE [rad] | default "
-        "solve [s] | previous solve [s] | fit scale ratio | flat share | poor "
-        "fits |\n|---|---|---|---|---|---|---|---|---|\n";
+  md << Header(SplitList(FLAGS_settings));
   std::string error;
   for (const std::string& motion : SplitList(FLAGS_motions)) {
     for (const std::string& name : SplitList(FLAGS_cases)) {
@@ -179,19 +264,13 @@ int Run() {
         std::filesystem::remove_all(root);
         return 2;
       }
-      auto cell = [&](const std::vector<double>& v, int digits) {
-        return v.empty() ? std::string("-") : Fixed(MedianOf(v), digits);
-      };
-      md << "| " << motion << " | " << name << " | " << cell(r.mae_rad[0], 4)
-         << " | " << cell(r.mae_rad[1], 4) << " | " << cell(r.seconds[0], 2)
-         << " | " << cell(r.seconds[1], 2) << " | " << cell(r.scale_ratio, 2)
-         << " | " << cell(r.flat_share, 3) << " | " << r.poor << "/"
-         << r.scale_ratio.size() << " |\n";
-      std::cerr << md.str().substr(md.str().rfind("| " + motion));
+      md << Row(motion, name, r);
+      std::cerr << Row(motion, name, r);
     }
   }
   md << "\nMedians over " << FLAGS_triplets
-     << " test triplets per case, 512x128; wall time "
+     << " test triplets per case (seed offset " << FLAGS_seed_offset
+     << (FLAGS_alt_terrain ? ", alt terrain" : "") << "), 512x128; wall time "
      << Fixed(Now() - start, 0) << " s, " << FLAGS_threads << " threads.\n";
   std::cout << md.str() << std::flush;
   std::filesystem::remove_all(root);

@@ -58,6 +58,9 @@ DEFINE_string(output, "",
 DEFINE_bool(previous_default, false,
             "Solve with the solver's previous defaults (no photometric "
             "model, issue 14) instead of today's, to compare.");
+DEFINE_string(sweep_cost, "",
+              "The sweep's cost, 'l1' or 'zncc' (empty = the default of the "
+              "chosen solver options), to compare.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
 
@@ -160,6 +163,10 @@ bool RunMotion(const PaperRow& paper, const std::string& folder,
                                        ? PreviousSolverDefaults()
                                        : ElevationSolverOptions();
   options.num_threads = num_threads;
+  if (!FLAGS_sweep_cost.empty() &&
+      !SweepCostFromString(FLAGS_sweep_cost, &options.sweep.cost, error)) {
+    return false;
+  }
   const std::string predictions = JoinPath(folder, "predictions");
   if (!MakeDirectories(predictions, error)) return false;
   for (const Triplet& triplet : sequence.triplets) {
