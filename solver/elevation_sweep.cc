@@ -89,22 +89,18 @@ void FindSeenPixels(const ElevationSweepOptions& options,
 
 namespace {
 
-// Per mask pixel p and hypothesis k, cost[p * K + k]: the mean photometric
-// L1 error over the sources that see the pixel at φ_k; a hypothesis no
-// source sees costs the largest possible error, so that it loses against
-// any seen one but the pixel is still defined. Counts the seen hypotheses.
-std::vector<float> L1HypothesisCosts(const ElevationSweepOptions& options,
-                                     const ElevationProblemData& data,
-                                     std::vector<int>* num_valid_hypotheses) {
-  const SonarModel& sonar = *data.sonar;
-  const int rows = sonar.rows(), cols = sonar.cols();
+// Per mask pixel p and hypothesis k, cost[p * K + k]: the mean over the
+// sources of source_cost(s, i, j, k, &c), where it returns true (the source
+// sees the hypothesis); a hypothesis no source sees costs 1, the largest of
+// either cost (intensities in [0, 1]), so that it loses against any seen
+// one but the pixel is still defined. Counts the seen hypotheses.
+template <typename SourceCost>
+std::vector<float> MeanHypothesisCosts(const ElevationSweepOptions& options,
+                                       const ElevationProblemData& data,
+                                       SourceCost source_cost,
+                                       std::vector<int>* num_valid_hypotheses) {
+  const int rows = data.target.rows(), cols = data.target.cols();
   const int k_count = options.num_hypotheses;
-  const double bound = sonar.max_elevation_rad();
-  const double step = 2.0 * bound / (k_count - 1);
-  std::vector<InverseWarp> warps;
-  for (const ElevationSource& s : data.sources) {
-    warps.emplace_back(sonar, s.source_from_target);
-  }
   constexpr float kUnseenCost = 1.0f;
   const size_t n = static_cast<size_t>(rows) * cols;
   std::vector<float> cost(n * k_count, kUnseenCost);
@@ -113,16 +109,12 @@ std::vector<float> L1HypothesisCosts(const ElevationSweepOptions& options,
     for (int j = 0; j < cols; ++j) {
       const size_t p = static_cast<size_t>(i) * cols + j;
       if (!data.mask[p]) continue;
-      const double target = data.target(i, j);
       for (int k = 0; k < k_count; ++k) {
-        const double phi = -bound + k * step;
-        double sum = 0.0;
+        double sum = 0.0, c;
         int seen = 0;
-        for (size_t s = 0; s < warps.size(); ++s) {
-          double intensity;
-          if (warps[s].WarpAndSample(data.sources[s].image, i, j, phi,
-                                     &intensity)) {
-            sum += std::abs(target - intensity);
+        for (size_t s = 0; s < data.sources.size(); ++s) {
+          if (source_cost(s, i, j, k, &c)) {
+            sum += c;
             ++seen;
           }
         }
@@ -134,6 +126,31 @@ std::vector<float> L1HypothesisCosts(const ElevationSweepOptions& options,
     }
   });
   return cost;
+}
+
+// The photometric L1 error |I_t - Ĩ_s| per source and hypothesis.
+std::vector<float> L1HypothesisCosts(const ElevationSweepOptions& options,
+                                     const ElevationProblemData& data,
+                                     std::vector<int>* num_valid_hypotheses) {
+  const SonarModel& sonar = *data.sonar;
+  const double bound = sonar.max_elevation_rad();
+  const double step = 2.0 * bound / (options.num_hypotheses - 1);
+  std::vector<InverseWarp> warps;
+  for (const ElevationSource& s : data.sources) {
+    warps.emplace_back(sonar, s.source_from_target);
+  }
+  return MeanHypothesisCosts(
+      options, data,
+      [&](size_t s, int i, int j, int k, double* cost) {
+        double intensity;
+        if (!warps[s].WarpAndSample(data.sources[s].image, i, j,
+                                    -bound + k * step, &intensity)) {
+          return false;
+        }
+        *cost = std::abs(data.target(i, j) - intensity);
+        return true;
+      },
+      num_valid_hypotheses);
 }
 
 // Per mask pixel p and hypothesis k, samples[p * K + k]: the source's
@@ -198,12 +215,11 @@ bool PatchZncc(const ElevationProblemData& data,
   return true;
 }
 
-// As L1HypothesisCosts with the cost (1 - ZNCC) / 2 in [0, 1], the mean
-// over the sources whose patch counts.
+// The cost (1 - ZNCC) / 2 in [0, 1] per source and hypothesis, where the
+// source's patch counts.
 std::vector<float> ZnccHypothesisCosts(const ElevationSweepOptions& options,
                                        const ElevationProblemData& data,
                                        std::vector<int>* num_valid_hypotheses) {
-  const int rows = data.target.rows(), cols = data.target.cols();
   const int k_count = options.num_hypotheses;
   const int r = options.zncc_radius;
   const int min_count =
@@ -213,32 +229,18 @@ std::vector<float> ZnccHypothesisCosts(const ElevationSweepOptions& options,
   for (const ElevationSource& s : data.sources) {
     samples.push_back(WarpedSamples(options, data, s));
   }
-  constexpr float kUnseenCost = 1.0f;
-  const size_t n = static_cast<size_t>(rows) * cols;
-  std::vector<float> cost(n * k_count, kUnseenCost);
-  num_valid_hypotheses->assign(n, 0);
-  ParallelFor(rows, options.num_threads, [&](int i) {
-    for (int j = 0; j < cols; ++j) {
-      const size_t p = static_cast<size_t>(i) * cols + j;
-      if (!data.mask[p]) continue;
-      for (int k = 0; k < k_count; ++k) {
-        double sum = 0.0, zncc;
-        int seen = 0;
-        for (const std::vector<float>& source_samples : samples) {
-          if (PatchZncc(data, source_samples, i, j, k, k_count, r, min_count,
-                        &zncc)) {
-            sum += 0.5 * (1.0 - zncc);
-            ++seen;
-          }
+  return MeanHypothesisCosts(
+      options, data,
+      [&](size_t s, int i, int j, int k, double* cost) {
+        double zncc;
+        if (!PatchZncc(data, samples[s], i, j, k, k_count, r, min_count,
+                       &zncc)) {
+          return false;
         }
-        if (seen > 0) {
-          cost[p * k_count + k] = static_cast<float>(sum / seen);
-          ++(*num_valid_hypotheses)[p];
-        }
-      }
-    }
-  });
-  return cost;
+        *cost = 0.5 * (1.0 - zncc);
+        return true;
+      },
+      num_valid_hypotheses);
 }
 
 // The costs summed along each row over the window's columns (mask pixels

@@ -11,7 +11,10 @@
 // SweepCost::kZncc instead scores each hypothesis by the zero-mean
 // normalized cross-correlation of a (2r+1)² patch of target pixels against
 // their warped source samples, which is invariant to an affine brightness
-// change I' = a I + b (a > 0) of a source within the patch.
+// change I' = a I + b (a > 0) of a source within the patch. L1 stays the
+// default: with the photometric model on, the refinement ends in the same
+// basin from either start on most of our simulated sets, and ZNCC was
+// slightly worse on clean ones (docs/photometric_model.md has the figures).
 #ifndef FLS3D_SOLVER_ELEVATION_SWEEP_H_
 #define FLS3D_SOLVER_ELEVATION_SWEEP_H_
 
