@@ -1,6 +1,7 @@
 // The solver issue's speed goal: one triplet end to end (load, initialize,
-// refine, write) at 128x32, 256x64 and 512x128, with where the time goes
-// (sweep, Jacobian evaluation, linear solve) and the peak RSS.
+// refine, write) at 128x32, 256x64, 512x128 and 1024x256 (how the cost grows
+// with the pixels, docs/speed.md), with where the time goes (sweep, Jacobian
+// evaluation, linear solve) and the peak RSS.
 //
 //   build/benchmarks/bench_solver [--benchmark_filter=512]
 //
@@ -82,6 +83,7 @@ BENCHMARK(BM_SolveTriplet)
     ->Args({128, 32})
     ->Args({256, 64})
     ->Args({512, 128})
+    ->Args({1024, 256})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(2);
