@@ -6,23 +6,16 @@
 #include <cstdio>
 #include <vector>
 
+#include "io/png_messages.h"
+
 namespace fls3d {
 namespace {
 
-// Where libpng's output and error message go (its own handlers would print
-// to stderr and abort the process).
+// Where libpng's output goes, and its error message (png_messages.h).
 struct PngSink {
   std::string* bytes = nullptr;
-  char message[128] = "";
+  PngMessage message;
 };
-
-void SinkError(png_structp png, png_const_charp message) {
-  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
-  std::snprintf(sink->message, sizeof(sink->message), "%s", message);
-  png_longjmp(png, 1);
-}
-
-void SinkWarning(png_structp, png_const_charp) {}
 
 void SinkWrite(png_structp png, png_bytep data, size_t n) {
   auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
@@ -80,8 +73,8 @@ bool EncodePng(const PngPixels& pixels, std::string* png, std::string* why) {
   std::string bytes;
   PngSink sink;
   sink.bytes = &bytes;
-  png_structp writer = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink,
-                                               SinkError, SinkWarning);
+  png_structp writer = png_create_write_struct(
+      PNG_LIBPNG_VER_STRING, &sink.message, KeepPngError, DropPngWarning);
   png_infop info = writer != nullptr ? png_create_info_struct(writer) : nullptr;
   bool ok = info != nullptr;
   if (ok) {
@@ -90,7 +83,8 @@ bool EncodePng(const PngPixels& pixels, std::string* png, std::string* why) {
   }
   png_destroy_write_struct(&writer, &info);
   if (!ok) {
-    *why = sink.message[0] != '\0' ? sink.message : "libpng out of memory";
+    *why = sink.message.text[0] != '\0' ? sink.message.text
+                                        : "libpng out of memory";
     return false;
   }
   *png = std::move(bytes);

@@ -10,6 +10,7 @@
 
 #include "io/atomic_file.h"
 #include "io/png_encoder.h"
+#include "io/png_messages.h"
 
 namespace fls3d {
 namespace {
@@ -24,23 +25,13 @@ std::string SizeText(int rows, int cols) {
   return std::to_string(rows) + " x " + std::to_string(cols) + " (rows x cols)";
 }
 
-// libpng's own handlers print "libpng error: ..." to stderr before we can
-// say which file it was (issue 21, case 17). Ours keep the message for the
-// one-line error that names the file, and drop warnings.
+// The bytes being decoded, and libpng's error message (png_messages.h).
 struct PngSource {
   const unsigned char* data = nullptr;
   size_t size = 0;
   size_t offset = 0;
-  char message[128] = "";
+  PngMessage message;
 };
-
-void PngError(png_structp png, png_const_charp message) {
-  auto* source = static_cast<PngSource*>(png_get_error_ptr(png));
-  std::snprintf(source->message, sizeof(source->message), "%s", message);
-  png_longjmp(png, 1);
-}
-
-void PngWarning(png_structp, png_const_charp) {}
 
 void PngRead(png_structp png, png_bytep out, size_t n) {
   auto* source = static_cast<PngSource*>(png_get_io_ptr(png));
@@ -94,8 +85,8 @@ bool DecodeGreyPngBytes(const std::string& bytes, const std::string& path,
   PngSource source;
   source.data = reinterpret_cast<const unsigned char*>(bytes.data());
   source.size = bytes.size();
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &source,
-                                           &PngError, &PngWarning);
+  png_structp png = png_create_read_struct(
+      PNG_LIBPNG_VER_STRING, &source.message, &KeepPngError, &DropPngWarning);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   if (info == nullptr) {
     png_destroy_read_struct(&png, nullptr, nullptr);
@@ -108,7 +99,7 @@ bool DecodeGreyPngBytes(const std::string& bytes, const std::string& path,
   cv::Mat decoded;
   std::vector<png_bytep> row_pointers;
   if (!ReadPngHeader(png, info, &header)) {
-    problem = "corrupt PNG (" + std::string(source.message) + ")";
+    problem = "corrupt PNG (" + std::string(source.message.text) + ")";
   } else if (header.colour_type != PNG_COLOR_TYPE_GRAY) {
     problem = "colour PNG with " + std::to_string(header.channels) +
               " channels, expected a single-channel grey image";
@@ -134,7 +125,7 @@ bool DecodeGreyPngBytes(const std::string& bytes, const std::string& path,
       row_pointers[r] = decoded.ptr<png_byte>(static_cast<int>(r));
     }
     if (!ReadPngRows(png, row_pointers.data())) {
-      problem = "corrupt PNG (" + std::string(source.message) + ")";
+      problem = "corrupt PNG (" + std::string(source.message.text) + ")";
     }
   }
   png_destroy_read_struct(&png, &info, nullptr);
