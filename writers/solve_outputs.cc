@@ -101,6 +101,7 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("", "use_sweep", o.use_sweep);
   visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
   visit("sweep", "window_radius", o.sweep.window_radius);
+  visit("sweep", "cost", o.sweep.cost);  // its name (ToString)
   visit("", "initial_elevation_rad", o.initial_elevation_rad);
   visit("", "use_refinement", o.use_refinement);
   visit("", "linear_solver", o.linear_solver);  // its name (ToString)
@@ -113,11 +114,23 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("", "calibrate_motion_prior", o.calibrate_motion_prior);
 }
 
+// The options recorded by their names (ToString / *FromString).
+template <typename T>
+constexpr bool kIsNamed =
+    std::is_same_v<T, LinearSolver> || std::is_same_v<T, SweepCost>;
+
+bool FromName(const std::string& name, LinearSolver* field, std::string* why) {
+  return LinearSolverFromString(name, field, why);
+}
+bool FromName(const std::string& name, SweepCost* field, std::string* why) {
+  return SweepCostFromString(name, field, why);
+}
+
 template <typename T>
 bool TypeFits(const nlohmann::json& value) {
   if constexpr (std::is_same_v<T, bool>) {
     return value.is_boolean();
-  } else if constexpr (std::is_same_v<T, LinearSolver>) {  // its name
+  } else if constexpr (kIsNamed<T>) {
     return value.is_string();
   } else if constexpr (std::is_integral_v<T>) {
     return value.is_number_integer();
@@ -130,6 +143,7 @@ const char* TypeName(const nlohmann::json&, bool) { return "true or false"; }
 const char* TypeName(const nlohmann::json&, int) { return "an integer"; }
 const char* TypeName(const nlohmann::json&, double) { return "a number"; }
 const char* TypeName(const nlohmann::json&, LinearSolver) { return "a string"; }
+const char* TypeName(const nlohmann::json&, SweepCost) { return "a string"; }
 
 }  // namespace
 
@@ -139,7 +153,7 @@ std::string SolverOptionsJson(const ElevationSolverOptions& options) {
   VisitRecordedOptions(copy, [&](const std::string& group,
                                  const std::string& key, const auto& field) {
     nlohmann::ordered_json value;
-    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, LinearSolver>) {
+    if constexpr (kIsNamed<std::decay_t<decltype(field)>>) {
       value = ToString(field);
     } else {
       value = field;
@@ -190,9 +204,9 @@ bool ReadSolveReportOptions(const std::string& path,
       bad = "key 'options." + name + "': expected " + TypeName(*value, field);
       return;
     }
-    if constexpr (std::is_same_v<T, LinearSolver>) {
+    if constexpr (kIsNamed<T>) {
       std::string why;
-      if (!LinearSolverFromString(value->get<std::string>(), &field, &why)) {
+      if (!FromName(value->get<std::string>(), &field, &why)) {
         bad = "key 'options': " + why;
       }
     } else {

@@ -110,6 +110,7 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   solved.beta = 0.5;
   solved.sweep.num_hypotheses = 33;
   solved.linear_solver = LinearSolver::kCgnr;
+  solved.sweep.cost = SweepCost::kZncc;
   solved.photometric_model = false;
   solved.motion_prior_weight = 2.5;
   const std::string path = Path("f1.report.json");
@@ -135,6 +136,8 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   EXPECT_EQ(read.sweep.num_hypotheses, 33);
   EXPECT_EQ(read.linear_solver, LinearSolver::kCgnr);
   EXPECT_EQ(j["options"]["linear_solver"], "cgnr");
+  EXPECT_EQ(read.sweep.cost, SweepCost::kZncc);
+  EXPECT_EQ(j["options"]["sweep"]["cost"], "zncc");
   EXPECT_FALSE(read.photometric_model);
   EXPECT_EQ(read.motion_prior_weight, 2.5);
   EXPECT_EQ(read.num_threads, 3);
@@ -161,6 +164,10 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
       {"{\"options\": {\"beta\": 2}}",
        "key 'options': beta = 2 must be in [0, 1]"},
       {"{\"options\": 3}", "key 'options': expected an object"},
+      {"{\"options\": {\"sweep\": {\"cost\": 1}}}",
+       "key 'options.sweep.cost': expected a string"},
+      {"{\"options\": {\"sweep\": {\"cost\": \"census\"}}}",
+       "key 'options': sweep_cost = 'census' must be 'l1' or 'zncc'"},
   };
   for (const auto& [json, expected] : bad) {
     ASSERT_TRUE(WriteFileAtomically(path, json, &error));
