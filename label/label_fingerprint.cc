@@ -99,6 +99,17 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << " degenerate_below=" << FormatDouble(d.degenerate_below)
     << " effective_from=" << FormatDouble(d.effective_from)
     << " posterior=" << d.posterior;
+  // The photometric model, the sweep's cost and the fit self-check (whose
+  // verdict decides whether a frame trains at all) change the labels too.
+  const GainFieldOptions& g = s.gain_field;
+  t << " photometric_model=" << s.photometric_model
+    << " gain_field=" << g.range_nodes << "x" << g.azimuth_nodes << ","
+    << FormatDouble(g.prior_samples) << "," << FormatDouble(g.min_intensity)
+    << "," << FormatDouble(g.outlier_scales) << "," << g.robust_passes
+    << " sweep_cost=" << ToString(s.sweep.cost) << "," << s.sweep.zncc_radius
+    << "," << FormatDouble(s.sweep.zncc_min_share)
+    << " fit=" << FormatDouble(s.fit.max_scale_ratio) << ","
+    << FormatDouble(s.fit.max_flat_share) << "," << s.fit.window_radius;
   // Only with refine_motion, so that the default's fingerprints stay.
   if (s.refine_motion) {
     t << " refine_motion=1 motion_prior_rotation_rad="

@@ -21,5 +21,23 @@ TEST(LabelFingerprintTest, RefineMotionOptionsChangeTheOptionsText) {
   EXPECT_NE(LabelOptionsText(options), refined);
 }
 
+// The photometric model, the sweep's cost and the self-check's thresholds
+// change the labels, so each changes the text.
+TEST(LabelFingerprintTest, PhotometricAndSweepOptionsChangeTheOptionsText) {
+  const std::string plain = LabelOptionsText(LabelFrameOptions());
+  LabelFrameOptions options;
+  options.solver.photometric_model = false;
+  EXPECT_NE(LabelOptionsText(options), plain);
+  options = LabelFrameOptions();
+  options.solver.gain_field.range_nodes = 8;
+  EXPECT_NE(LabelOptionsText(options), plain);
+  options = LabelFrameOptions();
+  options.solver.sweep.cost = SweepCost::kZncc;
+  EXPECT_NE(LabelOptionsText(options), plain);
+  options = LabelFrameOptions();
+  options.solver.fit.max_flat_share = 0.5;
+  EXPECT_NE(LabelOptionsText(options), plain);
+}
+
 }  // namespace
 }  // namespace fls3d
