@@ -98,12 +98,9 @@ bool DiagnoseFrame(const DiagnosisOptions& options,
                          &f->diagnosis, error)) {
     return false;
   }
-  f->diagnosis.verdict = VerdictWithFit(
-      f->diagnosis.verdict, FrameFit(solved_with, problem, f->elevation));
-  if (options.posterior && f->diagnosis.verdict == FrameVerdict::kUnexplained) {
-    DiscardDataInformation(f->elevation, problem.sonar->max_elevation_rad(),
-                           &f->diagnosis);
-  }
+  ApplyPhotometricFit(FrameFit(solved_with, problem, f->elevation),
+                      f->elevation, problem.sonar->max_elevation_rad(),
+                      &f->diagnosis);
   // A truth map without a finite pixel has nothing to diagnose at or to
   // calibrate against; like filter and label, it is accepted (issue 21,
   // case 11), and the calibration is said to be undefined.

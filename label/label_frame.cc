@@ -145,11 +145,8 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   }
   record->observable_fraction = diagnosis.observable_fraction;
   // A frame the photometric model does not explain has no confident pixel.
-  if (VerdictWithFit(diagnosis.verdict, summary.fit) ==
-      FrameVerdict::kUnexplained) {
-    DiscardDataInformation(solution.elevation_rad, sonar.max_elevation_rad(),
-                           &diagnosis);
-  }
+  ApplyPhotometricFit(summary.fit, solution.elevation_rad,
+                      sonar.max_elevation_rad(), &diagnosis);
 
   record->status = !summary.usable        ? kLabelNotConverged
                    : diagnosis.degenerate ? kLabelDegenerate

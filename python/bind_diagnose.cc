@@ -45,7 +45,17 @@ py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
     }
     ok = ok && DiagnoseElevation(options, solver_options, data, elevation_rad,
                                  &diagnosis, &error);
-    if (ok) context.motions = AnalyzeSourceMotions(data);
+    if (ok) {
+      // As `fls3d diagnose`: the photometric fit's verdict and its σ rule.
+      const PhotometricFit fit = AssessPhotometricFit(
+          solver_options.fit,
+          solver_options.photometric_model ? &solver_options.gain_field
+                                           : nullptr,
+          data, elevation_rad);
+      ApplyPhotometricFit(fit, elevation_rad, data.sonar->max_elevation_rad(),
+                          &diagnosis);
+      context.motions = AnalyzeSourceMotions(data);
+    }
   }
   if (!ok) throw py::value_error(error);
   // The fields of `fls3d diagnose`'s NAME.diagnosis.json, and the maps.

@@ -233,6 +233,15 @@ void DiscardDataInformation(const Image& elevation_rad, double bound_rad,
   diagnosis->median_sigma_rad = MedianWithoutNaN(sigma);
 }
 
+void ApplyPhotometricFit(const PhotometricFit& fit, const Image& elevation_rad,
+                         double bound_rad, ElevationDiagnosis* diagnosis) {
+  diagnosis->verdict = VerdictWithFit(diagnosis->verdict, fit);
+  if (diagnosis->verdict == FrameVerdict::kUnexplained &&
+      !diagnosis->sigma_rad.empty()) {
+    DiscardDataInformation(elevation_rad, bound_rad, diagnosis);
+  }
+}
+
 bool DiagnosisOptions::Check(std::string* error) const {
   if (!(observable_sigma_fraction > 0.0 && observable_sigma_fraction <= 1.0)) {
     return Fail(

@@ -138,6 +138,13 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
 void DiscardDataInformation(const Image& elevation_rad, double bound_rad,
                             ElevationDiagnosis* diagnosis);
 
+// The one rule for a frame's photometric fit, for every caller (diagnose,
+// label, Python): the verdict becomes VerdictWithFit's, and a frame the
+// model does not explain gets the bounds' prior as its σ
+// (DiscardDataInformation; when σ was computed).
+void ApplyPhotometricFit(const PhotometricFit& fit, const Image& elevation_rad,
+                         double bound_rad, ElevationDiagnosis* diagnosis);
+
 // E[(φ − φ̂)²] for φ ~ N(φ̂, v) truncated to [lo, hi], the bounds taken as
 // a uniform prior: v (1 + (α ϕ(α) − β ϕ(β)) / Z), α = (lo − φ̂) / √v,
 // β = (hi − φ̂) / √v, Z = Φ(β) − Φ(α). It is v where the bounds are far,

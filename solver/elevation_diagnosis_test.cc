@@ -242,6 +242,40 @@ TEST(ElevationDiagnosisTest, DiscardDataInformationLeavesTheBoundsPrior) {
   EXPECT_GE(diagnosis.median_sigma_rad, centre * (1.0 - 1e-6));
 }
 
+// The photometric fit's rule: a good fit changes nothing; a poor one makes
+// an informative frame 'unexplained' with the bounds' prior as σ, and
+// leaves a degenerate frame's verdict alone.
+TEST(ElevationDiagnosisTest, ApplyPhotometricFitOnlyActsOnAPoorFit) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  NoisyRollScene(sonar, 3, &data, &truth);
+  ElevationDiagnosis diagnosis;
+  std::string error;
+  ASSERT_TRUE(DiagnoseElevation(DiagnosisOptions(), ElevationSolverOptions(),
+                                data, truth, &diagnosis, &error))
+      << error;
+  ASSERT_NE(diagnosis.verdict, FrameVerdict::kDegenerate);
+  const double bound = sonar.max_elevation_rad();
+  const double centre = 2.0 * bound / std::sqrt(12.0);
+  PhotometricFit fit;
+  fit.poor = false;
+  ElevationDiagnosis kept = diagnosis;
+  ApplyPhotometricFit(fit, truth, bound, &kept);
+  EXPECT_EQ(kept.verdict, diagnosis.verdict);
+  EXPECT_EQ(kept.median_sigma_rad, diagnosis.median_sigma_rad);
+  fit.poor = true;
+  ElevationDiagnosis unexplained = diagnosis;
+  ApplyPhotometricFit(fit, truth, bound, &unexplained);
+  EXPECT_EQ(unexplained.verdict, FrameVerdict::kUnexplained);
+  EXPECT_GE(unexplained.median_sigma_rad, centre * (1.0 - 1e-6));
+  ElevationDiagnosis degenerate = diagnosis;
+  degenerate.verdict = FrameVerdict::kDegenerate;
+  ApplyPhotometricFit(fit, truth, bound, &degenerate);
+  EXPECT_EQ(degenerate.verdict, FrameVerdict::kDegenerate);
+  EXPECT_EQ(degenerate.median_sigma_rad, diagnosis.median_sigma_rad);
+}
+
 // The bounds as a uniform prior: a narrow posterior keeps its variance, a
 // flat one becomes the uniform's mean square about the estimate.
 TEST(ElevationDiagnosisTest, BoundedMeanSquareLimits) {
