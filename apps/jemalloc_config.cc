@@ -5,7 +5,7 @@
 // glibc's malloc returns such buffers to the kernel and faults them in
 // again page by page: 54k page faults per 512x128 solve, a fifth of its CPU
 // on this machine's virtualized page tables. jemalloc keeps freed memory
-// for reuse, and with transparent huge pages it maps 2 MiB at a time: 6.5k
+// for reuse, and with transparent huge pages it maps 2 MiB at a time: 2.6k
 // faults, and 20% less CPU per solve (docs/speed.md). The machine's
 // transparent_hugepage setting is "madvise"; thp:always makes jemalloc ask
 // for huge pages itself. Peak memory grows by about 6%.

@@ -3,7 +3,6 @@
 #include <png.h>
 #include <zlib.h>
 
-#include <cstdio>
 #include <vector>
 
 #include "io/png_messages.h"
