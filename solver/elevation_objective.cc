@@ -101,7 +101,7 @@ void ElevationObjective::FindSeenSources() {
   seen_by_.assign(phi_.size(), {});
   for (int v = 0; v < index_.num_unknowns(); ++v) {
     for (size_t s = 0; s < warps_.size(); ++s) {
-      if (warps_[s].Warp(index_.row(v), index_.col(v), phi_[v]).inside) {
+      if (warps_[s].Sees(index_.row(v), index_.col(v), phi_[v])) {
         seen_by_[v].push_back(static_cast<int>(s));
       }
     }

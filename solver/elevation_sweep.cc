@@ -77,7 +77,7 @@ void FindSeenPixels(const ElevationSweepOptions& options,
       for (int k = 0; k < k_count && !(*seen)[p]; ++k) {
         const double phi = -bound + k * 2.0 * bound / (k_count - 1);
         for (const InverseWarp& warp : warps) {
-          if (warp.Warp(i, j, phi).inside) {
+          if (warp.Sees(i, j, phi)) {
             (*seen)[p] = 1;
             break;
           }

@@ -46,12 +46,7 @@ class InverseWarp {
   template <typename T>
   WarpedPixel<T> Warp(double row_t, double col_t,
                       const T& elevation_rad) const {
-    const T range_t(sonar_->RangeOfRow(row_t));
-    const T azimuth_t(sonar_->AzimuthOfCol(col_t));
-    const Eigen::Matrix<T, 3, 1> point_in_target =
-        PointFromPolar(range_t, azimuth_t, elevation_rad);
-    return Project<T>(rotation_.cast<T>() * point_in_target +
-                      translation_.cast<T>());
+    return Project<T>(SourcePoint(row_t, col_t, elevation_rad));
   }
 
   // Lines 3-4 from a point in the source frame (also used by the motion
@@ -69,20 +64,83 @@ class InverseWarp {
     return out;
   }
 
+  // Whether the target pixel at this elevation lies inside the source fan
+  // (Warp().inside without the source elevation's atan2).
+  bool Sees(double row_t, double col_t, double elevation_rad) const {
+    double row_s, col_s;
+    return SourceCoordinates(SourcePoint(row_t, col_t, elevation_rad), &row_s,
+                             &col_s);
+  }
+
   // Algorithm 1, line 5: the warped pixel and its bilinearly sampled source
   // intensity. Returns whether the pixel is inside the source fan; the
   // intensity is set either way (border-clamped) so that callers may decide.
+  // Without `warped` the source elevation is not computed (the solver's
+  // every evaluation warps every pixel: one atan2 fewer).
   template <typename T>
   bool WarpAndSample(const Image& source, double row_t, double col_t,
                      const T& elevation_rad, T* intensity,
                      WarpedPixel<T>* warped = nullptr) const {
-    const WarpedPixel<T> w = Warp(row_t, col_t, elevation_rad);
-    *intensity = SampleBilinear(source, w.row, w.col);
-    if (warped != nullptr) *warped = w;
-    return w.inside;
+    if (warped != nullptr) {
+      *warped = Warp(row_t, col_t, elevation_rad);
+      *intensity = SampleBilinear(source, warped->row, warped->col);
+      return warped->inside;
+    }
+    T row_s, col_s;
+    const bool inside = SourceCoordinates(
+        SourcePoint(row_t, col_t, elevation_rad), &row_s, &col_s);
+    *intensity = SampleBilinear(source, row_s, col_s);
+    return inside;
   }
 
  private:
+  // Lines 2-3: the target pixel's point at this elevation (Eq. 3), in the
+  // source frame. Beam centres (integer columns, every caller's hot path)
+  // take cos θ and sin θ from the sonar's tables; the rotation multiplies
+  // in double so that a Jet's derivative is carried at no extra cost.
+  template <typename T>
+  Eigen::Matrix<T, 3, 1> SourcePoint(double row_t, double col_t,
+                                     const T& elevation_rad) const {
+    using std::cos;
+    using std::sin;
+    const double range_t = sonar_->RangeOfRow(row_t);
+    double cos_azimuth, sin_azimuth;
+    const int col = static_cast<int>(col_t);
+    if (col == col_t && col >= 0 && col < sonar_->cols()) {
+      cos_azimuth = sonar_->beam_cos(col);
+      sin_azimuth = sonar_->beam_sin(col);
+    } else {
+      const double azimuth_t = sonar_->AzimuthOfCol(col_t);
+      cos_azimuth = std::cos(azimuth_t);
+      sin_azimuth = std::sin(azimuth_t);
+    }
+    const T horizontal = range_t * cos(elevation_rad);
+    const T p[3] = {horizontal * cos_azimuth, horizontal * sin_azimuth,
+                    range_t * sin(elevation_rad)};
+    Eigen::Matrix<T, 3, 1> q;
+    for (int i = 0; i < 3; ++i) {
+      q[i] = rotation_(i, 0) * p[0] + rotation_(i, 1) * p[1] +
+             rotation_(i, 2) * p[2] + translation_[i];
+    }
+    return q;
+  }
+
+  // Line 4 without the source elevation: continuous source pixel and
+  // whether the point is inside the source fan (as Project's `inside`).
+  template <typename T>
+  bool SourceCoordinates(const Eigen::Matrix<T, 3, 1>& q, T* row_s,
+                         T* col_s) const {
+    using std::atan2;
+    using std::sqrt;
+    const T range_s = sqrt(q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+    *row_s = sonar_->RowOfRange(range_s);
+    *col_s = sonar_->ColOfAzimuth(atan2(q.y(), q.x()));
+    const double x = ScalarValue(q.x()), y = ScalarValue(q.y()),
+                 z = ScalarValue(q.z());
+    return x > 0.0 && sonar_->InImage(*row_s, *col_s) &&
+           sonar_->PointInAperture(x, y, z);
+  }
+
   const SonarModel* sonar_;
   Eigen::Matrix3d rotation_;
   Eigen::Vector3d translation_;

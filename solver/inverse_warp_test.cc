@@ -138,6 +138,47 @@ TEST(InverseWarpTest, JetDerivativeMatchesCentralDifferences) {
   EXPECT_GT(checked, 50);
 }
 
+// The fast paths (beam tables at integer columns, no source elevation when
+// only the sample is wanted, the aperture test without atan2) agree with the
+// full warp, at beam centres and between them, including fan and aperture
+// edges.
+TEST(InverseWarpTest, FastPathsAgreeWithTheFullWarp) {
+  const SonarModel sonar(SmallSonar());
+  const Image source = SmoothTexture(sonar);
+  const Twist twist{Eigen::Vector3d(0.05, 0.03, 0.06),
+                    Eigen::Vector3d(DegToRad(9.0), DegToRad(4.0), 0.1)};
+  const InverseWarp warp(sonar, SourceFromTargetOfTwist(twist));
+  using Jet = ceres::Jet<double, 1>;
+  const double bound = sonar.max_elevation_rad();
+  int inside = 0, outside = 0;
+  for (double row = 0; row < sonar.rows(); row += 3) {
+    for (double col = -0.5; col <= sonar.cols() - 0.5; col += 0.75) {
+      for (double phi = -bound; phi <= bound; phi += bound / 4) {
+        const WarpedPixel<double> full = warp.Warp(row, col, phi);
+        EXPECT_EQ(warp.Sees(row, col, phi), full.inside)
+            << row << "," << col << "," << phi;
+        EXPECT_EQ(full.inside, sonar.InImage(full.row, full.col) &&
+                                   sonar.InAperture(full.elevation_rad));
+        double fast;
+        EXPECT_EQ(warp.WarpAndSample(source, row, col, phi, &fast),
+                  full.inside);
+        EXPECT_NEAR(fast, SampleBilinear(source, full.row, full.col), 1e-12);
+        Jet fast_jet, full_jet;
+        WarpedPixel<Jet> full_warped;
+        warp.WarpAndSample(source, row, col, Jet(phi, 0), &fast_jet);
+        warp.WarpAndSample(source, row, col, Jet(phi, 0), &full_jet,
+                           &full_warped);
+        EXPECT_NEAR(fast_jet.a, full_jet.a, 1e-12);
+        EXPECT_NEAR(fast_jet.v[0], full_jet.v[0],
+                    1e-9 * (1.0 + std::abs(full_jet.v[0])));
+        (full.inside ? inside : outside)++;
+      }
+    }
+  }
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(outside, 100);
+}
+
 TEST(InverseWarpTest, ReportsPointsOutsideTheSourceFan) {
   const SonarModel sonar(SmallSonar());
   // A pure z rotation of 40° turns every beam out of the 30° fan.

@@ -93,6 +93,13 @@ SonarModel::SonarModel(const SonarGeometry& geometry) : geometry_(geometry) {
       beam_rad_[j] = DegToRad(geometry_.beam_angles_deg[j]);
     }
   }
+  beam_cos_.resize(geometry_.num_beams);
+  beam_sin_.resize(geometry_.num_beams);
+  for (int j = 0; j < geometry_.num_beams; ++j) {
+    beam_cos_[j] = std::cos(beam_rad_[j]);
+    beam_sin_[j] = std::sin(beam_rad_[j]);
+  }
+  tan_max_elevation_ = std::tan(max_elevation_rad_);
 }
 
 double SonarModel::mean_beam_spacing_rad() const {

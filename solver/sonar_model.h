@@ -75,6 +75,10 @@ class SonarModel {
   double max_azimuth_rad() const { return AzimuthOfCol(cols() - 0.5); }
   // Beam-centre azimuths [rad], one per column.
   const std::vector<double>& beam_azimuths_rad() const { return beam_rad_; }
+  // cos θ_j and sin θ_j of beam centre j, 0 <= j < cols(): the warp of every
+  // pixel at every evaluation needs them, and they never change.
+  double beam_cos(int col) const { return beam_cos_[col]; }
+  double beam_sin(int col) const { return beam_sin_[col]; }
 
   // Continuous row <-> range [m].
   template <typename T>
@@ -130,12 +134,19 @@ class SonarModel {
   bool InAperture(const T& elevation_rad) const {
     return std::abs(ScalarValue(elevation_rad)) <= max_elevation_rad_;
   }
+  // The same for the point (x, y, z) in the sonar frame, without its
+  // elevation: |z| <= tan(bound) |(x, y)|, i.e. |atan2(z, |(x, y)|)| <= bound.
+  bool PointInAperture(double x, double y, double z) const {
+    return z * z <= tan_max_elevation_ * tan_max_elevation_ * (x * x + y * y);
+  }
 
  private:
   SonarGeometry geometry_;
   double range_step_m_;
   double max_elevation_rad_;
+  double tan_max_elevation_;
   std::vector<double> beam_rad_;
+  std::vector<double> beam_cos_, beam_sin_;
 };
 
 // Eq. 3: spherical (r, θ, φ) -> Cartesian point in the sonar frame.

@@ -129,6 +129,26 @@ void ExpectPixelRoundTrips(const SonarModel& sonar) {
   }
 }
 
+// The warp's tables and its aperture test without atan2 (inverse_warp.h).
+TEST(SonarModelTest, BeamTablesAndPointApertureTest) {
+  SonarGeometry g;
+  g.num_beams = 16;
+  g.elevation_aperture_deg = 20.0;
+  const SonarModel sonar(g);
+  for (int j = 0; j < sonar.cols(); ++j) {
+    EXPECT_DOUBLE_EQ(sonar.beam_cos(j), std::cos(sonar.beam_azimuths_rad()[j]));
+    EXPECT_DOUBLE_EQ(sonar.beam_sin(j), std::sin(sonar.beam_azimuths_rad()[j]));
+  }
+  for (double phi_deg = -15.0; phi_deg <= 15.0; phi_deg += 0.5) {
+    if (std::abs(std::abs(phi_deg) - 10.0) < 1e-9) continue;  // the edge
+    const Eigen::Vector3d p =
+        PointFromPolar(3.0, DegToRad(7.0), DegToRad(phi_deg));
+    EXPECT_EQ(sonar.PointInAperture(p.x(), p.y(), p.z()),
+              std::abs(phi_deg) < 10.0)
+        << phi_deg;
+  }
+}
+
 TEST(SonarModelTest, PixelRoundTripUniform) {
   ExpectPixelRoundTrips(SonarModel(SonarGeometry()));
 }
