@@ -47,6 +47,7 @@ const Flags kSolverFlags = {"beta",
                             "compensation",
                             "photometric_model",
                             "max_iterations",
+                            "reweighted_steps",
                             "linear_solver"};
 const Flags kMotionFlags = {"refine_motion", "motion_prior_rot_deg",
                             "motion_prior_trans_m"};

@@ -53,6 +53,7 @@ bool SolverOptionsFromFlags(ElevationSolverOptions* options,
   options->use_refinement = FLAGS_refine;
   options->sweep.num_hypotheses = FLAGS_sweep_hypotheses;
   options->max_iterations = FLAGS_max_iterations;
+  options->reweighted_steps = FLAGS_reweighted_steps;
   options->photometric_compensation = FLAGS_compensation;
   options->photometric_model = FLAGS_photometric_model;
   std::string why;

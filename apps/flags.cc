@@ -39,6 +39,10 @@ DEFINE_bool(photometric_model, true,
             "Smooth per-source gain field (range x azimuth) fitted robustly "
             "with the elevation; false = the solver before issue 14.");
 DEFINE_int32(max_iterations, 5, "Ceres iterations at most, per pyramid level.");
+DEFINE_bool(reweighted_steps, true,
+            "Steps on the robust L1 terms from their reweighted model (off: "
+            "the Gauss-Newton model of the folded residual, the solver "
+            "before issue 17).");
 DEFINE_string(linear_solver, "eigen_sparse_normal_cholesky",
               "Ceres linear solver: eigen_sparse_normal_cholesky, "
               "sparse_normal_cholesky (SuiteSparse's CHOLMOD) or cgnr.");

@@ -27,6 +27,7 @@ DECLARE_bool(compensation);
 DECLARE_bool(photometric_model);
 DECLARE_string(sweep_cost);
 DECLARE_int32(max_iterations);
+DECLARE_bool(reweighted_steps);
 DECLARE_string(linear_solver);
 
 // The motion refinement (solve, label, diagnose).

@@ -94,6 +94,7 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << " linear_solver=" << ToString(s.linear_solver)
     << " max_iterations=" << s.max_iterations
     << " function_tolerance=" << FormatDouble(s.function_tolerance)
+    << " reweighted_steps=" << s.reweighted_steps
     << " observable_sigma_fraction="
     << FormatDouble(d.observable_sigma_fraction)
     << " degenerate_below=" << FormatDouble(d.degenerate_below)

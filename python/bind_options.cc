@@ -102,6 +102,7 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
             [](const O& o) { return RadToDeg(o.motion_prior_rotation_rad); })
         .Member("motion_prior_trans_m", &O::motion_prior_translation_m)
         .Member("max_iterations", &O::max_iterations)
+        .Member("reweighted_steps", &O::reweighted_steps)
         .Converted<std::string>(
             "linear_solver",
             [](O& o, const std::string& name) {

@@ -493,6 +493,8 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   // evaluation time at 512x128).
   ElevationSolverOptions objective_options = solver_options;
   if (!options.posterior) objective_options.lambda_s = 0.0;
+  // The Laplace approximation needs the cost's own curvature (robust_l1.h).
+  objective_options.reweighted_steps = false;
   ElevationObjective objective(objective_options, data, std::move(index),
                                std::move(phi));
   DataLinearization linearization;

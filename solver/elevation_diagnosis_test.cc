@@ -166,6 +166,9 @@ TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
     ElevationSolverOptions solver_options;
     solver_options.use_warp_cache = per_term == 0;
     solver_options.photometric_model = false;
+    // The expected curvature below is the exact form's, as the diagnosis
+    // builds it (the reweighted form is for the solver's steps).
+    solver_options.reweighted_steps = false;
     DiagnosisOptions options;
     options.posterior = false;
     ElevationDiagnosis diagnosis;
@@ -441,11 +444,13 @@ TEST(ElevationObjectiveTest, SaysWhichDataRowsAreObserved) {
   std::vector<double> phi;
   test_util::UnknownsAtTruth(data, truth, &index, &phi);
   int observed_rows[2] = {0, 0};
+  size_t exact_rows = 0;
   for (int per_term = 0; per_term < 2; ++per_term) {
     ElevationSolverOptions options;
     options.use_ssim = per_term == 0;  // per-pixel: the SSIM rows too
     options.use_warp_cache = per_term == 0;
     options.photometric_model = false;
+    options.reweighted_steps = false;  // the diagnosis's form
     ElevationObjective objective(options, data, index, phi);
     std::vector<double> residuals;
     ceres::CRSMatrix jacobian;
@@ -466,10 +471,31 @@ TEST(ElevationObjectiveTest, SaysWhichDataRowsAreObserved) {
     }
     if (per_term == 0) {
       EXPECT_GT(padding, 0);
+      exact_rows = observed.size();
     } else {
       EXPECT_EQ(padding, 0);
     }
   }
+  // The solver's reweighted form adds one unobserved row per data block,
+  // the constant parts, without derivative.
+  ElevationSolverOptions options;
+  options.photometric_model = false;
+  ElevationObjective objective(options, data, index, phi);
+  std::vector<double> residuals;
+  ceres::CRSMatrix jacobian;
+  ASSERT_TRUE(EvaluateDataRows(&objective, &residuals, &jacobian));
+  const std::vector<uint8_t>& observed = objective.data_row_observed();
+  ASSERT_EQ(observed.size(), residuals.size());
+  EXPECT_EQ(observed.size(), exact_rows + objective.data_blocks().size());
+  int constant_rows = 0;
+  for (size_t row = 0; row < observed.size(); ++row) {
+    if (observed[row] || residuals[row] == 0.0) continue;
+    ++constant_rows;
+    for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
+      EXPECT_EQ(jacobian.values[k], 0.0) << row;
+    }
+  }
+  EXPECT_GT(constant_rows, 0);
   // Per pixel: a photometric and an SSIM row per seen source (fewer SSIM
   // rows: border pixels have no window); per term: one photometric row.
   EXPECT_GT(observed_rows[0], observed_rows[1]);

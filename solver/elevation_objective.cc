@@ -170,6 +170,7 @@ void ElevationObjective::AddPixelDataBlock(int v) {
   PixelDataCost::Weights weights;
   weights.photometric = options_.lambda_r * (1.0 - options_.beta) / k;
   weights.photometric_scale = options_.photometric_l1_scale;
+  weights.reweighted = Reweighted();
   Window window_of{};
   int window = -1;
   if (SsimOn() && CompleteWindow(row, col, &window_of)) {
@@ -197,6 +198,7 @@ void ElevationObjective::AddPixelDataBlock(int v) {
     observed[2 * s] = weights.photometric > 0.0;
     observed[2 * s + 1] = window >= 0 && weights.ssim > 0.0;
   }
+  if (weights.reweighted) observed.push_back(0);  // the constant row
   data_row_observed_.insert(data_row_observed_.end(), observed.begin(),
                             observed.end());
 }
@@ -209,7 +211,7 @@ void ElevationObjective::AddSmoothnessEdges(int v) {
     if (u < 0) continue;
     smoothness_blocks_.push_back(problem_->AddResidualBlock(
         SmoothnessEdgeCost::Create(EdgeWeight(v, u), options_.lambda_s,
-                                   options_.smoothness_l1_scale),
+                                   options_.smoothness_l1_scale, Reweighted()),
         nullptr, &phi_[v], &phi_[u]));
   }
 }

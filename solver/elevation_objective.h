@@ -118,6 +118,11 @@ class ElevationObjective {
   void Finish();
 
   bool SsimOn() const;
+  // The robust L1 terms in the reweighted form (robust_l1.h): the solver's
+  // steps, not with refine_motion (its posterior linearizes the blocks).
+  bool Reweighted() const {
+    return options_.reweighted_steps && !options_.refine_motion;
+  }
   bool UsesPerPixelBlocks() const;
   bool CompleteWindow(int row, int col, Window* window) const;
   // A ScaledLoss(SoftLOneLoss(scale), weight / scale), owned here: the cost

@@ -118,8 +118,16 @@ struct ElevationSolverOptions {
   // before the cost does, so a few iterations suffice
   // (docs/solver_defaults.md).
   int max_iterations = 5;
-  double function_tolerance = 1e-4;  // > 0, relative cost change
-  int num_threads = 2;               // >= 1
+  // A level stops early when an iteration lowers the cost by less than this
+  // share (> 0). With reweighted steps a level reaches this in 2-4
+  // iterations, and the MAE then changes by under 1% (docs/speed.md).
+  double function_tolerance = 1e-3;
+  // Steps on the robust L1 terms from their reweighted (majorizing) model,
+  // robust_l1.h: the same cost, about twice the convergence rate. Off: the
+  // Gauss-Newton model of the folded residual, which overshoots. Not with
+  // refine_motion, whose posterior linearizes the blocks.
+  bool reweighted_steps = true;
+  int num_threads = 2;  // >= 1
   // Optional Ceres context (its thread pool) shared across solves, e.g. one
   // per worker of a labelling pool; not owned. nullptr = Ceres makes one.
   ceres::Context* context = nullptr;

@@ -190,6 +190,9 @@ PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
   }
   ElevationSolverOptions options;
   options.refine_motion = refine;
+  // refine_motion steps on the exact model (ElevationObjective::Reweighted):
+  // the plain solve compared with it does too.
+  options.reweighted_steps = false;
   options.motion_prior_rotation_rad *= prior_scale;
   options.motion_prior_translation_m *= prior_scale;
   ElevationSolution solution;

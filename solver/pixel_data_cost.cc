@@ -3,6 +3,7 @@
 #include <ceres/jet.h>
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "solver/robust_l1.h"
@@ -22,7 +23,7 @@ PixelDataCost::PixelDataCost(const WarpCache* cache, int pixel,
       target_intensity_(target_intensity),
       window_target_(window_target),
       weights_(weights) {
-  set_num_residuals(2 * cache_->num_sources());
+  set_num_residuals(2 * cache_->num_sources() + (weights.reweighted ? 1 : 0));
   mutable_parameter_block_sizes()->push_back(1);
 }
 
@@ -34,13 +35,19 @@ bool PixelDataCost::Evaluate(double const* const* /*parameters*/,
       jacobians != nullptr && jacobians[0] != nullptr ? jacobians[0] : nullptr;
   if (jacobian != nullptr) std::fill(jacobian, jacobian + n, 0.0);
   using Jet1 = ceres::Jet<double, 1>;
+  double constant_squares = 0.0;
   for (const int s : seen_) {
     if (weights_.photometric > 0.0) {
       const int slot = cache_->Slot(pixel_, s);
       Jet1 e(target_intensity_ - cache_->intensity(slot), 0);
       e.v[0] = -cache_->derivative(slot);
-      const Jet1 f =
-          RobustL1Residual(e, weights_.photometric, weights_.photometric_scale);
+      double constant = 0.0;
+      const Jet1 f = weights_.reweighted
+                         ? RobustL1Split(e, weights_.photometric,
+                                         weights_.photometric_scale, &constant)
+                         : RobustL1Residual(e, weights_.photometric,
+                                            weights_.photometric_scale);
+      constant_squares += constant * constant;
       residuals[2 * s] = f.a;
       if (jacobian != nullptr) jacobian[2 * s] = f.v[0];
     }
@@ -60,6 +67,7 @@ bool PixelDataCost::Evaluate(double const* const* /*parameters*/,
       if (jacobian != nullptr) jacobian[2 * s + 1] = r.v[0];
     }
   }
+  if (weights_.reweighted) residuals[n - 1] = std::sqrt(constant_squares);
   return true;
 }
 
@@ -69,6 +77,7 @@ void PixelDataCost::TermCosts(double* photometric, double* ssim) const {
   Evaluate(parameters, r.data(), nullptr);
   *photometric = 0.0;
   *ssim = 0.0;
+  if (weights_.reweighted) *photometric += 0.5 * r.back() * r.back();
   for (const int s : seen_) {
     *photometric += 0.5 * r[2 * s] * r[2 * s];
     if (window_ >= 0 && weights_.ssim > 0.0) {

@@ -6,9 +6,11 @@
 // evaluation); the L1 is folded into the residual (robust_l1.h), as a block
 // can hold only one ceres::LossFunction.
 //
-// Residuals: 2 per source, [photometric_s, ssim_s], s = 0..S-1; a source
-// that does not see the pixel, or a pixel without a complete window,
-// contributes zero residuals with zero derivatives.
+// Residuals: 2 per source, [photometric_s, ssim_s], s = 0..S-1, and with
+// Weights::reweighted one more, the photometric terms' constant parts
+// √(Σ_s f₀²) (no derivative); a source that does not see the pixel, or a
+// pixel without a complete window, contributes zero residuals with zero
+// derivatives.
 #ifndef FLS3D_SOLVER_PIXEL_DATA_COST_H_
 #define FLS3D_SOLVER_PIXEL_DATA_COST_H_
 
@@ -27,6 +29,9 @@ class PixelDataCost : public ceres::CostFunction {
     double photometric = 0.0;  // w of the robust L1, e.g. λ_r (1 - β) / k
     double photometric_scale = 0.01;  // [intensity], > 0
     double ssim = 0.0;                // w of sqrt(w (1 - SSIM) + ε²)
+    // The photometric L1 in the reweighted form of robust_l1.h (for the
+    // solver's steps): one more residual, last, holds the constant parts.
+    bool reweighted = false;
   };
 
   // `pixel`: index into the cache's pixel list; `seen`: the sources seeing

@@ -138,5 +138,53 @@ TEST_F(PixelDataCostTest, JacobianMatchesCentralDifferences) {
   }
 }
 
+// The reweighted block (the solver's steps): one more residual, and the same
+// cost ½‖r‖² and gradient Jᵀr as the exact block, at points with small and
+// large photometric errors.
+TEST_F(PixelDataCostTest, ReweightedBlockHasTheSameCostAndGradient) {
+  for (const double offset : {0.0005, 0.003, 0.02}) {
+    double phi = truth_(30, 16) + offset;
+    std::vector<WarpCache::Pixel> pixels;
+    for (int m = 0; m < 9; ++m) pixels.push_back({rows_[m], cols_[m], &phi});
+    WarpCache cache(&warps_, &images_, pixels, 1);
+    cache.EnableWindows({window_});
+    cache.Update();
+    PixelDataCost::Weights weights;
+    weights.photometric = 1.4;
+    weights.photometric_scale = 0.01;
+    weights.ssim = 0.6;
+    const PixelDataCost exact(&cache, 4, {0, 1}, target_[4], 0, target_,
+                              weights);
+    weights.reweighted = true;
+    const PixelDataCost split(&cache, 4, {0, 1}, target_[4], 0, target_,
+                              weights);
+    ASSERT_EQ(split.num_residuals(), exact.num_residuals() + 1);
+    const double* one[] = {&phi};
+    auto cost_and_gradient = [&](const PixelDataCost& c, double* cost,
+                                 double* gradient) {
+      std::vector<double> r(c.num_residuals()), j(c.num_residuals());
+      double* jacobians[] = {j.data()};
+      ASSERT_TRUE(c.Evaluate(one, r.data(), jacobians));
+      *cost = *gradient = 0.0;
+      for (size_t k = 0; k < r.size(); ++k) {
+        *cost += 0.5 * r[k] * r[k];
+        *gradient += r[k] * j[k];
+      }
+    };
+    double cost_exact, gradient_exact, cost_split, gradient_split;
+    cost_and_gradient(exact, &cost_exact, &gradient_exact);
+    cost_and_gradient(split, &cost_split, &gradient_split);
+    EXPECT_NEAR(cost_split, cost_exact, 1e-12 * (1.0 + cost_exact));
+    EXPECT_NEAR(gradient_split, gradient_exact,
+                1e-9 * (1.0 + std::abs(gradient_exact)))
+        << offset;
+    double photometric_exact, ssim_exact, photometric_split, ssim_split;
+    exact.TermCosts(&photometric_exact, &ssim_exact);
+    split.TermCosts(&photometric_split, &ssim_split);
+    EXPECT_NEAR(photometric_split, photometric_exact, 1e-12);
+    EXPECT_DOUBLE_EQ(ssim_split, ssim_exact);
+  }
+}
+
 }  // namespace
 }  // namespace fls3d

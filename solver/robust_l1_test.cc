@@ -51,5 +51,37 @@ TEST(RobustL1Test, JetDerivativeMatchesCentralDifferences) {
               1e-12);
 }
 
+// The reweighted form: the same cost, the cost's exact gradient, and a
+// Gauss-Newton step that moves a linear residual to 0 (the exact form's
+// lands at -r above the scale).
+TEST(RobustL1Test, SplitFormKeepsCostAndGradientAndStepsToTheRoot) {
+  using Jet = ceres::Jet<double, 1>;
+  for (const double w : {0.5, 1.4}) {
+    for (const double a : {1e-3, 0.01}) {
+      for (const double r : {-0.3, -0.01, -1e-3, 0.0, 2e-3, 0.04, 1.0}) {
+        double constant;
+        const Jet moving = RobustL1Split(Jet(r, 0), w, a, &constant);
+        EXPECT_NEAR(0.5 * (moving.a * moving.a + constant * constant),
+                    RobustL1Cost(r, w, a), 1e-12 * (1.0 + std::abs(r)));
+        const double h = 1e-7;
+        const double gradient =
+            (RobustL1Cost(r + h, w, a) - RobustL1Cost(r - h, w, a)) / (2 * h);
+        EXPECT_NEAR(moving.a * moving.v[0], gradient,
+                    1e-5 * (1.0 + std::abs(gradient)))
+            << r;
+        if (r == 0.0) continue;
+        // r(x) = 2 (r + x): the step -f₁ / (∂f₁/∂x) reaches the root -r.
+        const Jet linear = RobustL1Split(Jet(r, 0) * 2.0, w, a, &constant);
+        EXPECT_NEAR(-linear.a / linear.v[0], -r, 1e-12 * (1.0 + std::abs(r)));
+        // The exact form's step goes about twice as far above the scale.
+        const Jet exact = RobustL1Residual(Jet(r, 0) * 2.0, w, a);
+        if (std::abs(r) > 10 * a) {
+          EXPECT_GT(std::abs(exact.a / exact.v[0]), 1.5 * std::abs(r)) << r;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -58,16 +58,46 @@ struct SmoothnessEdgeCost {
     return true;
   }
 
+  // `reweighted`: the reweighted form of robust_l1.h for the solver's steps
+  // (two residuals), else the exact one.
   static ceres::CostFunction* Create(double edge_weight, double lambda_s,
-                                     double scale) {
-    return new ceres::AutoDiffCostFunction<SmoothnessEdgeCost, 1, 1, 1>(
-        new SmoothnessEdgeCost(edge_weight, lambda_s, scale));
-  }
+                                     double scale, bool reweighted = false);
 
   double edge_weight;  // EdgeWeight(...) / aperture [1/rad]
   double lambda_s;     // λ_s
   double scale;        // loss scale [aperture fraction]
 };
+
+// The same edge in the reweighted form (RobustL1Split): residuals
+// [f₁, f₀], the same cost.
+struct SmoothnessEdgeSplitCost {
+  explicit SmoothnessEdgeSplitCost(const SmoothnessEdgeCost& edge)
+      : edge(edge) {}
+
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* residual) const {
+    double constant;
+    residual[0] = RobustL1Split(T(edge.edge_weight) * (a[0] - b[0]),
+                                edge.lambda_s, edge.scale, &constant);
+    residual[1] = T(constant);
+    return true;
+  }
+
+  SmoothnessEdgeCost edge;
+};
+
+inline ceres::CostFunction* SmoothnessEdgeCost::Create(double edge_weight,
+                                                       double lambda_s,
+                                                       double scale,
+                                                       bool reweighted) {
+  const SmoothnessEdgeCost edge(edge_weight, lambda_s, scale);
+  if (reweighted) {
+    return new ceres::AutoDiffCostFunction<SmoothnessEdgeSplitCost, 2, 1, 1>(
+        new SmoothnessEdgeSplitCost(edge));
+  }
+  return new ceres::AutoDiffCostFunction<SmoothnessEdgeCost, 1, 1, 1>(
+      new SmoothnessEdgeCost(edge));
+}
 
 }  // namespace fls3d
 

@@ -46,5 +46,29 @@ TEST(SmoothnessCostTest, EdgeIsTheRobustL1OfThePair) {
   EXPECT_TRUE(test_util::GradientsMatch(*heavier, {p, a}, 1e-7));
 }
 
+// The reweighted edge (the solver's steps): the exact edge's cost and
+// gradient Jᵀr at every point, from two residuals.
+TEST(SmoothnessCostTest, ReweightedEdgeHasTheSameCostAndGradient) {
+  std::unique_ptr<ceres::CostFunction> exact(
+      SmoothnessEdgeCost::Create(0.7, 1.5, 4e-3));
+  std::unique_ptr<ceres::CostFunction> split(
+      SmoothnessEdgeCost::Create(0.7, 1.5, 4e-3, /*reweighted=*/true));
+  ASSERT_EQ(split->num_residuals(), 2);
+  for (const double b : {-0.06, 0.049, 0.05, 0.0502, 0.09}) {
+    const double a = 0.05;
+    const double* params[] = {&a, &b};
+    double r1, ja[1], jb[1];
+    double* j1[] = {ja, jb};
+    ASSERT_TRUE(exact->Evaluate(params, &r1, j1));
+    double r2[2], ja2[2], jb2[2];
+    double* j2[] = {ja2, jb2};
+    ASSERT_TRUE(split->Evaluate(params, r2, j2));
+    EXPECT_NEAR(0.5 * (r2[0] * r2[0] + r2[1] * r2[1]), 0.5 * r1 * r1, 1e-14);
+    EXPECT_NEAR(r2[0] * ja2[0] + r2[1] * ja2[1], r1 * ja[0], 1e-10) << b;
+    EXPECT_NEAR(r2[0] * jb2[0] + r2[1] * jb2[1], r1 * jb[0], 1e-10) << b;
+    EXPECT_EQ(ja2[1], 0.0);  // the constant part
+  }
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -107,6 +107,7 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("", "linear_solver", o.linear_solver);  // its name (ToString)
   visit("", "max_iterations", o.max_iterations);
   visit("", "function_tolerance", o.function_tolerance);
+  visit("", "reweighted_steps", o.reweighted_steps);
   visit("", "refine_motion", o.refine_motion);
   visit("", "motion_prior_rotation_rad", o.motion_prior_rotation_rad);
   visit("", "motion_prior_translation_m", o.motion_prior_translation_m);
