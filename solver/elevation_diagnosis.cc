@@ -9,6 +9,8 @@
 #include <limits>
 
 #include "solver/elevation_objective.h"
+#include "solver/elevation_pyramid.h"
+#include "solver/gain_field.h"
 #include "solver/photometric_fit.h"
 #include "solver/residual_noise.h"
 #include "solver/selected_inversion.h"
@@ -151,9 +153,11 @@ bool PosteriorSigma(const Eigen::SparseMatrix<double>& smoothness,
                     double smoothness_weight, double smoothness_scale,
                     const std::vector<double>& cost_information,
                     const std::vector<double>& sigma_data,
-                    const ResidualNoise& noise, const std::vector<double>& phi,
-                    double bound, ElevationDiagnosis* diagnosis,
-                    std::vector<double>* sigma, std::string* error) {
+                    const ResidualNoise& noise,
+                    const std::vector<double>& discrepancy,
+                    const std::vector<double>& phi, double bound,
+                    ElevationDiagnosis* diagnosis, std::vector<double>* sigma,
+                    std::string* error) {
   const int n = static_cast<int>(phi.size());
   const double temperature = PosteriorTemperature(cost_information, noise);
   diagnosis->posterior_temperature = temperature;
@@ -193,9 +197,108 @@ bool PosteriorSigma(const Eigen::SparseMatrix<double>& smoothness,
             : 1.0 / (std::max(mean_information, min_information) * pooled);
     double variance = PoolingInflation(noise, num_pooled) * pooled;
     if (own > 0.0) variance = std::min(variance, 1.0 / own);
+    // The model error the two scales disagree by, on top of the noise's.
+    if (!discrepancy.empty()) variance += discrepancy[v] * discrepancy[v];
     (*sigma)[v] = std::sqrt(BoundedMeanSquare(phi[v], variance, -bound, bound));
   }
   return true;
+}
+
+// The Ceres options of the coarse level's refinement: the solver's
+// trust region and linear solver (elevation_solver.cc's CeresOptions).
+ceres::Solver::Options CoarseRefinement(const ElevationSolverOptions& options,
+                                        int iterations) {
+  ceres::Solver::Options ceres_options;
+  ceres_options.minimizer_type = ceres::TRUST_REGION;
+  ceres_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  switch (options.linear_solver) {
+    case LinearSolver::kEigenSparseNormalCholesky:
+      ceres_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      ceres_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      break;
+    case LinearSolver::kCgnr:
+      ceres_options.linear_solver_type = ceres::CGNR;
+      ceres_options.preconditioner_type = ceres::JACOBI;
+      break;
+    case LinearSolver::kSparseNormalCholesky:
+      ceres_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      ceres_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      break;
+  }
+  ceres_options.max_num_iterations = iterations;
+  ceres_options.function_tolerance = options.function_tolerance;
+  ceres_options.max_num_line_search_step_size_iterations = 0;
+  ceres_options.num_threads = options.num_threads;
+  ceres_options.logging_type = ceres::SILENT;
+  return ceres_options;
+}
+
+// The scales' discrepancy d (elevation_diagnosis.h) per unknown: φ̂ minus
+// the coarse level's optimum near φ̂, upsampled; 0 where the coarse level
+// has no estimate, and everywhere when the problem is too small to halve.
+std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
+                                     int iterations,
+                                     const ElevationProblemData& data,
+                                     const UnknownIndex& index,
+                                     const std::vector<double>& phi) {
+  std::vector<double> discrepancy(phi.size(), 0.0);
+  CoarseProblem coarse;
+  if (!HalveProblem(data, &coarse)) return discrepancy;
+  const int rows = coarse.data.target.rows(), cols = coarse.data.target.cols();
+  const double bound = coarse.data.sonar->max_elevation_rad();
+  // The coarse start: φ̂'s mean over each coarse pixel's 2x2 block.
+  UnknownIndex coarse_index(rows, cols);
+  std::vector<double> coarse_phi;
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const size_t q = static_cast<size_t>(i) * cols + j;
+      if (!coarse.data.mask[q]) continue;
+      double sum = 0.0;
+      int count = 0;
+      for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) {
+          const int v =
+              index[static_cast<size_t>(2 * i + a) * index.cols() + 2 * j + b];
+          if (v >= 0) sum += phi[v], ++count;
+        }
+      }
+      if (count == 0) continue;
+      coarse_index.Add(q);
+      coarse_phi.push_back(std::clamp(sum / count, -bound, bound));
+    }
+  }
+  if (coarse_phi.empty()) return discrepancy;
+  ElevationSolverOptions coarse_options = options;
+  coarse_options.refine_motion = false;
+  ElevationObjective objective(coarse_options, coarse.data,
+                               std::move(coarse_index), std::move(coarse_phi));
+  // The gains fitted at the level's start, as the solver does.
+  if (coarse_options.photometric_compensation) objective.FitCompensation();
+  if (coarse_options.photometric_model) {
+    std::vector<GainField> gain_fields;
+    FitGainFields(coarse_options.gain_field, coarse.data, objective.warps(),
+                  &objective.cache(), &gain_fields);
+  }
+  if (iterations > 0) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(CoarseRefinement(coarse_options, iterations),
+                 &objective.problem(), &summary);
+  }
+  Image coarse_map(rows, cols, std::numeric_limits<float>::quiet_NaN());
+  for (int v = 0; v < objective.index().num_unknowns(); ++v) {
+    const double value = objective.phi()[v];
+    if (std::isfinite(value)) {
+      coarse_map.data()[objective.index().pixel(v)] =
+          static_cast<float>(std::clamp(value, -bound, bound));
+    }
+  }
+  const Image upsampled =
+      UpsampleElevation(coarse_map, index.rows(), index.cols());
+  for (int v = 0; v < index.num_unknowns(); ++v) {
+    const double up = upsampled.data()[index.pixel(v)];
+    if (std::isfinite(up)) discrepancy[v] = phi[v] - up;
+  }
+  return discrepancy;
 }
 
 }  // namespace
@@ -255,6 +358,11 @@ bool DiagnosisOptions::Check(std::string* error) const {
   if (!(effective_from >= degenerate_below && effective_from <= 1.0)) {
     return Fail(error, "effective_from = " + Num(effective_from) +
                            " must be in [degenerate_below, 1]");
+  }
+  if (scale_discrepancy_iterations < 0) {
+    return Fail(error, "scale_discrepancy_iterations = " +
+                           std::to_string(scale_discrepancy_iterations) +
+                           " must be >= 0");
   }
   return true;
 }
@@ -520,13 +628,27 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
     if (!SmoothnessAtZero(&objective, &smoothness_at_zero)) {
       return Fail(error, "the smoothness could not be evaluated");
     }
+    // The scales' discrepancy, where the data inform the posterior at all
+    // (a degenerate frame's σ is the bounds' prior).
+    std::vector<double> discrepancy;
+    if (options.scale_discrepancy && !diagnosis->degenerate) {
+      const double discrepancy_start = Now();
+      discrepancy =
+          ScaleDiscrepancy(solver_options, options.scale_discrepancy_iterations,
+                           data, objective.index(), objective.phi());
+      diagnosis->scale_discrepancy_rad =
+          ToImage(objective.index(), discrepancy);
+      diagnosis->scale_discrepancy_seconds = Now() - discrepancy_start;
+    }
     if (!PosteriorSigma(smoothness_at_zero, solver_options.lambda_s,
                         solver_options.smoothness_l1_scale,
                         linearization.information, sigma_data, noise,
-                        objective.phi(), bound, diagnosis, &sigma, error)) {
+                        discrepancy, objective.phi(), bound, diagnosis, &sigma,
+                        error)) {
       return false;
     }
-    diagnosis->inversion_seconds = Now() - inversion_start;
+    diagnosis->inversion_seconds =
+        Now() - inversion_start - diagnosis->scale_discrepancy_seconds;
     diagnosis->median_sigma_rad = MedianWithoutNaN(sigma);
   }
   diagnosis->sigma_data_rad = ToImage(objective.index(), sigma_data);

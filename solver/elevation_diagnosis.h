@@ -32,6 +32,17 @@
 //     independent; with correlated scores it is worth F(√N_p) times less
 //     (and pooling never leaves a pixel less certain than its own data:
 //     v_p ≤ 1 / D_p).
+//     The scales' discrepancy (scale_discrepancy): the noise is not the
+//     only error. The solver's optimum is off by a smooth model error that
+//     both sources share (the renderer integrates each range cell over the
+//     elevation aperture, the warp takes one elevation per pixel), which no
+//     statistic of the residuals at φ̂ reveals (docs/sigma.md). The same
+//     cost on the problem halved (elevation_pyramid.h: 2x2 means, the
+//     coarser resolution cells) sees a different model error; its optimum
+//     near φ̂ (started from φ̂'s 2x2 means, refined a few times), upsampled,
+//     differs from φ̂ by d_p, and the variance gains d_p² (the mean square
+//     error = variance + model error², with d_p the model error's size at
+//     that pixel as the frame itself measures it).
 //     The bounds then enter as a uniform prior (BoundedMeanSquare): where
 //     the data cannot tell, σ is the RMS distance from φ̂ to a point
 //     uniform in the aperture, up to aperture / √3 at a bound.
@@ -79,6 +90,15 @@ struct DiagnosisOptions {
   // Also the posterior σ of the full problem (selected inversion); off =
   // σ_data only (the fast screening of `fls3d filter`).
   bool posterior = true;
+  // The posterior σ also counts the model error the two scales of the
+  // solver's pyramid disagree by (the header's "scales' discrepancy"); off
+  // = the Laplace approximation alone. The coarse level is refined
+  // scale_discrepancy_iterations >= 0 times from φ̂. Off by default: it
+  // meets issue 15's coverage targets on 11 of 13 effective frames (5
+  // without) but costs 22% more instructions per diagnosis, over the
+  // budget of today's diagnose time (docs/sigma.md has both).
+  bool scale_discrepancy = false;
+  int scale_discrepancy_iterations = 2;
 
   bool Check(std::string* error) const;
 };
@@ -110,9 +130,13 @@ struct ElevationDiagnosis {
   double posterior_temperature = 0.0;
   double median_sigma_data_rad = 0.0;  // over solved pixels (inf counts)
   double median_sigma_rad = 0.0;
+  // The scales' discrepancy d [rad] (NaN where not solved; empty when not
+  // computed: off, no posterior, or a degenerate frame).
+  Image scale_discrepancy_rad;
   int64_t factor_nonzeros = 0;  // of the posterior's Cholesky factor
   double evaluate_seconds = 0.0;
   double inversion_seconds = 0.0;
+  double scale_discrepancy_seconds = 0.0;
   double total_seconds = 0.0;
 };
 

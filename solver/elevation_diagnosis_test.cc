@@ -68,6 +68,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   Image truth;
   NoisyRollScene(sonar, 3, &data, &truth);
   DiagnosisOptions options;
+  options.scale_discrepancy = false;  // its own test below
   ElevationSolverOptions solver_options;
   ElevationDiagnosis diagnosis;
   std::string error;
@@ -383,6 +384,76 @@ TEST(ElevationDiagnosisTest, RollIsObservableSwayIsDegenerate) {
   }
 }
 
+// The scales' discrepancy adds d² to the Laplace approximation's variance:
+// σ² = σ_Laplace² + d² where the bounds are far, never less than without
+// it; d is the solution minus the coarse level's optimum near it, finite
+// on the solved pixels, and not computed on a degenerate frame.
+TEST(ElevationDiagnosisTest, ScaleDiscrepancyAddsTheScalesModelError) {
+  const SonarModel sonar(Geometry(48, 24));
+  ElevationProblemData data;
+  Image truth;
+  NoisyRollScene(sonar, 5, &data, &truth);
+  ElevationSolverOptions solver_options;
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string error;
+  ASSERT_TRUE(SolveElevation(solver_options, data, &solution, &summary, &error))
+      << error;
+  DiagnosisOptions options, without = options;
+  options.scale_discrepancy = true;
+  without.scale_discrepancy = false;
+  ElevationDiagnosis with_d, without_d;
+  ASSERT_TRUE(DiagnoseElevation(options, solver_options, data,
+                                solution.elevation_rad, &with_d, &error))
+      << error;
+  ASSERT_TRUE(DiagnoseElevation(without, solver_options, data,
+                                solution.elevation_rad, &without_d, &error))
+      << error;
+  ASSERT_FALSE(with_d.degenerate);
+  EXPECT_TRUE(without_d.scale_discrepancy_rad.empty());
+  ASSERT_EQ(with_d.scale_discrepancy_rad.size(), truth.size());
+  const double bound = sonar.max_elevation_rad();
+  int checked = 0, nonzero = 0;
+  for (size_t p = 0; p < truth.size(); ++p) {
+    const double phi = solution.elevation_rad.data()[p];
+    const double d = with_d.scale_discrepancy_rad.data()[p];
+    if (!std::isfinite(phi)) {
+      EXPECT_TRUE(std::isnan(d)) << p;
+      continue;
+    }
+    ASSERT_TRUE(std::isfinite(d)) << p;
+    nonzero += d != 0.0;
+    const double s = with_d.sigma_rad.data()[p];
+    const double s0 = without_d.sigma_rad.data()[p];
+    EXPECT_GE(s, s0 * (1.0 - 1e-6)) << p;
+    // The Laplace variance v behind s0 (BoundedMeanSquare increases with
+    // it; bisection in log v), then the bounded mean square of v + d².
+    double lo = 1e-12, hi = 1e3;
+    for (int k = 0; k < 200; ++k) {
+      const double mid = std::sqrt(lo * hi);
+      (BoundedMeanSquare(phi, mid, -bound, bound) < s0 * s0 ? lo : hi) = mid;
+    }
+    const double expected =
+        std::sqrt(BoundedMeanSquare(phi, lo + d * d, -bound, bound));
+    EXPECT_NEAR(s, expected, 1e-3 * expected) << p;
+    ++checked;
+  }
+  EXPECT_EQ(checked, with_d.num_solved_pixels);
+  EXPECT_GT(nonzero, checked / 2);
+
+  // A sway: degenerate, σ the bounds' prior, no discrepancy computed.
+  Twist sway;
+  sway.translation_m.y() = 0.1;
+  ElevationProblemData sway_data;
+  test_util::MakePlaneTriplet(sonar, sway, &sway_data, &truth);
+  ElevationDiagnosis sway_diagnosis;
+  ASSERT_TRUE(DiagnoseElevation(options, solver_options, sway_data, truth,
+                                &sway_diagnosis, &error))
+      << error;
+  EXPECT_TRUE(sway_diagnosis.degenerate);
+  EXPECT_TRUE(sway_diagnosis.scale_discrepancy_rad.empty());
+}
+
 TEST(ElevationDiagnosisTest, BadInputNamesTheField) {
   const SonarModel sonar(Geometry(24, 12));
   ElevationProblemData data;
@@ -400,6 +471,11 @@ TEST(ElevationDiagnosisTest, BadInputNamesTheField) {
   EXPECT_FALSE(DiagnoseElevation(options, ElevationSolverOptions(), data, truth,
                                  &diagnosis, &error));
   EXPECT_NE(error.find("effective_from"), std::string::npos);
+  options = DiagnosisOptions();
+  options.scale_discrepancy_iterations = -1;
+  EXPECT_FALSE(DiagnoseElevation(options, ElevationSolverOptions(), data, truth,
+                                 &diagnosis, &error));
+  EXPECT_NE(error.find("scale_discrepancy_iterations"), std::string::npos);
   EXPECT_FALSE(DiagnoseElevation(DiagnosisOptions(), ElevationSolverOptions(),
                                  data, Image(3, 3, 0.0f), &diagnosis, &error));
   EXPECT_NE(error.find("3x3"), std::string::npos) << error;
