@@ -154,6 +154,11 @@ bool ElevationSolverOptions::Check(std::string* error) const {
     return Fail(error, "motion_prior_weight = " + Num(motion_prior_weight) +
                            " must be > 0");
   }
+  if (motion_alignment_iterations < 0) {
+    return Fail(error, "motion_alignment_iterations = " +
+                           std::to_string(motion_alignment_iterations) +
+                           " must be >= 0");
+  }
   if (num_threads < 1) {
     return Fail(error, "num_threads = " + std::to_string(num_threads) +
                            " must be >= 1");
@@ -448,8 +453,8 @@ bool SolveLevel(const ElevationSolverOptions& options,
     FitGainFields(options.gain_field, data, objective.warps(),
                   &objective.cache(), &gain_fields);
   }
-  if (options.refine_motion && options.calibrate_motion_prior) {
-    CalibrateMotionPrior(&objective);
+  if (options.refine_motion) {
+    PrepareMotionRefinement(options, !coarse.motion.empty(), &objective);
   }
   summary->num_parameters = static_cast<int>(objective.phi().size());
   summary->num_residual_blocks = objective.problem().NumResidualBlocks();

@@ -142,6 +142,18 @@ struct ElevationSolverOptions {
   // every pyramid level's start (motion_prior_weight.h), so that the prior
   // and the data are weighed as the likelihoods they stand for.
   bool calibrate_motion_prior = true;
+  // With calibrate_motion_prior: before the weight is measured at a level,
+  // align the motions alone (the elevation held, the prior at unit weight)
+  // for this many Levenberg-Marquardt iterations, so that the pose errors'
+  // smooth misfit no longer inflates F s². 0 = measure at the level's start
+  // (motion_prior_weight.h).
+  int motion_alignment_iterations = 0;
+  // True: the aligned motions start the level's refinement; false: they
+  // only set the weight, and the level starts from its given motions.
+  bool motion_alignment_starts_level = true;
+  // Refine the motions at the coarsest pyramid level only; the finer levels
+  // hold them at that level's solution (motion_prior_weight.h).
+  bool motion_coarsest_level_only = false;
 
   bool Check(std::string* error) const;
 };

@@ -66,6 +66,38 @@ bool JointJacobian(ElevationObjective* objective,
   return true;
 }
 
+// ElevationErrorFromMotion from A (n x 6 S) and S⁻¹.
+void ElevationErrorOf(const Eigen::MatrixXd& a, const Eigen::MatrixXd& marginal,
+                      int num_sources, ElevationErrorFromMotion* out) {
+  const int n = static_cast<int>(a.rows());
+  const double mean_abs = std::sqrt(2.0 / 3.14159265358979323846);
+  const Eigen::MatrixXd a_marginal = a * marginal;
+  out->sigma_rad.resize(n);
+  double sum = 0.0;
+  for (int v = 0; v < n; ++v) {
+    out->sigma_rad[v] =
+        std::sqrt(std::max(0.0, a_marginal.row(v).dot(a.row(v))));
+    sum += out->sigma_rad[v];
+  }
+  out->mean_abs_error_rad = n > 0 ? mean_abs * sum / n : 0.0;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::MatrixXd a_k(n, num_sources), m_k(num_sources, num_sources);
+    for (int s = 0; s < num_sources; ++s) {
+      a_k.col(s) = a.col(6 * s + k);
+      for (int u = 0; u < num_sources; ++u) {
+        m_k(s, u) = marginal(6 * s + k, 6 * u + k);
+      }
+    }
+    const Eigen::MatrixXd am = a_k * m_k;
+    double sum_k = 0.0;
+    for (int v = 0; v < n; ++v) {
+      sum_k += std::sqrt(std::max(0.0, am.row(v).dot(a_k.row(v))));
+    }
+    out->mean_abs_error_of_component_rad[k] =
+        n > 0 ? mean_abs * sum_k / n : 0.0;
+  }
+}
+
 // Each source's σ from the joint precision `h` (n elevations, then 6 per
 // source) with its navigation prior added: marginal (by the Schur
 // complement of H_φφ), given the elevation, and the correlation between.
@@ -98,9 +130,10 @@ bool MotionSigmas(const Eigen::SparseMatrix<double>& h,
         "the elevation block of the joint Hessian is not positive definite";
     return false;
   }
-  const Eigen::MatrixXd schur =
-      h_xi - h_phi_xi.transpose() * cholesky.solve(h_phi_xi);
+  const Eigen::MatrixXd a = cholesky.solve(h_phi_xi);  // H_φφ⁻¹ H_φξ
+  const Eigen::MatrixXd schur = h_xi - h_phi_xi.transpose() * a;
   const Eigen::MatrixXd marginal = schur.inverse();
+  ElevationErrorOf(a, marginal, num_sources, &posterior->elevation_error);
   const Eigen::MatrixXd given = h_xi.inverse();
   for (int s = 0; s < num_sources; ++s) {
     SourceMotionPosterior& source = posterior->sources[s];
@@ -125,7 +158,18 @@ bool MotionPosteriorOf(ElevationObjective* objective, double variance_inflation,
   *posterior = MotionPosterior();
   Eigen::SparseMatrix<double> j;
   double s2 = 0.0;
-  if (!JointJacobian(objective, &j, &s2)) {
+  // Motions held constant (motion_coarsest_level_only) are linearized too:
+  // their σ is what the images and the prior leave.
+  std::vector<double*> held;
+  for (MotionBlock& b : objective->motion_blocks()) {
+    if (objective->problem().IsParameterBlockConstant(b.data())) {
+      held.push_back(b.data());
+      objective->problem().SetParameterBlockVariable(b.data());
+    }
+  }
+  const bool evaluated = JointJacobian(objective, &j, &s2);
+  for (double* b : held) objective->problem().SetParameterBlockConstant(b);
+  if (!evaluated) {
     *error = "the cost could not be evaluated at the solution";
     return false;
   }

@@ -71,4 +71,53 @@ MotionPriorWeights CalibrateMotionPrior(ElevationObjective* objective) {
   return weights;
 }
 
+void AlignMotions(const ElevationSolverOptions& options, int iterations,
+                  ElevationObjective* objective) {
+  if (iterations <= 0) return;
+  ceres::Problem& problem = objective->problem();
+  for (double& v : objective->phi()) problem.SetParameterBlockConstant(&v);
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // 6 unknowns per source, each row touching one or two of them.
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  solver_options.max_num_iterations = iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.num_threads = options.num_threads;
+  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  for (double& v : objective->phi()) problem.SetParameterBlockVariable(&v);
+  VLOG(1) << "motion alignment (" << objective->data().target.rows() << "x"
+          << objective->data().target.cols() << "): cost "
+          << summary.initial_cost << " -> " << summary.final_cost << " in "
+          << summary.iterations.size() << " iterations";
+}
+
+void PrepareMotionRefinement(const ElevationSolverOptions& options,
+                             bool from_coarser_level,
+                             ElevationObjective* objective) {
+  if (options.motion_coarsest_level_only && from_coarser_level) {
+    for (MotionBlock& block : objective->motion_blocks()) {
+      objective->problem().SetParameterBlockConstant(block.data());
+    }
+    return;
+  }
+  if (!options.calibrate_motion_prior) return;
+  if (options.motion_alignment_iterations > 0) {
+    // Under the unit weight: a weight measured now would be the inflated one
+    // the alignment is there to avoid.
+    const std::vector<MotionBlock> start = objective->motion_blocks();
+    objective->SetMotionPriorWeights(std::vector<double>(start.size(), 1.0));
+    AlignMotions(options, options.motion_alignment_iterations, objective);
+    CalibrateMotionPrior(objective);
+    if (!options.motion_alignment_starts_level) {
+      objective->motion_blocks() = start;
+      objective->cache().Update();
+    }
+    return;
+  }
+  CalibrateMotionPrior(objective);
+}
+
 }  // namespace fls3d

@@ -43,6 +43,25 @@ MotionPriorWeights MeasureMotionPriorWeights(ElevationObjective* objective);
 // Measures the weights and sets them on the objective's priors.
 MotionPriorWeights CalibrateMotionPrior(ElevationObjective* objective);
 
+// The motions alone, the elevation held, refined for `iterations`
+// Levenberg-Marquardt steps under the priors as they are weighted now
+// (options: threads and context). With the elevation known the images see
+// every motion component, the ones the elevation's scale and offset absorb
+// too (motion_posterior.h), so this fits the motions to the start
+// elevations, the misfit the pose errors add to the residuals goes, and
+// F s² measured afterwards is the data's, not the navigation's.
+void AlignMotions(const ElevationSolverOptions& options, int iterations,
+                  ElevationObjective* objective);
+
+// What a level does to its motion blocks before the refinement
+// (elevation_solver.cc): with options.motion_coarsest_level_only and a
+// coarser level's motions as the start (`from_coarser_level`), holds them
+// constant; otherwise aligns them (motion_alignment_iterations > 0) and
+// measures the weights (calibrate_motion_prior).
+void PrepareMotionRefinement(const ElevationSolverOptions& options,
+                             bool from_coarser_level,
+                             ElevationObjective* objective);
+
 }  // namespace fls3d
 
 #endif  // FLS3D_SOLVER_MOTION_PRIOR_WEIGHT_H_

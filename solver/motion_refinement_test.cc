@@ -12,6 +12,8 @@
 #include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
 #include "solver/motion_block.h"
+#include "solver/motion_posterior.h"
+#include "solver/motion_prior_weight.h"
 #include "test_support/test_scene.h"
 
 namespace fls3d {
@@ -240,6 +242,129 @@ TEST(MotionRefinementTest, ExactPosesAndATightPriorChangeNothing) {
   EXPECT_NEAR(tight.mae_rad, plain.mae_rad, 0.05 * plain.mae_rad);
 }
 
+// The roll plane's objective at the true elevations, with its navigation
+// (the sources' given motions, where the blocks start and the prior is
+// centred) off the truth by `error`, the same for each source.
+struct PlaneAtTruth {
+  ElevationProblemData data;
+  Image truth;
+  std::vector<Rigid3d> exact;
+  std::unique_ptr<ElevationObjective> objective;
+};
+
+void MakePlaneAtTruth(const ElevationSolverOptions& options,
+                      const MotionVector& error, PlaneAtTruth* plane) {
+  static const SonarModel sonar(SmallSonar());
+  test_util::MakePlaneTriplet(sonar, Roll(6.0), &plane->data, &plane->truth);
+  for (ElevationSource& s : plane->data.sources) {
+    plane->exact.push_back(s.source_from_target);
+    s.source_from_target = Rigid3d(
+        RigidFromRotationVector(error.head<3>(), Eigen::Vector3d::Zero())
+                .rotation *
+            s.source_from_target.rotation,
+        s.source_from_target.translation + error.tail<3>());
+  }
+  UnknownIndex index(plane->data.target.rows(), plane->data.target.cols());
+  std::vector<double> phi;
+  for (size_t p = 0; p < index.size(); ++p) {
+    if (!plane->data.mask[p] || !std::isfinite(plane->truth.data()[p])) {
+      continue;
+    }
+    index.Add(p);
+    phi.push_back(plane->truth.data()[p]);
+  }
+  plane->objective = std::make_unique<ElevationObjective>(
+      options, plane->data, std::move(index), std::move(phi));
+}
+
+TEST(MotionAlignmentTest, MovesOnlyTheMotionsTowardsTheData) {
+  ElevationSolverOptions options;
+  options.refine_motion = true;
+  options.photometric_model = false;
+  options.num_threads = 1;
+  MotionVector error;
+  error << 0.0, 0.0, DegToRad(0.3), 0.005, 0.005, 0.0;
+  PlaneAtTruth plane;
+  MakePlaneAtTruth(options, error, &plane);
+  const std::vector<double> phi = plane.objective->phi();
+  AlignMotions(options, 10, plane.objective.get());
+  EXPECT_EQ(plane.objective->phi(), phi);  // the elevation held
+  for (size_t s = 0; s < plane.exact.size(); ++s) {
+    const MotionVector after = MotionDifference(
+        RigidFromBlock(plane.objective->motion_blocks()[s].data()),
+        plane.exact[s]);
+    // With the elevation known even ω_z is seen (no gauge), against a
+    // prior that holds the navigation.
+    EXPECT_LT(std::abs(after[2]), error[2] / 3.0) << "source " << s;
+    EXPECT_LT(std::abs(after[3]), error[3] / 3.0) << "source " << s;
+    EXPECT_LT(std::abs(after[4]), error[4] / 3.0) << "source " << s;
+  }
+  // Afterwards the level refines the elevation again.
+  EXPECT_FALSE(plane.objective->problem().IsParameterBlockConstant(
+      &plane.objective->phi()[0]));
+}
+
+TEST(MotionPosteriorTest, ThePriorsWidthSetsTheElevationErrorItImplies) {
+  // The roll triplet's gauge (an ω_z error proportional to the rolls, an
+  // elevation offset) is carried by the prior alone, so the elevation error
+  // the motions' posterior implies scales with the prior's σ.
+  double implied[2], of_wz[2];
+  for (int tight = 0; tight < 2; ++tight) {
+    ElevationSolverOptions options;
+    options.refine_motion = true;
+    options.photometric_model = false;
+    options.num_threads = 1;
+    if (tight) {
+      options.motion_prior_rotation_rad *= 0.1;
+      options.motion_prior_translation_m *= 0.1;
+    }
+    PlaneAtTruth plane;
+    MakePlaneAtTruth(options, MotionVector::Zero(), &plane);
+    MotionPosterior posterior;
+    std::string error;
+    ASSERT_TRUE(
+        MotionPosteriorOf(plane.objective.get(), 1.0, &posterior, &error))
+        << error;
+    const ElevationErrorFromMotion& e = posterior.elevation_error;
+    ASSERT_EQ(e.sigma_rad.size(), plane.objective->phi().size());
+    implied[tight] = e.mean_abs_error_rad;
+    of_wz[tight] = e.mean_abs_error_of_component_rad[2];
+  }
+  EXPECT_GT(implied[1], 0.0);
+  EXPECT_GT(implied[0], implied[1]);
+  // ω_z's share is mostly the gauge's, which the prior alone sets: 10x.
+  EXPECT_GT(of_wz[0], 5.0 * of_wz[1]);
+}
+
+TEST(MotionRefinementTest, CoarsestLevelOnlyStillCorrects) {
+  MotionVector error;
+  error << 0.0, 0.0, 0.0, 0.005, 0.0, 0.0;
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  test_util::MakePlaneTriplet(sonar, Roll(6.0), &data, &truth);
+  std::vector<Rigid3d> exact;
+  for (ElevationSource& s : data.sources) {
+    exact.push_back(s.source_from_target);
+    s.source_from_target.translation += error.tail<3>();
+  }
+  ElevationSolverOptions options;
+  options.refine_motion = true;
+  options.motion_coarsest_level_only = true;
+  ElevationSolution solution;
+  SolveSummary summary;
+  std::string why;
+  ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &why)) << why;
+  ASSERT_EQ(solution.motion_posterior.size(), exact.size());
+  for (size_t s = 0; s < exact.size(); ++s) {
+    const MotionVector after =
+        MotionDifference(solution.source_from_target[s], exact[s]);
+    EXPECT_LT(std::abs(after[3]), error[3] / 3.0) << "source " << s;
+    // The held motions still get their posterior.
+    EXPECT_GT(solution.motion_posterior[s].posterior_sigma[3], 0.0);
+  }
+}
+
 TEST(MotionRefinementTest, OptionsNameTheBadField) {
   ElevationSolverOptions options;
   options.refine_motion = true;
@@ -252,6 +377,10 @@ TEST(MotionRefinementTest, OptionsNameTheBadField) {
   options.motion_prior_translation_m = 0.0;
   EXPECT_FALSE(options.Check(&error));
   EXPECT_NE(error.find("motion_prior_translation_m"), std::string::npos);
+  options = ElevationSolverOptions();
+  options.motion_alignment_iterations = -1;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("motion_alignment_iterations"), std::string::npos);
 }
 
 }  // namespace
