@@ -285,6 +285,10 @@ TEST(MotionAlignmentTest, MovesOnlyTheMotionsTowardsTheData) {
   options.refine_motion = true;
   options.photometric_model = false;
   options.num_threads = 1;
+  // All 10 steps: the solver's default tolerance (1e-3, set for its
+  // reweighted elevation steps) ends this motion-only alignment early,
+  // just short of the 3x cut of t_y.
+  options.function_tolerance = 1e-4;
   MotionVector error;
   error << 0.0, 0.0, DegToRad(0.3), 0.005, 0.005, 0.0;
   PlaneAtTruth plane;
