@@ -6,6 +6,7 @@ add_library(fls3d_solver
   elevation_objective.cc
   elevation_objective_motion.cc
   elevation_pyramid.cc
+  ceres_options.cc
   elevation_solver.cc
   elevation_sweep.cc
   gain_field.cc

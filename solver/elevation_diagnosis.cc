@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/ceres_options.h"
 #include "solver/elevation_objective.h"
 #include "solver/elevation_pyramid.h"
 #include "solver/gain_field.h"
@@ -204,35 +205,6 @@ bool PosteriorSigma(const Eigen::SparseMatrix<double>& smoothness,
   return true;
 }
 
-// The Ceres options of the coarse level's refinement: the solver's
-// trust region and linear solver (elevation_solver.cc's CeresOptions).
-ceres::Solver::Options CoarseRefinement(const ElevationSolverOptions& options,
-                                        int iterations) {
-  ceres::Solver::Options ceres_options;
-  ceres_options.minimizer_type = ceres::TRUST_REGION;
-  ceres_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  switch (options.linear_solver) {
-    case LinearSolver::kEigenSparseNormalCholesky:
-      ceres_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      ceres_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-      break;
-    case LinearSolver::kCgnr:
-      ceres_options.linear_solver_type = ceres::CGNR;
-      ceres_options.preconditioner_type = ceres::JACOBI;
-      break;
-    case LinearSolver::kSparseNormalCholesky:
-      ceres_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      ceres_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-      break;
-  }
-  ceres_options.max_num_iterations = iterations;
-  ceres_options.function_tolerance = options.function_tolerance;
-  ceres_options.max_num_line_search_step_size_iterations = 0;
-  ceres_options.num_threads = options.num_threads;
-  ceres_options.logging_type = ceres::SILENT;
-  return ceres_options;
-}
-
 // The scales' discrepancy d (elevation_diagnosis.h) per unknown: φ̂ minus
 // the coarse level's optimum near φ̂, upsampled; 0 where the coarse level
 // has no estimate, and everywhere when the problem is too small to halve.
@@ -280,9 +252,10 @@ std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
                   &objective.cache(), &gain_fields);
   }
   if (iterations > 0) {
+    ceres::Solver::Options ceres_options = CeresSolverOptions(coarse_options);
+    ceres_options.max_num_iterations = iterations;
     ceres::Solver::Summary summary;
-    ceres::Solve(CoarseRefinement(coarse_options, iterations),
-                 &objective.problem(), &summary);
+    ceres::Solve(ceres_options, &objective.problem(), &summary);
   }
   Image coarse_map(rows, cols, std::numeric_limits<float>::quiet_NaN());
   for (int v = 0; v < objective.index().num_unknowns(); ++v) {
