@@ -1,5 +1,6 @@
 #include "solver/gain_field.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -31,6 +32,10 @@ bool GainFieldOptions::Check(std::string* error) const {
   if (!(outlier_scales > 0.0) || !std::isfinite(outlier_scales)) {
     return Fail(error,
                 "outlier_scales = " + Num(outlier_scales) + " must be > 0");
+  }
+  if (!(beam_prior_sd > 0.0) || !std::isfinite(beam_prior_sd)) {
+    return Fail(error,
+                "beam_prior_sd = " + Num(beam_prior_sd) + " must be > 0");
   }
   if (robust_passes < 1) {
     return Fail(error, "robust_passes = " + std::to_string(robust_passes) +
@@ -145,6 +150,104 @@ void GainField::Fit(const std::vector<GainSample>& samples) {
       gain_[k] = std::exp(shrink * std::log(sy[k] / sx[k]));
     }
   }
+}
+
+BeamPattern FitBeamPattern(const GainFieldOptions& options,
+                           double half_aperture_rad, int rows, int cols,
+                           int num_sources,
+                           const std::vector<BeamSample>& samples) {
+  BeamPattern beam;
+  beam.half_aperture_rad = half_aperture_rad;
+  const GainField basis(options, rows, cols);
+  const int nodes = options.range_nodes * options.azimuth_nodes;
+  const int n = 2 + num_sources * nodes;  // c1, c2, log gains per source
+  const double h = half_aperture_rad;
+  // The sample's regressors: 2 beam terms and its source's 4 nodes (index
+  // into the unknowns, weight).
+  struct Row {
+    double d[6];
+    int index[6];
+  };
+  auto regressors = [&](const BeamSample& s, Row* r) {
+    const double ut = s.target_elevation_rad / h;
+    const double us = s.source_elevation_rad / h;
+    r->d[0] = ut - us;
+    r->d[1] = ut * ut - us * us;
+    r->index[0] = 0;
+    r->index[1] = 1;
+    int node[4];
+    double weight[4];
+    basis.Weights(s.row, s.col, node, weight);
+    for (int m = 0; m < 4; ++m) {
+      r->index[2 + m] = 2 + s.source * nodes + node[m];
+      r->d[2 + m] = weight[m];
+    }
+  };
+  auto predict = [](const Row& r, const Eigen::VectorXd& x) {
+    double v = 0.0;
+    for (int m = 0; m < 6; ++m) v += r.d[m] * x(r.index[m]);
+    return v;
+  };
+  // Usable samples (inside the signal in both views) and their log ratios.
+  std::vector<Row> rows_of;
+  std::vector<double> z;
+  rows_of.reserve(samples.size());
+  z.reserve(samples.size());
+  for (const BeamSample& s : samples) {
+    if (!(s.source >= 0 && s.source < num_sources &&
+          s.target >= options.min_intensity &&
+          s.warped >= options.min_intensity)) {
+      continue;
+    }
+    Row r;
+    regressors(s, &r);
+    rows_of.push_back(r);
+    z.push_back(std::log(double(s.target) / s.warped));
+  }
+  if (rows_of.size() < 3) return beam;
+  std::vector<uint8_t> inlier(rows_of.size(), 1);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  std::vector<double> residual(rows_of.size());
+  for (int pass = 0; pass < options.robust_passes; ++pass) {
+    // The residuals' robust scale at the last pass's estimate (zero at the
+    // first), and from the second pass the outliers against it.
+    for (size_t k = 0; k < rows_of.size(); ++k) {
+      residual[k] = std::abs(z[k] - predict(rows_of[k], x));
+    }
+    std::vector<double> sorted = residual;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2,
+                     sorted.end());
+    const double scale = std::max(1e-6, 1.4826 * sorted[sorted.size() / 2]);
+    if (pass > 0) {
+      for (size_t k = 0; k < rows_of.size(); ++k) {
+        inlier[k] = residual[k] <= options.outlier_scales * scale;
+      }
+    }
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+    for (size_t k = 0; k < rows_of.size(); ++k) {
+      if (!inlier[k]) continue;
+      const Row& r = rows_of[k];
+      for (int i = 0; i < 6; ++i) {
+        b(r.index[i]) += r.d[i] * z[k];
+        for (int j = 0; j < 6; ++j) {
+          a(r.index[i], r.index[j]) += r.d[i] * r.d[j];
+        }
+      }
+    }
+    // The priors in the same units (sample residuals): σ²/τ² on c1, c2;
+    // prior_samples on each log gain (as GainField's shrinkage).
+    const double prior =
+        scale * scale / (options.beam_prior_sd * options.beam_prior_sd);
+    a(0, 0) += prior;
+    a(1, 1) += prior;
+    for (int m = 2; m < n; ++m) a(m, m) += options.prior_samples + 1e-9;
+    x = a.ldlt().solve(b);
+    if (!x.allFinite()) return beam;
+  }
+  beam.c1 = x(0);
+  beam.c2 = x(1);
+  return beam;
 }
 
 }  // namespace fls3d

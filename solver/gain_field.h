@@ -20,6 +20,7 @@
 #ifndef FLS3D_SOLVER_GAIN_FIELD_H_
 #define FLS3D_SOLVER_GAIN_FIELD_H_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,13 @@ struct GainFieldOptions {
   double min_intensity = 0.02;  // [intensity] >= 0
   double outlier_scales = 3.0;  // > 0
   int robust_passes = 3;        // >= 1 fits, each with the last's outliers
+  // The vertical beam-pattern term (BeamPattern below), estimated per frame
+  // with the gain fields, on by default (measured in
+  // docs/photometric_model.md); off = the gain fields alone.
+  bool beam_pattern = true;
+  // τ of the zero-mean Gaussian prior on each beam coefficient (c1, c2,
+  // dimensionless: φ in units of the half aperture), > 0.
+  double beam_prior_sd = 4.0;
 
   bool Check(std::string* error) const;
 };
@@ -53,15 +61,61 @@ class GainField {
   // g at pixel (row, col).
   double Gain(double row, double col) const;
   const std::vector<double>& node_gains() const { return gain_; }
-
- private:
   // The 4 nodes around (row, col) and their bilinear weights.
   void Weights(double row, double col, int node[4], double weight[4]) const;
 
+ private:
   GainFieldOptions options_;
   int rows_, cols_;
   std::vector<double> gain_;  // range_nodes x azimuth_nodes, row-major
 };
+
+// The vertical beam pattern: a seabed point's echo is scaled by the beam's
+// response b(φ) at its elevation in the view, so the target sees a source's
+// intensity times b(φ_t) / b(φ_s), φ_s the point's elevation in the source
+// (the warp computes it). log b(φ) = c1 u + c2 u², u = φ / h, h the half
+// aperture: a low-order beam shape (c2 < 0 a main lobe centred on the
+// axis, c1 its tilt). Unlike a gain field over range and azimuth it varies
+// with elevation, as the change of a point's brightness between views does.
+struct BeamPattern {
+  double c1 = 0.0, c2 = 0.0;
+  double half_aperture_rad = 1.0;
+
+  bool identity() const { return c1 == 0.0 && c2 == 0.0; }
+  // b(φ_t) / b(φ_s); T a double or a ceres::Jet.
+  template <typename T>
+  T Ratio(const T& target_elevation_rad, const T& source_elevation_rad) const {
+    using std::exp;
+    const T ut = target_elevation_rad / half_aperture_rad;
+    const T us = source_elevation_rad / half_aperture_rad;
+    return exp(c1 * (ut - us) + c2 * (ut * ut - us * us));
+  }
+};
+
+// One target pixel (row, col) seen from source `source`: the target
+// intensity y, the raw warped source intensity x, and the point's elevation
+// in the target and the source [rad].
+struct BeamSample {
+  int source;
+  float row, col;
+  float target, warped;
+  float target_elevation_rad, source_elevation_rad;
+};
+
+// The beam pattern that best explains log y - log x = c1 Δu + c2 Δ(u²) +
+// log g_s(row, col) jointly with each source's log gain field (bilinear
+// over the same nodes as GainField, an image of rows x cols), so that the
+// beam takes only what a smooth gain over range and azimuth cannot
+// explain; least squares with the prior N(0, τ²) on c1 and c2 and the gain
+// fields' own prior (worth prior_samples samples per node towards log g =
+// 0), the residual scale taken robustly (1.4826 MAD). Samples below
+// min_intensity are left out, and after each pass those beyond
+// outlier_scales robust scales. The gains found here are discarded: the
+// caller refits the fields (GainField::Fit) on the beam-corrected x.
+BeamPattern FitBeamPattern(const GainFieldOptions& options,
+                           double half_aperture_rad, int rows, int cols,
+                           int num_sources,
+                           const std::vector<BeamSample>& samples);
 
 }  // namespace fls3d
 

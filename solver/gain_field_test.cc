@@ -76,6 +76,56 @@ TEST(GainFieldTest, PriorKeepsNodesWithoutSignalAtOne) {
   EXPECT_EQ(field.Gain(0, 0), 1.0);
 }
 
+// Samples whose log ratio is a known beam pattern, a per-source gain and
+// speckle-like noise, a tenth of them spoiled: the fit finds c1 and c2
+// (the offsets absorb the gains); with no beam it stays near 0; the prior
+// pulls c towards 0 when the data hold no information on it.
+TEST(GainFieldTest, BeamPatternFitRecoversTheCoefficients) {
+  const double h = 0.12;  // half aperture [rad]
+  BeamPattern truth;
+  truth.half_aperture_rad = h;
+  truth.c1 = 0.4;
+  truth.c2 = -2.0;
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> elevation(-h, h), texture(0.1, 0.9),
+      step(-0.02, 0.02);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  auto make = [&](const BeamPattern& beam) {
+    std::vector<BeamSample> samples;
+    for (int k = 0; k < 20000; ++k) {
+      const int source = k % 2;
+      const double phi_t = elevation(random);
+      const double phi_s = phi_t + step(random);
+      const double x = texture(random);
+      double y = (source == 0 ? 1.1 : 0.9) * beam.Ratio(phi_t, phi_s) * x *
+                 std::exp(noise(random));
+      if (k % 10 == 3) y = texture(random);  // misregistered
+      samples.push_back({source, static_cast<float>(k % 100),
+                         static_cast<float>(k / 100 % 50),
+                         static_cast<float>(y), static_cast<float>(x),
+                         static_cast<float>(phi_t), static_cast<float>(phi_s)});
+    }
+    return samples;
+  };
+  GainFieldOptions options;
+  const BeamPattern fit = FitBeamPattern(options, h, 100, 50, 2, make(truth));
+  EXPECT_NEAR(fit.c1, truth.c1, 0.1);
+  EXPECT_NEAR(fit.c2, truth.c2, 0.2);
+  EXPECT_NEAR(fit.half_aperture_rad, h, 1e-15);
+  BeamPattern none;
+  none.half_aperture_rad = h;
+  const BeamPattern flat = FitBeamPattern(options, h, 100, 50, 2, make(none));
+  EXPECT_LT(std::abs(flat.c1), 0.1);
+  EXPECT_LT(std::abs(flat.c2), 0.2);
+  // No elevation change between the views: nothing to estimate, c = 0.
+  std::vector<BeamSample> still = make(truth);
+  for (BeamSample& s : still) s.source_elevation_rad = s.target_elevation_rad;
+  const BeamPattern prior = FitBeamPattern(options, h, 100, 50, 2, still);
+  EXPECT_NEAR(prior.c1, 0.0, 1e-6);
+  EXPECT_NEAR(prior.c2, 0.0, 1e-6);
+  EXPECT_TRUE(FitBeamPattern(options, h, 100, 50, 2, {}).identity());
+}
+
 TEST(GainFieldTest, CheckNamesTheField) {
   GainFieldOptions options;
   std::string error;
@@ -87,6 +137,10 @@ TEST(GainFieldTest, CheckNamesTheField) {
   options.robust_passes = 0;
   EXPECT_FALSE(options.Check(&error));
   EXPECT_NE(error.find("robust_passes"), std::string::npos);
+  options = GainFieldOptions();
+  options.beam_prior_sd = 0.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("beam_prior_sd"), std::string::npos);
 }
 
 }  // namespace

@@ -7,6 +7,51 @@
 
 namespace fls3d {
 
+namespace {
+
+// One target pixel seen from one source, before any gain: the target and
+// raw warped intensities and the point's elevation in both views.
+struct ModelSample {
+  int source;
+  float row, col;
+  float target, raw;
+  float target_elevation_rad, source_elevation_rad;
+};
+
+// Fits one gain field per source and, with `with_beam`, the frame's beam
+// pattern: the beam jointly with log gain fields (FitBeamPattern), then the
+// fields by their own robust fit on the beam-corrected intensities.
+void FitModel(const GainFieldOptions& options, int rows, int cols,
+              int num_sources, double half_aperture_rad,
+              const std::vector<ModelSample>& samples, bool with_beam,
+              std::vector<GainField>* fields, BeamPattern* beam) {
+  fields->assign(num_sources, GainField(options, rows, cols));
+  *beam = BeamPattern();
+  beam->half_aperture_rad = half_aperture_rad;
+  if (with_beam) {
+    std::vector<BeamSample> beam_samples;
+    beam_samples.reserve(samples.size());
+    for (const ModelSample& m : samples) {
+      beam_samples.push_back({m.source, m.row, m.col, m.target, m.raw,
+                              m.target_elevation_rad, m.source_elevation_rad});
+    }
+    *beam = FitBeamPattern(options, half_aperture_rad, rows, cols, num_sources,
+                           beam_samples);
+  }
+  std::vector<std::vector<GainSample>> gain_samples(num_sources);
+  for (const ModelSample& m : samples) {
+    const double b = beam->identity()
+                         ? 1.0
+                         : beam->Ratio<double>(m.target_elevation_rad,
+                                               m.source_elevation_rad);
+    gain_samples[m.source].push_back(
+        {m.row, m.col, m.target, static_cast<float>(b * m.raw)});
+  }
+  for (int s = 0; s < num_sources; ++s) (*fields)[s].Fit(gain_samples[s]);
+}
+
+}  // namespace
+
 void FitGainFields(const GainFieldOptions& options,
                    const ElevationProblemData& data,
                    const std::vector<InverseWarp>& warps, WarpCache* cache,
@@ -14,28 +59,37 @@ void FitGainFields(const GainFieldOptions& options,
   const int rows = data.sonar->rows(), cols = data.sonar->cols();
   const int num_sources = cache->num_sources();
   // Raw warped intensities at the current elevations, before any gain.
-  cache->SetSlotGains({});
-  fields->assign(num_sources, GainField(options, rows, cols));
+  cache->Update();
+  std::vector<ModelSample> samples;
+  samples.reserve(static_cast<size_t>(cache->num_pixels()) * num_sources);
+  for (int s = 0; s < num_sources; ++s) {
+    for (int v = 0; v < cache->num_pixels(); ++v) {
+      const WarpCache::Pixel& p = cache->pixel(v);
+      const WarpedPixel<double> w =
+          warps[s].Warp(p.row, p.col, *p.elevation_rad);
+      if (!w.inside) continue;
+      samples.push_back(
+          {s, static_cast<float>(p.row), static_cast<float>(p.col),
+           data.target(p.row, p.col),
+           static_cast<float>(cache->raw_intensity(cache->Slot(v, s))),
+           static_cast<float>(*p.elevation_rad),
+           static_cast<float>(w.elevation_rad)});
+    }
+  }
+  // The motion refinement's warp path has no beam term (warp_cache.h).
+  const bool with_beam = options.beam_pattern && !cache->motion_enabled();
+  BeamPattern beam;
+  FitModel(options, rows, cols, num_sources, data.sonar->max_elevation_rad(),
+           samples, with_beam, fields, &beam);
   std::vector<double> slot_gain(
       static_cast<size_t>(cache->num_pixels()) * num_sources, 1.0);
   for (int s = 0; s < num_sources; ++s) {
-    std::vector<GainSample> samples;
-    samples.reserve(cache->num_pixels());
-    for (int v = 0; v < cache->num_pixels(); ++v) {
-      const WarpCache::Pixel& p = cache->pixel(v);
-      if (!warps[s].Warp(p.row, p.col, *p.elevation_rad).inside) continue;
-      samples.push_back(
-          {static_cast<float>(p.row), static_cast<float>(p.col),
-           data.target(p.row, p.col),
-           static_cast<float>(cache->raw_intensity(cache->Slot(v, s)))});
-    }
-    (*fields)[s].Fit(samples);
     for (int v = 0; v < cache->num_pixels(); ++v) {
       const WarpCache::Pixel& p = cache->pixel(v);
       slot_gain[cache->Slot(v, s)] = (*fields)[s].Gain(p.row, p.col);
     }
   }
-  cache->SetSlotGains(std::move(slot_gain));
+  cache->SetPhotometricModel(std::move(slot_gain), beam);
 }
 
 bool PhotometricFitOptions::Check(std::string* error) const {
@@ -80,11 +134,12 @@ double WindowSum(const std::vector<double>& cost, int rows, int cols, int i,
   return sum;
 }
 
-// Per pixel, the mean over the sources seeing it of |y - g x| at elevation
-// `phi` (NaN where no source sees it or it is unsolved), and the residuals.
+// Per pixel, the mean over the sources seeing it of |y - g b x| at
+// elevation `phi` (NaN where no source sees it or it is unsolved; b the
+// beam ratio), and the residuals.
 void PixelCosts(const ElevationProblemData& data,
                 const std::vector<InverseWarp>& warps,
-                const std::vector<GainField>& fields,
+                const std::vector<GainField>& fields, const BeamPattern& beam,
                 const Image& elevation_rad, bool flat,
                 std::vector<double>* cost, std::vector<double>* residuals) {
   const int rows = data.sonar->rows(), cols = data.sonar->cols();
@@ -101,10 +156,12 @@ void PixelCosts(const ElevationProblemData& data,
       int seen = 0;
       for (size_t s = 0; s < warps.size(); ++s) {
         double x;
-        if (!warps[s].WarpAndSample(data.sources[s].image, i, j, phi, &x)) {
+        WarpedPixel<double> w;
+        if (!warps[s].WarpAndSample(data.sources[s].image, i, j, phi, &x, &w)) {
           continue;
         }
-        const double g = fields.empty() ? 1.0 : fields[s].Gain(i, j);
+        double g = fields.empty() ? 1.0 : fields[s].Gain(i, j);
+        if (!beam.identity()) g *= beam.Ratio(phi, w.elevation_rad);
         const double e = data.target(i, j) - g * x;
         if (residuals != nullptr) residuals->push_back(e);
         sum += std::abs(e);
@@ -128,30 +185,38 @@ PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
     warps.emplace_back(sonar, s.source_from_target);
   }
   std::vector<GainField> fields;
+  BeamPattern beam;
   if (gains != nullptr) {
+    std::vector<ModelSample> samples;
     for (size_t s = 0; s < warps.size(); ++s) {
-      std::vector<GainSample> samples;
       for (int i = 0; i < rows; ++i) {
         for (int j = 0; j < cols; ++j) {
           const double phi = elevation_rad(i, j);
           double x;
+          WarpedPixel<double> w;
           if (!data.mask[static_cast<size_t>(i) * cols + j] ||
               !std::isfinite(phi) ||
-              !warps[s].WarpAndSample(data.sources[s].image, i, j, phi, &x)) {
+              !warps[s].WarpAndSample(data.sources[s].image, i, j, phi, &x,
+                                      &w)) {
             continue;
           }
-          samples.push_back({static_cast<float>(i), static_cast<float>(j),
-                             data.target(i, j), static_cast<float>(x)});
+          samples.push_back({static_cast<int>(s), static_cast<float>(i),
+                             static_cast<float>(j), data.target(i, j),
+                             static_cast<float>(x), static_cast<float>(phi),
+                             static_cast<float>(w.elevation_rad)});
         }
       }
-      fields.emplace_back(*gains, rows, cols);
-      fields.back().Fit(samples);
     }
+    FitModel(*gains, rows, cols, static_cast<int>(warps.size()),
+             sonar.max_elevation_rad(), samples, gains->beam_pattern, &fields,
+             &beam);
   }
   PhotometricFit fit;
   std::vector<double> cost, flat_cost, residuals;
-  PixelCosts(data, warps, fields, elevation_rad, false, &cost, &residuals);
-  PixelCosts(data, warps, fields, elevation_rad, true, &flat_cost, nullptr);
+  PixelCosts(data, warps, fields, beam, elevation_rad, false, &cost,
+             &residuals);
+  PixelCosts(data, warps, fields, beam, elevation_rad, true, &flat_cost,
+             nullptr);
   fit.residual_scale = RobustScale(residuals);
   std::vector<double> steps;
   for (int i = 0; i + 1 < rows; ++i) {

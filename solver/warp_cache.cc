@@ -42,6 +42,13 @@ void WarpCache::SetSlotGains(std::vector<double> gain) {
   Update();
 }
 
+void WarpCache::SetPhotometricModel(std::vector<double> gain,
+                                    const BeamPattern& beam) {
+  slot_gain_ = std::move(gain);
+  beam_ = beam;
+  Update();
+}
+
 void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
                                      bool new_evaluation_point) {
   // Derivatives come with the values at no extra warp, so both are always
@@ -68,15 +75,19 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
       const Jet phi(*pixels_[k].elevation_rad, 0);
       for (int s = 0; s < num_sources_; ++s) {
         Jet value;
+        WarpedPixel<Jet> warped;
         (*warps_)[s].WarpAndSample(*(*sources_)[s], pixels_[k].row,
-                                   pixels_[k].col, phi, &value);
+                                   pixels_[k].col, phi, &value, &warped);
+        raw_intensity_[Slot(k, s)] = value.a;
+        if (!beam_.identity()) {
+          value *= beam_.Ratio(phi, warped.elevation_rad);
+        }
         double a, b;
         gain(pixels_[k].row, s, &a, &b);
         if (!slot_gain_.empty()) {
           a *= slot_gain_[Slot(k, s)];
           b *= slot_gain_[Slot(k, s)];
         }
-        raw_intensity_[Slot(k, s)] = value.a;
         intensity_[Slot(k, s)] = a * value.a + b;
         derivative_[Slot(k, s)] = a * value.v[0];
       }

@@ -16,6 +16,7 @@
 #include <array>
 #include <vector>
 
+#include "solver/gain_field.h"
 #include "solver/inverse_warp.h"
 
 namespace fls3d {
@@ -93,6 +94,14 @@ class WarpCache : public ceres::EvaluationCallback {
   // top of the compensation: a (Slot-indexed) g times the intensity and its
   // derivative; empty = 1. Refreshes the cached values.
   void SetSlotGains(std::vector<double> gain);
+  // The photometric model's slot gains and its vertical beam pattern
+  // (solver/gain_field.h): the warped intensity times g · b(φ_t) / b(φ_s),
+  // φ_s the point's elevation in the source, and its derivative in φ with
+  // that of the ratio (φ_s moves with φ_t). Not applied on the motion
+  // refinement's path (warp_cache_motion.cc): there the beam is the
+  // identity. Refreshes the cached values once.
+  void SetPhotometricModel(std::vector<double> gain, const BeamPattern& beam);
+  const BeamPattern& beam() const { return beam_; }
 
  private:
   const std::vector<InverseWarp>* warps_;
@@ -117,6 +126,7 @@ class WarpCache : public ceres::EvaluationCallback {
   std::vector<InverseWarp> motion_warps_;
   std::vector<double> motion_derivative_;
   std::vector<double> slot_gain_;  // empty = no photometric model
+  BeamPattern beam_;               // identity = no beam term
 };
 
 // PhotometricCost's twin: e = I_t(p) - Ĩ_s(p), de/dφ_p = -dĨ_s/dφ_p.

@@ -6,6 +6,7 @@
 
 #include "solver/photometric_cost.h"
 #include "solver/ssim_cost.h"
+#include "test_support/cost_test_util.h"
 #include "test_support/test_scene.h"
 
 namespace fls3d {
@@ -136,6 +137,65 @@ TEST(WarpCacheTest, CompensationMapsIntensityAndDerivativeAffinely) {
   EXPECT_NEAR(cache.raw_intensity(0), raw, 1e-15);
   EXPECT_NEAR(cache.intensity(0), 1.5 * raw - 0.1, 1e-12);
   EXPECT_NEAR(cache.derivative(0), 1.5 * raw_d, 1e-12);
+}
+
+// The beam pattern's ratio b(φ_t) / b(φ_s) enters the cached intensity, and
+// its derivative in φ (through φ_t and the warped φ_s) the cached
+// derivative: the photometric residual's Jacobian matches central
+// differences of the residual re-evaluated through the cache.
+class CacheUpdatingCost : public ceres::SizedCostFunction<1, 1> {
+ public:
+  CacheUpdatingCost(WarpCache* cache, double* phi, int slot, double target)
+      : cache_(cache), phi_(phi), slot_(slot), target_(target) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    *phi_ = parameters[0][0];
+    cache_->Update();
+    const CachedPhotometricCost cost(cache_, slot_, target_);
+    return cost.Evaluate(parameters, residuals, jacobians);
+  }
+
+ private:
+  WarpCache* cache_;
+  double* phi_;
+  int slot_;
+  double target_;
+};
+
+TEST(WarpCacheTest, BeamPatternScalesIntensityAndItsDerivativeIsExact) {
+  SonarGeometry g;
+  g.num_range_bins = 64;
+  g.num_beams = 32;
+  const SonarModel sonar(g);
+  ElevationProblemData data;
+  Image truth;
+  Twist heave;
+  heave.translation_m.z() = 0.1;
+  test_util::MakePlaneTriplet(sonar, heave, &data, &truth);
+  std::vector<InverseWarp> warps;
+  std::vector<const Image*> images;
+  for (const ElevationSource& s : data.sources) {
+    warps.emplace_back(sonar, s.source_from_target);
+    images.push_back(&s.image);
+  }
+  double phi = truth(40, 10) + 0.003;
+  WarpCache cache(&warps, &images, {{40, 10, &phi}}, 1);
+  cache.Update();
+  const double raw = cache.intensity(1);
+  BeamPattern beam;
+  beam.half_aperture_rad = sonar.max_elevation_rad();
+  beam.c1 = 0.3;
+  beam.c2 = -2.0;
+  cache.SetPhotometricModel({1.0, 1.2}, beam);
+  const double phi_s = warps[1].Warp(40, 10, phi).elevation_rad;
+  EXPECT_GT(std::abs(phi_s - phi), 1e-4);  // the heave changes elevation
+  EXPECT_NEAR(cache.raw_intensity(1), raw, 1e-15);
+  EXPECT_NEAR(cache.intensity(1), 1.2 * beam.Ratio(phi, phi_s) * raw, 1e-12);
+  for (int s = 0; s < 2; ++s) {
+    const CacheUpdatingCost cost(&cache, &phi, cache.Slot(0, s),
+                                 data.target(40, 10));
+    EXPECT_TRUE(test_util::GradientsMatch(cost, {phi}, 1e-6)) << s;
+  }
 }
 
 }  // namespace
