@@ -3,12 +3,15 @@
 // combined, and the median MAE of two solver settings side by side in one
 // run (--settings): `default` (ElevationSolverOptions()), `previous` (the
 // solver before issue 14: no photometric model, the L1 sweep), `l1` and
-// `zncc` (the default with that sweep cost), with their median solve times.
+// `zncc` (the default with that sweep cost), `beam` and `nobeam` (the
+// default with the vertical beam-pattern term on or off,
+// GainFieldOptions::beam_pattern), with their median solve times.
 //
 //   build/benchmarks/robustness_matrix              # 5 triplets per case
 //   build/benchmarks/robustness_matrix --triplets 2 --cases clean,all
 //   build/benchmarks/robustness_matrix --settings default,l1,previous
 //   build/benchmarks/robustness_matrix --seed_offset 100 --alt_terrain
+//   build/benchmarks/robustness_matrix --split val --seed_offset 7  # held out
 //
 // Cases (recipe overrides of datasets/recipes/{wx,tz}.json; t_z's
 // heave-dependent brightness is the renderer's physics in every case):
@@ -51,6 +54,9 @@ DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
 DEFINE_int32(seed_offset, 0,
              "Added to the recipe's seed and its test terrain seeds: another "
              "set of the same recipe, so that defaults are not tuned to one.");
+DEFINE_string(split, "test",
+              "The recipes' split to simulate (train, val or test): another "
+              "split is a held-out set.");
 DEFINE_bool(alt_terrain, false,
             "Another terrain recipe: twice the relief, half the feature "
             "size, stronger albedo patches.");
@@ -115,6 +121,8 @@ bool SettingOptions(const std::string& name, ElevationSolverOptions* options) {
     options->sweep.cost = SweepCost::kL1;
   } else if (name == "zncc") {
     options->sweep.cost = SweepCost::kZncc;
+  } else if (name == "beam" || name == "nobeam") {
+    options->gain_field.beam_pattern = name == "beam";
   } else {
     return false;
   }
@@ -155,6 +163,7 @@ bool RunCase(const std::string& motion, const std::string& name,
     return false;
   }
   GenerateOptions generate;
+  generate.split = FLAGS_split;
   generate.triplets = FLAGS_triplets;
   generate.num_threads = FLAGS_threads;
   GenerateSummary generated;
@@ -268,8 +277,8 @@ int Run() {
       std::cerr << Row(motion, name, r);
     }
   }
-  md << "\nMedians over " << FLAGS_triplets
-     << " test triplets per case (seed offset " << FLAGS_seed_offset
+  md << "\nMedians over " << FLAGS_triplets << " " << FLAGS_split
+     << " triplets per case (seed offset " << FLAGS_seed_offset
      << (FLAGS_alt_terrain ? ", alt terrain" : "") << "), 512x128; wall time "
      << Fixed(Now() - start, 0) << " s, " << FLAGS_threads << " threads.\n";
   std::cout << md.str() << std::flush;

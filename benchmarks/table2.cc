@@ -61,6 +61,10 @@ DEFINE_bool(previous_default, false,
 DEFINE_string(sweep_cost, "",
               "The sweep's cost, 'l1' or 'zncc' (empty = the default of the "
               "chosen solver options), to compare.");
+DEFINE_string(beam_pattern, "",
+              "The photometric model's vertical beam-pattern term, 'on' or "
+              "'off' (empty = the chosen solver options' default), to "
+              "compare.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
 
@@ -166,6 +170,14 @@ bool RunMotion(const PaperRow& paper, const std::string& folder,
   if (!FLAGS_sweep_cost.empty() &&
       !SweepCostFromString(FLAGS_sweep_cost, &options.sweep.cost, error)) {
     return false;
+  }
+  if (!FLAGS_beam_pattern.empty()) {
+    if (FLAGS_beam_pattern != "on" && FLAGS_beam_pattern != "off") {
+      *error = "--beam_pattern: '" + FLAGS_beam_pattern +
+               "' is neither 'on' nor 'off'";
+      return false;
+    }
+    options.gain_field.beam_pattern = FLAGS_beam_pattern == "on";
   }
   const std::string predictions = JoinPath(folder, "predictions");
   if (!MakeDirectories(predictions, error)) return false;
