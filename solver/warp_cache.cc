@@ -76,8 +76,10 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
       for (int s = 0; s < num_sources_; ++s) {
         Jet value;
         WarpedPixel<Jet> warped;
+        // The source elevation only for the beam term (its atan2 costs).
         (*warps_)[s].WarpAndSample(*(*sources_)[s], pixels_[k].row,
-                                   pixels_[k].col, phi, &value, &warped);
+                                   pixels_[k].col, phi, &value,
+                                   beam_.identity() ? nullptr : &warped);
         raw_intensity_[Slot(k, s)] = value.a;
         if (!beam_.identity()) {
           value *= beam_.Ratio(phi, warped.elevation_rad);
