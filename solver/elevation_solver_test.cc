@@ -223,11 +223,10 @@ TEST(ElevationSolverTest, PhotometricModelUndoesASmoothBrightnessChange) {
       image(i, j) = static_cast<float>(std::min(1.0, gain * image(i, j)));
     }
   }
-  auto solve = [&](const ElevationProblemData& d, bool model, bool beam,
+  auto solve = [&](const ElevationProblemData& d, bool model,
                    PhotometricFit* fit) {
     ElevationSolverOptions options = PreviousSolverDefaults();
     options.photometric_model = model;
-    options.gain_field.beam_pattern = beam;
     ElevationSolution solution;
     SolveSummary summary;
     std::string error;
@@ -238,23 +237,15 @@ TEST(ElevationSolverTest, PhotometricModelUndoesASmoothBrightnessChange) {
     return Mae(solution.elevation_rad, truth, &count);
   };
   PhotometricFit fit;
-  const double plain = solve(data, false, false, nullptr);
-  const double modelled = solve(data, true, false, &fit);
-  // The gain fields alone: measured 0.0026 vs 0.0028 (SSIM and the robust
-  // L1 already absorb much of a ramp on one source); deterministic data, no
-  // random seed.
+  const double plain = solve(data, false, nullptr);
+  const double modelled = solve(data, true, &fit);
+  // Measured 0.0026 vs 0.0028 (SSIM and the robust L1 already absorb much
+  // of a ramp on one source); deterministic data, no random seed.
   EXPECT_LT(modelled, plain) << plain << " " << modelled;
   EXPECT_LT(modelled, 0.0035) << plain;
   EXPECT_FALSE(fit.poor) << fit.scale_ratio << " " << fit.flat_share;
-  // With the beam-pattern term (the default): on a plane the elevation
-  // follows the range, so part of a range ramp can be taken for a beam;
-  // measured 0.0029, 3% above the plain solve, and the fit stays good.
-  const double with_beam = solve(data, true, true, &fit);
-  EXPECT_LT(with_beam, 0.0035) << plain << " " << with_beam;
-  EXPECT_LT(with_beam, 1.1 * plain) << plain << " " << with_beam;
-  EXPECT_FALSE(fit.poor) << fit.scale_ratio << " " << fit.flat_share;
-  const double constant_plain = solve(constant, false, false, nullptr);
-  const double constant_modelled = solve(constant, true, true, nullptr);
+  const double constant_plain = solve(constant, false, nullptr);
+  const double constant_modelled = solve(constant, true, nullptr);
   EXPECT_LT(constant_modelled, 1.1 * constant_plain + 2e-4)
       << constant_plain << " " << constant_modelled;
 }
