@@ -34,6 +34,24 @@ class PixelDataCostTest : public ::testing::Test {
     }
   }
 
+  // A cache over the window's nine pixels, all at elevation *phi, filled.
+  std::unique_ptr<WarpCache> WindowAt(double* phi, int num_threads) {
+    std::vector<WarpCache::Pixel> pixels;
+    for (int m = 0; m < 9; ++m) pixels.push_back({rows_[m], cols_[m], phi});
+    auto cache =
+        std::make_unique<WarpCache>(&warps_, &images_, pixels, num_threads);
+    cache->EnableWindows({window_});
+    cache->Update();
+    return cache;
+  }
+  static PixelDataCost::Weights TestWeights() {
+    PixelDataCost::Weights weights;
+    weights.photometric = 1.4;
+    weights.photometric_scale = 0.01;
+    weights.ssim = 0.6;
+    return weights;
+  }
+
   std::unique_ptr<SonarModel> sonar_;
   ElevationProblemData data_;
   Image truth_;
@@ -48,15 +66,9 @@ class PixelDataCostTest : public ::testing::Test {
 // the 9-parameter cost's partials (the window shares the centre's φ).
 TEST_F(PixelDataCostTest, EqualsTheTermFunctorsAtEqualElevations) {
   double phi = truth_(30, 16) + 0.003;
-  std::vector<WarpCache::Pixel> pixels;
-  for (int m = 0; m < 9; ++m) pixels.push_back({rows_[m], cols_[m], &phi});
-  WarpCache cache(&warps_, &images_, pixels, 2);
-  cache.EnableWindows({window_});
-  cache.Update();
-  PixelDataCost::Weights weights;
-  weights.photometric = 1.4;
-  weights.photometric_scale = 0.01;
-  weights.ssim = 0.6;
+  const std::unique_ptr<WarpCache> window = WindowAt(&phi, 2);
+  const WarpCache& cache = *window;
+  const PixelDataCost::Weights weights = TestWeights();
   const PixelDataCost cost(&cache, 4, {0, 1}, target_[4], 0, target_, weights);
   ASSERT_EQ(cost.num_residuals(), 4);
   double r[4], j[4];
@@ -144,15 +156,9 @@ TEST_F(PixelDataCostTest, JacobianMatchesCentralDifferences) {
 TEST_F(PixelDataCostTest, ReweightedBlockHasTheSameCostAndGradient) {
   for (const double offset : {0.0005, 0.003, 0.02}) {
     double phi = truth_(30, 16) + offset;
-    std::vector<WarpCache::Pixel> pixels;
-    for (int m = 0; m < 9; ++m) pixels.push_back({rows_[m], cols_[m], &phi});
-    WarpCache cache(&warps_, &images_, pixels, 1);
-    cache.EnableWindows({window_});
-    cache.Update();
-    PixelDataCost::Weights weights;
-    weights.photometric = 1.4;
-    weights.photometric_scale = 0.01;
-    weights.ssim = 0.6;
+    const std::unique_ptr<WarpCache> window = WindowAt(&phi, 1);
+    const WarpCache& cache = *window;
+    PixelDataCost::Weights weights = TestWeights();
     const PixelDataCost exact(&cache, 4, {0, 1}, target_[4], 0, target_,
                               weights);
     weights.reweighted = true;
