@@ -43,7 +43,7 @@ PhotometricFit FrameFit(const ElevationSolverOptions& options,
                         const Image& elevation_rad) {
   return AssessPhotometricFit(
       options.fit, options.photometric_model ? &options.gain_field : nullptr,
-      data, elevation_rad);
+      data, elevation_rad, options.num_threads);
 }
 
 }  // namespace fls3d

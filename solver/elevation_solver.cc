@@ -472,7 +472,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
   const double start = Now();
   summary->fit = AssessPhotometricFit(
       options.fit, options.photometric_model ? &options.gain_field : nullptr,
-      data, solution->elevation_rad);
+      data, solution->elevation_rad, options.num_threads);
   summary->total_seconds += Now() - start;
   return true;
 }

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "util/check_error.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 
@@ -134,42 +136,124 @@ double WindowSum(const std::vector<double>& cost, int rows, int cols, int i,
   return sum;
 }
 
-// Per pixel, the mean over the sources seeing it of |y - g b x| at
-// elevation `phi` (NaN where no source sees it or it is unsolved; b the
-// beam ratio), and the residuals.
-void PixelCosts(const ElevationProblemData& data,
-                const std::vector<InverseWarp>& warps,
-                const std::vector<GainField>& fields, const BeamPattern& beam,
-                const Image& elevation_rad, bool flat,
-                std::vector<double>* cost, std::vector<double>* residuals) {
+// Every mask pixel with a finite solved elevation warped into every source,
+// at its solved elevation or at 0 (`flat`): the sample (NaN where the
+// source does not see it) and the point's elevation in the source. One warp
+// per pixel and source serves the gain fit and the cost.
+struct WarpedSamples {
+  std::vector<std::vector<double>> intensity, source_elevation_rad;
+};
+
+WarpedSamples WarpAll(const ElevationProblemData& data,
+                      const std::vector<InverseWarp>& warps,
+                      const Image& elevation_rad, bool flat, int num_threads) {
   const int rows = data.sonar->rows(), cols = data.sonar->cols();
-  cost->assign(static_cast<size_t>(rows) * cols, std::nan(""));
-  for (int i = 0; i < rows; ++i) {
+  const size_t n = static_cast<size_t>(rows) * cols;
+  WarpedSamples out;
+  out.intensity.assign(warps.size(), std::vector<double>(n, std::nan("")));
+  out.source_elevation_rad.assign(warps.size(), std::vector<double>(n, 0.0));
+  ParallelFor(rows, num_threads, [&](int i) {
     for (int j = 0; j < cols; ++j) {
+      const size_t p = static_cast<size_t>(i) * cols + j;
       const double solved = elevation_rad(i, j);
-      if (!data.mask[static_cast<size_t>(i) * cols + j] ||
-          !std::isfinite(solved)) {
-        continue;
-      }
-      const double phi = flat ? 0.0 : solved;
-      double sum = 0.0;
-      int seen = 0;
+      if (!data.mask[p] || !std::isfinite(solved)) continue;
       for (size_t s = 0; s < warps.size(); ++s) {
         double x;
         WarpedPixel<double> w;
-        if (!warps[s].WarpAndSample(data.sources[s].image, i, j, phi, &x, &w)) {
-          continue;
+        if (warps[s].WarpAndSample(data.sources[s].image, i, j,
+                                   flat ? 0.0 : solved, &x, &w)) {
+          out.intensity[s][p] = x;
+          out.source_elevation_rad[s][p] = w.elevation_rad;
         }
+      }
+    }
+  });
+  return out;
+}
+
+// Per pixel, the mean over the sources seeing it of |y - g b x| (NaN where
+// no source sees it or it is unsolved; b the beam ratio), and the residuals
+// in row-major order.
+void PixelCosts(const ElevationProblemData& data, const WarpedSamples& warped,
+                const std::vector<GainField>& fields, const BeamPattern& beam,
+                const Image& elevation_rad, bool flat, int num_threads,
+                std::vector<double>* cost, std::vector<double>* residuals) {
+  const int rows = data.sonar->rows(), cols = data.sonar->cols();
+  const size_t num_sources = warped.intensity.size();
+  cost->assign(static_cast<size_t>(rows) * cols, std::nan(""));
+  std::vector<std::vector<double>> row_residuals(rows);
+  ParallelFor(rows, num_threads, [&](int i) {
+    for (int j = 0; j < cols; ++j) {
+      const size_t p = static_cast<size_t>(i) * cols + j;
+      const double phi = flat ? 0.0 : elevation_rad(i, j);
+      double sum = 0.0;
+      int seen = 0;
+      for (size_t s = 0; s < num_sources; ++s) {
+        const double x = warped.intensity[s][p];
+        if (std::isnan(x)) continue;
         double g = fields.empty() ? 1.0 : fields[s].Gain(i, j);
-        if (!beam.identity()) g *= beam.Ratio(phi, w.elevation_rad);
+        if (!beam.identity()) {
+          g *= beam.Ratio(phi, warped.source_elevation_rad[s][p]);
+        }
         const double e = data.target(i, j) - g * x;
-        if (residuals != nullptr) residuals->push_back(e);
+        row_residuals[i].push_back(e);
         sum += std::abs(e);
         ++seen;
       }
-      if (seen > 0) (*cost)[static_cast<size_t>(i) * cols + j] = sum / seen;
+      if (seen > 0) (*cost)[p] = sum / seen;
+    }
+  });
+  if (residuals == nullptr) return;
+  for (const std::vector<double>& row : row_residuals) {
+    residuals->insert(residuals->end(), row.begin(), row.end());
+  }
+}
+
+// The gain fields (and beam) refitted at the solved elevations, from the
+// samples there, source by source in row-major order as the solver does.
+void RefitModel(const GainFieldOptions& gains, const ElevationProblemData& data,
+                const WarpedSamples& warped, const Image& elevation_rad,
+                std::vector<GainField>* fields, BeamPattern* beam) {
+  const SonarModel& sonar = *data.sonar;
+  const int rows = sonar.rows(), cols = sonar.cols();
+  std::vector<ModelSample> samples;
+  for (size_t s = 0; s < warped.intensity.size(); ++s) {
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        const size_t p = static_cast<size_t>(i) * cols + j;
+        const double x = warped.intensity[s][p];
+        if (std::isnan(x)) continue;
+        samples.push_back(
+            {static_cast<int>(s), static_cast<float>(i), static_cast<float>(j),
+             data.target(i, j), static_cast<float>(x),
+             static_cast<float>(elevation_rad(i, j)),
+             static_cast<float>(warped.source_elevation_rad[s][p])});
+      }
     }
   }
+  FitModel(gains, rows, cols, static_cast<int>(warped.intensity.size()),
+           sonar.max_elevation_rad(), samples, gains.beam_pattern, fields,
+           beam);
+}
+
+// How many pixels with a finite cost have a (2R+1)² window cost no lower
+// than the flat map's, and how many have a finite cost.
+void CountFlat(const std::vector<double>& cost,
+               const std::vector<double>& flat_cost, int rows, int cols,
+               int radius, int num_threads, int* flat, int* pixels) {
+  std::vector<int> row_flat(rows, 0), row_pixels(rows, 0);
+  ParallelFor(rows, num_threads, [&](int i) {
+    for (int j = 0; j < cols; ++j) {
+      if (!std::isfinite(cost[static_cast<size_t>(i) * cols + j])) continue;
+      ++row_pixels[i];
+      if (WindowSum(cost, rows, cols, i, j, radius) >=
+          WindowSum(flat_cost, rows, cols, i, j, radius)) {
+        ++row_flat[i];
+      }
+    }
+  });
+  *flat = std::accumulate(row_flat.begin(), row_flat.end(), 0);
+  *pixels = std::accumulate(row_pixels.begin(), row_pixels.end(), 0);
 }
 
 }  // namespace
@@ -177,46 +261,29 @@ void PixelCosts(const ElevationProblemData& data,
 PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
                                     const GainFieldOptions* gains,
                                     const ElevationProblemData& data,
-                                    const Image& elevation_rad) {
+                                    const Image& elevation_rad,
+                                    int num_threads) {
   const SonarModel& sonar = *data.sonar;
   const int rows = sonar.rows(), cols = sonar.cols();
   std::vector<InverseWarp> warps;
   for (const ElevationSource& s : data.sources) {
     warps.emplace_back(sonar, s.source_from_target);
   }
+  const WarpedSamples at_solution =
+      WarpAll(data, warps, elevation_rad, false, num_threads);
+  const WarpedSamples at_flat =
+      WarpAll(data, warps, elevation_rad, true, num_threads);
   std::vector<GainField> fields;
   BeamPattern beam;
   if (gains != nullptr) {
-    std::vector<ModelSample> samples;
-    for (size_t s = 0; s < warps.size(); ++s) {
-      for (int i = 0; i < rows; ++i) {
-        for (int j = 0; j < cols; ++j) {
-          const double phi = elevation_rad(i, j);
-          double x;
-          WarpedPixel<double> w;
-          if (!data.mask[static_cast<size_t>(i) * cols + j] ||
-              !std::isfinite(phi) ||
-              !warps[s].WarpAndSample(data.sources[s].image, i, j, phi, &x,
-                                      &w)) {
-            continue;
-          }
-          samples.push_back({static_cast<int>(s), static_cast<float>(i),
-                             static_cast<float>(j), data.target(i, j),
-                             static_cast<float>(x), static_cast<float>(phi),
-                             static_cast<float>(w.elevation_rad)});
-        }
-      }
-    }
-    FitModel(*gains, rows, cols, static_cast<int>(warps.size()),
-             sonar.max_elevation_rad(), samples, gains->beam_pattern, &fields,
-             &beam);
+    RefitModel(*gains, data, at_solution, elevation_rad, &fields, &beam);
   }
   PhotometricFit fit;
   std::vector<double> cost, flat_cost, residuals;
-  PixelCosts(data, warps, fields, beam, elevation_rad, false, &cost,
-             &residuals);
-  PixelCosts(data, warps, fields, beam, elevation_rad, true, &flat_cost,
-             nullptr);
+  PixelCosts(data, at_solution, fields, beam, elevation_rad, false, num_threads,
+             &cost, &residuals);
+  PixelCosts(data, at_flat, fields, beam, elevation_rad, true, num_threads,
+             &flat_cost, nullptr);
   fit.residual_scale = RobustScale(residuals);
   std::vector<double> steps;
   for (int i = 0; i + 1 < rows; ++i) {
@@ -233,17 +300,8 @@ PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
           ? fit.residual_scale / (std::sqrt(2.0) * fit.noise_floor)
           : 0.0;
   int flat = 0;
-  for (int i = 0; i < rows; ++i) {
-    for (int j = 0; j < cols; ++j) {
-      if (!std::isfinite(cost[static_cast<size_t>(i) * cols + j])) continue;
-      ++fit.num_pixels;
-      const int r = options.window_radius;
-      if (WindowSum(cost, rows, cols, i, j, r) >=
-          WindowSum(flat_cost, rows, cols, i, j, r)) {
-        ++flat;
-      }
-    }
-  }
+  CountFlat(cost, flat_cost, rows, cols, options.window_radius, num_threads,
+            &flat, &fit.num_pixels);
   fit.flat_share = fit.num_pixels > 0 ? double(flat) / fit.num_pixels : 0.0;
   fit.poor = fit.num_pixels == 0 || fit.scale_ratio > options.max_scale_ratio ||
              fit.flat_share > options.max_flat_share;

@@ -54,11 +54,14 @@ struct PhotometricFit {
 
 // The fit of `elevation_rad` (NaN = unsolved) to the data; with `gains`
 // non-null the gain fields are refitted at that elevation first (as the
-// solver does), else the intensities are compared as they are.
+// solver does), else the intensities are compared as they are. Its warps
+// and costs run on `num_threads` of the shared pool (the figures do not
+// depend on it).
 PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
                                     const GainFieldOptions* gains,
                                     const ElevationProblemData& data,
-                                    const Image& elevation_rad);
+                                    const Image& elevation_rad,
+                                    int num_threads = 1);
 
 // The diagnosis verdict with the fit taken in: a frame the photometric
 // model cannot explain (fit.poor) is "unexplained" instead of "effective"
