@@ -443,9 +443,8 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
     FitGainFields(solver_options.gain_field, data, objective->warps(),
                   &objective->cache(), &gain_fields);
   }
-  // Setting the gains refreshed the cache at the point; without them it is
-  // filled now.
-  if (!solver_options.photometric_model) objective->cache().Update();
+  // The cache at the point, with the gains just fitted.
+  objective->cache().Update();
   // Each block evaluated directly (as SmoothnessAtZero does): the cache is
   // current, and Problem::Evaluate would warp the frame again and build a
   // sparse Jacobian only to sum its squares.

@@ -62,24 +62,31 @@ void FitGainFields(const GainFieldOptions& options,
   const int num_sources = cache->num_sources();
   // Raw warped intensities at the current elevations, before any gain.
   cache->Update();
+  // The motion refinement's warp path has no beam term (warp_cache.h).
+  const bool with_beam = options.beam_pattern && !cache->motion_enabled();
   std::vector<ModelSample> samples;
   samples.reserve(static_cast<size_t>(cache->num_pixels()) * num_sources);
   for (int s = 0; s < num_sources; ++s) {
     for (int v = 0; v < cache->num_pixels(); ++v) {
       const WarpCache::Pixel& p = cache->pixel(v);
-      const WarpedPixel<double> w =
-          warps[s].Warp(p.row, p.col, *p.elevation_rad);
-      if (!w.inside) continue;
+      // The source elevation (an atan2) only for the beam's fit.
+      double source_elevation_rad = 0.0;
+      if (with_beam) {
+        const WarpedPixel<double> w =
+            warps[s].Warp(p.row, p.col, *p.elevation_rad);
+        if (!w.inside) continue;
+        source_elevation_rad = w.elevation_rad;
+      } else if (!warps[s].Sees(p.row, p.col, *p.elevation_rad)) {
+        continue;
+      }
       samples.push_back(
           {s, static_cast<float>(p.row), static_cast<float>(p.col),
            data.target(p.row, p.col),
            static_cast<float>(cache->raw_intensity(cache->Slot(v, s))),
            static_cast<float>(*p.elevation_rad),
-           static_cast<float>(w.elevation_rad)});
+           static_cast<float>(source_elevation_rad)});
     }
   }
-  // The motion refinement's warp path has no beam term (warp_cache.h).
-  const bool with_beam = options.beam_pattern && !cache->motion_enabled();
   BeamPattern beam;
   FitModel(options, rows, cols, num_sources, data.sonar->max_elevation_rad(),
            samples, with_beam, fields, &beam);

@@ -46,7 +46,6 @@ void WarpCache::SetPhotometricModel(std::vector<double> gain,
                                     const BeamPattern& beam) {
   slot_gain_ = std::move(gain);
   beam_ = beam;
-  Update();
 }
 
 void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,

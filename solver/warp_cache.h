@@ -99,7 +99,8 @@ class WarpCache : public ceres::EvaluationCallback {
   // φ_s the point's elevation in the source, and its derivative in φ with
   // that of the ratio (φ_s moves with φ_t). Not applied on the motion
   // refinement's path (warp_cache_motion.cc): there the beam is the
-  // identity. Refreshes the cached values once.
+  // identity. The cached values are refreshed at the next evaluation or
+  // Update(), not here: a Ceres solve evaluates anew first anyway.
   void SetPhotometricModel(std::vector<double> gain, const BeamPattern& beam);
   const BeamPattern& beam() const { return beam_; }
 

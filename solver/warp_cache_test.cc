@@ -187,6 +187,7 @@ TEST(WarpCacheTest, BeamPatternScalesIntensityAndItsDerivativeIsExact) {
   beam.c1 = 0.3;
   beam.c2 = -2.0;
   cache.SetPhotometricModel({1.0, 1.2}, beam);
+  cache.Update();
   const double phi_s = warps[1].Warp(40, 10, phi).elevation_rad;
   EXPECT_GT(std::abs(phi_s - phi), 1e-4);  // the heave changes elevation
   EXPECT_NEAR(cache.raw_intensity(1), raw, 1e-15);
