@@ -151,13 +151,11 @@ void ImpliedError(const ElevationSolverOptions& options,
     FitGainFields(at.gain_field, data, objective.warps(), &objective.cache(),
                   &fields);
   }
-  const MotionPriorWeights weights = MeasureMotionPriorWeights(&objective);
-  double f = 0.0;
-  for (double v : weights.inflation) f += v / weights.inflation.size();
+  const double inflation =
+      MeasureMotionPriorWeights(&objective).PosteriorInflation();
   MotionPosterior posterior;
   std::string error;
-  CHECK(MotionPosteriorOf(&objective, std::max(1.0, f), &posterior, &error))
-      << error;
+  CHECK(MotionPosteriorOf(&objective, inflation, &posterior, &error)) << error;
   cell->implied_mae.push_back(posterior.elevation_error.mean_abs_error_rad);
   for (int k = 0; k < 6; ++k) {
     cell->implied_of_component[k].push_back(

@@ -54,16 +54,10 @@ bool RefinedMotions(ElevationObjective* objective, ElevationSolution* solution,
   // F = 1 the posterior treated correlated pixels as independent and claimed
   // 33-115x cuts of t_x and t_y where 1.8-2.3x were measured; with F it
   // predicts 1.1-10x (benchmarks/motion_noise_results.md, issue 16).
-  const MotionPriorWeights measured = MeasureMotionPriorWeights(objective);
-  double inflation = 0.0;
-  for (double f : measured.inflation) {
-    inflation += f / static_cast<double>(measured.inflation.size());
-  }
+  const double inflation =
+      MeasureMotionPriorWeights(objective).PosteriorInflation();
   MotionPosterior posterior;
-  if (!MotionPosteriorOf(objective, std::max(1.0, inflation), &posterior,
-                         error)) {
-    return false;
-  }
+  if (!MotionPosteriorOf(objective, inflation, &posterior, error)) return false;
   solution->motion_posterior = posterior.sources;
   summary->motion_posterior_seconds = posterior.seconds;
   return true;

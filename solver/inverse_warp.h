@@ -53,14 +53,9 @@ class InverseWarp {
   // refinement's warp, motion_warp.h, which perturbs the motion).
   template <typename T>
   WarpedPixel<T> Project(const Eigen::Matrix<T, 3, 1>& point_in_source) const {
-    T range_s, azimuth_s;
     WarpedPixel<T> out;
-    PolarFromPoint(point_in_source, &range_s, &azimuth_s, &out.elevation_rad);
-    out.row = sonar_->RowOfRange(range_s);
-    out.col = sonar_->ColOfAzimuth(azimuth_s);
-    out.inside = ScalarValue(point_in_source.x()) > 0.0 &&
-                 sonar_->InImage(out.row, out.col) &&
-                 sonar_->InAperture(out.elevation_rad);
+    out.inside = SourceCoordinates(point_in_source, &out.row, &out.col);
+    out.elevation_rad = ElevationOfPoint(point_in_source);
     return out;
   }
 
@@ -101,8 +96,6 @@ class InverseWarp {
   template <typename T>
   Eigen::Matrix<T, 3, 1> SourcePoint(double row_t, double col_t,
                                      const T& elevation_rad) const {
-    using std::cos;
-    using std::sin;
     const double range_t = sonar_->RangeOfRow(row_t);
     double cos_azimuth, sin_azimuth;
     const int col = static_cast<int>(col_t);
@@ -114,9 +107,8 @@ class InverseWarp {
       cos_azimuth = std::cos(azimuth_t);
       sin_azimuth = std::sin(azimuth_t);
     }
-    const T horizontal = range_t * cos(elevation_rad);
-    const T p[3] = {horizontal * cos_azimuth, horizontal * sin_azimuth,
-                    range_t * sin(elevation_rad)};
+    const Eigen::Matrix<T, 3, 1> p =
+        PointFromPolar(range_t, cos_azimuth, sin_azimuth, elevation_rad);
     Eigen::Matrix<T, 3, 1> q;
     for (int i = 0; i < 3; ++i) {
       q[i] = rotation_(i, 0) * p[0] + rotation_(i, 1) * p[1] +
@@ -126,7 +118,7 @@ class InverseWarp {
   }
 
   // Line 4 without the source elevation: continuous source pixel and
-  // whether the point is inside the source fan (as Project's `inside`).
+  // whether the point is inside the source fan (Project's row, col, inside).
   template <typename T>
   bool SourceCoordinates(const Eigen::Matrix<T, 3, 1>& q, T* row_s,
                          T* col_s) const {

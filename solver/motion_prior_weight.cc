@@ -37,6 +37,12 @@ double DataResidualVariance(ElevationObjective* objective) {
 
 }  // namespace
 
+double MotionPriorWeights::PosteriorInflation() const {
+  double mean = 0.0;
+  for (double f : inflation) mean += f / static_cast<double>(inflation.size());
+  return std::max(1.0, mean);
+}
+
 MotionPriorWeights MeasureMotionPriorWeights(ElevationObjective* objective) {
   MotionPriorWeights result;
   objective->cache().Update();

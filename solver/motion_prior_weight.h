@@ -34,6 +34,10 @@ struct MotionPriorWeights {
   double residual_variance = 0.0;  // s² [cost units]
   std::vector<double> inflation;   // F_s per source
   std::vector<double> weight;      // max(1, F_s s²) per source (1: no s²)
+
+  // The mean F over the sources, at least 1: the variance inflation of the
+  // motions' posterior (MotionPosteriorOf).
+  double PosteriorInflation() const;
 };
 
 // At the objective's current values (the level's start). The objective must

@@ -149,16 +149,36 @@ class SonarModel {
   std::vector<double> beam_cos_, beam_sin_;
 };
 
+// Eq. 3 with the azimuth given by its cosine and sine (a beam centre's,
+// SonarModel::beam_cos/beam_sin): the warp's hot path.
+template <typename T, typename S>
+Eigen::Matrix<T, 3, 1> PointFromPolar(const S& range_m, const S& cos_azimuth,
+                                      const S& sin_azimuth,
+                                      const T& elevation_rad) {
+  using std::cos;
+  using std::sin;
+  const T horizontal = range_m * cos(elevation_rad);
+  return Eigen::Matrix<T, 3, 1>(horizontal * cos_azimuth,
+                                horizontal * sin_azimuth,
+                                range_m * sin(elevation_rad));
+}
+
 // Eq. 3: spherical (r, θ, φ) -> Cartesian point in the sonar frame.
 template <typename T>
 Eigen::Matrix<T, 3, 1> PointFromPolar(const T& range_m, const T& azimuth_rad,
                                       const T& elevation_rad) {
   using std::cos;
   using std::sin;
-  const T c = cos(elevation_rad);
-  return Eigen::Matrix<T, 3, 1>(range_m * c * cos(azimuth_rad),
-                                range_m * c * sin(azimuth_rad),
-                                range_m * sin(elevation_rad));
+  return PointFromPolar<T, T>(range_m, cos(azimuth_rad), sin(azimuth_rad),
+                              elevation_rad);
+}
+
+// The elevation of a point in the sonar frame: atan2(z, |(x, y)|).
+template <typename T>
+T ElevationOfPoint(const Eigen::Matrix<T, 3, 1>& point) {
+  using std::atan2;
+  using std::sqrt;
+  return atan2(point.z(), sqrt(point.x() * point.x() + point.y() * point.y()));
 }
 
 // Inverse of Eq. 3. The azimuth is atan2(y, x) and the elevation
@@ -169,10 +189,9 @@ void PolarFromPoint(const Eigen::Matrix<T, 3, 1>& point, T* range_m,
   using std::atan2;
   using std::sqrt;
   const T rho2 = point.x() * point.x() + point.y() * point.y();
-  const T rho = sqrt(rho2);
   *range_m = sqrt(rho2 + point.z() * point.z());
   *azimuth_rad = atan2(point.y(), point.x());
-  *elevation_rad = atan2(point.z(), rho);
+  *elevation_rad = ElevationOfPoint(point);
 }
 
 }  // namespace fls3d

@@ -37,11 +37,6 @@ void WarpCache::SetCompensation(int bands, int rows, std::vector<double> gain,
   Update();
 }
 
-void WarpCache::SetSlotGains(std::vector<double> gain) {
-  slot_gain_ = std::move(gain);
-  Update();
-}
-
 void WarpCache::SetPhotometricModel(std::vector<double> gain,
                                     const BeamPattern& beam) {
   slot_gain_ = std::move(gain);

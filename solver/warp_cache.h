@@ -90,12 +90,9 @@ class WarpCache : public ceres::EvaluationCallback {
   // the cached values.
   void SetCompensation(int bands, int rows, std::vector<double> gain,
                        std::vector<double> bias);
-  // The photometric model's gain per slot (solver/gain_field.h), applied on
-  // top of the compensation: a (Slot-indexed) g times the intensity and its
-  // derivative; empty = 1. Refreshes the cached values.
-  void SetSlotGains(std::vector<double> gain);
-  // The photometric model's slot gains and its vertical beam pattern
-  // (solver/gain_field.h): the warped intensity times g · b(φ_t) / b(φ_s),
+  // The photometric model's gain per slot and its vertical beam pattern
+  // (solver/gain_field.h), applied on top of the compensation: the warped
+  // intensity times a (Slot-indexed) g · b(φ_t) / b(φ_s) (empty g = 1),
   // φ_s the point's elevation in the source, and its derivative in φ with
   // that of the ratio (φ_s moves with φ_t). Not applied on the motion
   // refinement's path (warp_cache_motion.cc): there the beam is the
