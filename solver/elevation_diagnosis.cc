@@ -205,6 +205,16 @@ bool PosteriorSigma(const Eigen::SparseMatrix<double>& smoothness,
   return true;
 }
 
+// Per-unknown values into an image (NaN where not solved).
+Image ToImage(const UnknownIndex& index, const std::vector<double>& values) {
+  Image image(index.rows(), index.cols(),
+              std::numeric_limits<float>::quiet_NaN());
+  for (int v = 0; v < index.num_unknowns(); ++v) {
+    image.data()[index.pixel(v)] = static_cast<float>(values[v]);
+  }
+  return image;
+}
+
 // The scales' discrepancy d (elevation_diagnosis.h) per unknown: φ̂ minus
 // the coarse level's optimum near φ̂, upsampled; 0 where the coarse level
 // has no estimate, and everywhere when the problem is too small to halve.
@@ -257,16 +267,12 @@ std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
     ceres::Solver::Summary summary;
     ceres::Solve(ceres_options, &objective.problem(), &summary);
   }
-  Image coarse_map(rows, cols, std::numeric_limits<float>::quiet_NaN());
-  for (int v = 0; v < objective.index().num_unknowns(); ++v) {
-    const double value = objective.phi()[v];
-    if (std::isfinite(value)) {
-      coarse_map.data()[objective.index().pixel(v)] =
-          static_cast<float>(std::clamp(value, -bound, bound));
-    }
+  std::vector<double> coarse_solution = objective.phi();
+  for (double& value : coarse_solution) {
+    value = std::clamp(value, -bound, bound);  // NaN stays NaN
   }
-  const Image upsampled =
-      UpsampleElevation(coarse_map, index.rows(), index.cols());
+  const Image upsampled = UpsampleElevation(
+      ToImage(objective.index(), coarse_solution), index.rows(), index.cols());
   for (int v = 0; v < index.num_unknowns(); ++v) {
     const double up = upsampled.data()[index.pixel(v)];
     if (std::isfinite(up)) discrepancy[v] = phi[v] - up;
@@ -534,16 +540,6 @@ std::vector<double> DataSigma(const DiagnosisOptions& options,
   diagnosis->degenerate = diagnosis->verdict == FrameVerdict::kDegenerate;
   diagnosis->median_sigma_data_rad = MedianWithoutNaN(sigma_data);
   return sigma_data;
-}
-
-// Per-unknown values into an image (NaN where not solved).
-Image ToImage(const UnknownIndex& index, const std::vector<double>& values) {
-  Image image(index.rows(), index.cols(),
-              std::numeric_limits<float>::quiet_NaN());
-  for (int v = 0; v < index.num_unknowns(); ++v) {
-    image.data()[index.pixel(v)] = static_cast<float>(values[v]);
-  }
-  return image;
 }
 
 }  // namespace
