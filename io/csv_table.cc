@@ -156,7 +156,7 @@ bool ParseCsvTable(const std::string& text, const std::string& path,
     if (row.fields.size() != table->header.size()) {
       *error = Where(path, row.line) + ": expected " +
                std::to_string(table->header.size()) + " fields (" +
-               JoinNames(table->header) + "), got " +
+               Excerpt(JoinNames(table->header)) + "), got " +
                std::to_string(row.fields.size()) + ": '" +
                Excerpt(JoinNames(row.fields)) + "'";
       return false;

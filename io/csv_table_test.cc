@@ -81,6 +81,16 @@ TEST(CsvTableTest, TableFindsColumnsByNameAndChecksFieldCounts) {
   EXPECT_EQ(error, "t.csv: empty file, expected the header name");
 }
 
+// A quoted header name may hold a line break; the field-count error that
+// lists the header must still be one line (found by fuzz/frames_csv_fuzzer).
+TEST(CsvTableTest, FieldCountErrorEscapesTheHeaderNames) {
+  CsvTable table;
+  std::string error;
+  EXPECT_FALSE(ParseCsvTable("name,\"two\nlines\"\na\n", "t.csv", {"name"},
+                             &table, &error));
+  EXPECT_EQ(error, "t.csv:3: expected 2 fields (name,two\\nlines), got 1: 'a'");
+}
+
 }  // namespace
 }  // namespace csv
 }  // namespace fls3d
