@@ -32,6 +32,7 @@ add_library(fuzz_parsers STATIC
   ${ROOT}/io/npy_file.cc
   ${ROOT}/io/png_encoder.cc
   ${ROOT}/io/png_image.cc
+  ${ROOT}/io/json_int.cc
   ${ROOT}/io/sonar_json.cc
   ${ROOT}/io/triplets_csv.cc
   ${ROOT}/aris/tum_poses.cc

@@ -5,6 +5,7 @@ add_library(fls3d_io
   csv_table.cc
   surface_ply.cc
   elevation_map.cc
+  json_int.cc
   motion_json.cc
   frames_csv.cc
   npy_file.cc
@@ -33,6 +34,7 @@ if(BUILD_TESTING)
       atomic_file_test.cc
       csv_table_test.cc
       frames_csv_test.cc
+      json_int_test.cc
       npy_file_test.cc
       pictures_test.cc
       png_encoder_test.cc

@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.h"
 #include "io/excerpt.h"
+#include "io/json_int.h"
 
 namespace fls3d {
 namespace {
@@ -59,30 +60,12 @@ bool GetInt(const Json& root, const std::string& source, const std::string& key,
                         ", expected an integer",
                     error);
   }
-  const double number = it->get<double>();
-  if (number != std::floor(number)) {
-    return KeyError(source, key, "value " + Quote(*it) + " is not an integer",
-                    error);
-  }
-  bool in_range;
-  if (it->is_number_unsigned()) {
-    in_range = it->get<uint64_t>() <=
-               static_cast<uint64_t>(std::numeric_limits<int>::max());
-  } else if (it->is_number_integer()) {
-    const int64_t v = it->get<int64_t>();
-    in_range = v >= std::numeric_limits<int>::min() &&
-               v <= std::numeric_limits<int>::max();
-  } else {
-    in_range = number >= std::numeric_limits<int>::min() &&
-               number <= std::numeric_limits<int>::max();
-  }
-  if (!in_range) {
+  const JsonIntError result = IntFromJson(*it, value);
+  if (result != JsonIntError::kNone) {
     return KeyError(source, key,
-                    "value " + Quote(*it) + " is out of the integer range",
+                    "value " + Quote(*it) + " " + JsonIntErrorText(result),
                     error);
   }
-  *value =
-      static_cast<int>(it->is_number_float() ? number : it->get<int64_t>());
   return true;
 }
 

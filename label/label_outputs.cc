@@ -10,6 +10,7 @@
 
 #include "io/atomic_file.h"
 #include "io/excerpt.h"
+#include "io/json_int.h"
 #include "io/npy_file.h"
 #include "io/png_image.h"
 #include "util/check_error.h"
@@ -18,6 +19,17 @@ namespace fls3d {
 namespace {
 
 using check::Fail;
+
+// j[key] (a path of keys) as an int: missing keys throw as at() does, and a
+// value that is no int is an error naming the field.
+bool ReadIntField(const nlohmann::json& value, const std::string& path,
+                  const std::string& field, int* out, std::string* error) {
+  const JsonIntError result = IntFromJson(value, out);
+  if (result == JsonIntError::kNone) return true;
+  return Fail(error, path + ": field '" + field +
+                         "': " + Excerpt(value.dump()) + " " +
+                         JsonIntErrorText(result));
+}
 
 constexpr char kDoneSuffix[] = ".done";
 
@@ -129,7 +141,9 @@ bool ReadCompletionRecord(const std::string& folder, const std::string& name,
   }
   LabelRecord r;
   try {
-    r.index = j.at("index").get<int>();
+    if (!ReadIntField(j.at("index"), path, "index", &r.index, error)) {
+      return false;
+    }
     r.frame = j.at("frame").get<std::string>();
     const std::string status = j.at("status").get<std::string>();
     if (!ParseLabelStatus(status, &r.status)) {
@@ -147,7 +161,10 @@ bool ReadCompletionRecord(const std::string& folder, const std::string& name,
     r.observable_fraction = fraction.is_null() ? -1.0 : fraction.get<double>();
     const nlohmann::json& cost = j.at("final_cost");
     r.final_cost = cost.is_null() ? -1.0 : cost.get<double>();
-    r.num_training_pixels = j.at("num_training_pixels").get<int>();
+    if (!ReadIntField(j.at("num_training_pixels"), path, "num_training_pixels",
+                      &r.num_training_pixels, error)) {
+      return false;
+    }
     r.error = j.at("error").get<std::string>();
     // Records of older runs have no fingerprint: their frames are redone.
     if (j.contains("inputs")) r.inputs = j.at("inputs").get<std::string>();
@@ -155,7 +172,7 @@ bool ReadCompletionRecord(const std::string& folder, const std::string& name,
     return Fail(error, path + ": " + e.what());
   }
   if (r.frame != name) {
-    return Fail(error, path + ": field 'frame' is '" + r.frame +
+    return Fail(error, path + ": field 'frame' is '" + Excerpt(r.frame) +
                            "', expected '" + name + "'");
   }
   *record = std::move(r);
@@ -223,11 +240,19 @@ bool ReadLabelRunInfo(const std::string& folder, LabelRunInfo* info,
   }
   try {
     info->dataset = j.at("dataset").get<std::string>();
-    info->shard_index = j.at("shard").at("index").get<int>();
-    info->shard_count = j.at("shard").at("count").get<int>();
-    info->num_frames = j.at("frames").get<int>();
-    info->num_finished = j.at("finished").get<int>();
-    info->num_failed = j.at("failed").get<int>();
+    const nlohmann::json& shard = j.at("shard");
+    if (!ReadIntField(shard.at("index"), path, "shard.index",
+                      &info->shard_index, error) ||
+        !ReadIntField(shard.at("count"), path, "shard.count",
+                      &info->shard_count, error) ||
+        !ReadIntField(j.at("frames"), path, "frames", &info->num_frames,
+                      error) ||
+        !ReadIntField(j.at("finished"), path, "finished", &info->num_finished,
+                      error) ||
+        !ReadIntField(j.at("failed"), path, "failed", &info->num_failed,
+                      error)) {
+      return false;
+    }
   } catch (const nlohmann::json::exception& e) {
     return Fail(error, path + ": " + e.what());
   }

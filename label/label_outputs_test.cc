@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "io/atomic_file.h"
 #include "io/npy_file.h"
 #include "io/png_image.h"
 #include "test_support/test_temp_dir.h"
@@ -87,6 +88,35 @@ TEST_F(LabelOutputsTest, CorruptOrForeignRecordsAreNotFinished) {
   std::filesystem::rename(Path("k.done"), Path("j.done"));
   EXPECT_FALSE(ReadCompletionRecord(dir_, "j", &record, &error));
   EXPECT_TRUE(Contains(error, "field 'frame' is 'k', expected 'j'"));
+}
+
+// Ints of a record that are not ints: an error naming the field, never a
+// truncated or undefined conversion (found by fuzz/label_record_fuzzer.cc).
+TEST_F(LabelOutputsTest, RecordIntsOutOfRangeAreErrors) {
+  LabelRecord record;
+  record.index = 0;
+  record.frame = "m";
+  record.status = kLabelOk;
+  std::string error;
+  ASSERT_TRUE(WriteCompletionRecord(dir_, record, &error)) << error;
+  std::string text;
+  ASSERT_TRUE(ReadFileToString(Path("m.done"), &text, &error)) << error;
+  const std::string field = "\"index\": 0";
+  const size_t at = text.find(field);
+  ASSERT_NE(at, std::string::npos) << text;
+  for (const char* bad : {"1.1e83", "2.5", "4294967296", "\"7\""}) {
+    std::string edited = text;
+    edited.replace(at, field.size(), std::string("\"index\": ") + bad);
+    WriteText("m.done", edited);
+    EXPECT_FALSE(ReadCompletionRecord(dir_, "m", &record, &error)) << bad;
+    EXPECT_TRUE(Contains(error, "m.done: field 'index': ")) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  }
+  std::string whole = text;
+  whole.replace(at, field.size(), "\"index\": 3.0");
+  WriteText("m.done", whole);
+  ASSERT_TRUE(ReadCompletionRecord(dir_, "m", &record, &error)) << error;
+  EXPECT_EQ(record.index, 3);
 }
 
 TEST_F(LabelOutputsTest, RemovesOnlyTheTemporariesOfTheGivenFiles) {
