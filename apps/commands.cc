@@ -52,9 +52,13 @@ const Flags kSolverFlags = {"beta",
 const Flags kMotionFlags = {"refine_motion", "motion_prior_rot_deg",
                             "motion_prior_trans_m"};
 // --solution and --posterior: label takes them only to refuse them.
-const Flags kDiagnosisFlags = {"solution", "observable_sigma_fraction",
-                               "degenerate_below", "effective_from",
-                               "posterior"};
+const Flags kDiagnosisFlags = {"solution",
+                               "observable_sigma_fraction",
+                               "degenerate_below",
+                               "effective_from",
+                               "posterior",
+                               "scale_discrepancy",
+                               "scale_discrepancy_iterations"};
 
 Command MotionFieldCommand() {
   return {"motion-field",

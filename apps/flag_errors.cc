@@ -50,6 +50,8 @@ const FieldFlags& DiagnosisFieldFlags() {
       {"degenerate_below", "degenerate_below"},
       {"effective_from", "effective_from"},
       {"posterior", "posterior"},
+      {"scale_discrepancy", "scale_discrepancy"},
+      {"scale_discrepancy_iterations", "scale_discrepancy_iterations"},
   };
   return fields;
 }

@@ -81,6 +81,8 @@ bool DiagnosisOptionsFromFlags(DiagnosisOptions* options, std::string* error) {
   options->degenerate_below = FLAGS_degenerate_below;
   options->effective_from = FLAGS_effective_from;
   options->posterior = FLAGS_posterior;
+  options->scale_discrepancy = FLAGS_scale_discrepancy;
+  options->scale_discrepancy_iterations = FLAGS_scale_discrepancy_iterations;
   std::string why;
   return options->Check(&why) ||
          check::Fail(error,

@@ -41,6 +41,8 @@ DECLARE_double(observable_sigma_fraction);
 DECLARE_double(degenerate_below);
 DECLARE_double(effective_from);
 DECLARE_bool(posterior);
+DECLARE_bool(scale_discrepancy);
+DECLARE_int32(scale_discrepancy_iterations);
 
 // label.
 DECLARE_string(shard);

@@ -99,7 +99,9 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << FormatDouble(d.observable_sigma_fraction)
     << " degenerate_below=" << FormatDouble(d.degenerate_below)
     << " effective_from=" << FormatDouble(d.effective_from)
-    << " posterior=" << d.posterior;
+    << " posterior=" << d.posterior
+    << " scale_discrepancy=" << d.scale_discrepancy << ","
+    << d.scale_discrepancy_iterations;
   // The photometric model, the sweep's cost and the fit self-check (whose
   // verdict decides whether a frame trains at all) change the labels too.
   const GainFieldOptions& g = s.gain_field;

@@ -39,5 +39,16 @@ TEST(LabelFingerprintTest, PhotometricAndSweepOptionsChangeTheOptionsText) {
   EXPECT_NE(LabelOptionsText(options), plain);
 }
 
+// The scales' discrepancy changes σ, hence the training mask.
+TEST(LabelFingerprintTest, ScaleDiscrepancyChangesTheOptionsText) {
+  const std::string plain = LabelOptionsText(LabelFrameOptions());
+  LabelFrameOptions options;
+  options.diagnosis.scale_discrepancy = !options.diagnosis.scale_discrepancy;
+  EXPECT_NE(LabelOptionsText(options), plain);
+  options = LabelFrameOptions();
+  options.diagnosis.scale_discrepancy_iterations += 1;
+  EXPECT_NE(LabelOptionsText(options), plain);
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -126,7 +126,10 @@ const OptionTable<DiagnosisOptions>& DiagnosisOptionTable() {
     t->Member("observable_sigma_fraction", &O::observable_sigma_fraction)
         .Member("degenerate_below", &O::degenerate_below)
         .Member("effective_from", &O::effective_from)
-        .Member("posterior", &O::posterior);
+        .Member("posterior", &O::posterior)
+        .Member("scale_discrepancy", &O::scale_discrepancy)
+        .Member("scale_discrepancy_iterations",
+                &O::scale_discrepancy_iterations);
     return t;
   }();
   return *table;

@@ -128,6 +128,10 @@ std::string DiagnosisJson(const std::string& name,
       {"degenerate_below_observable_fraction", options.degenerate_below},
       {"effective_from_observable_fraction", options.effective_from}};
   j["verdict"] = ToString(diagnosis.verdict);
+  j["options"] = {
+      {"posterior", options.posterior},
+      {"scale_discrepancy", options.scale_discrepancy},
+      {"scale_discrepancy_iterations", options.scale_discrepancy_iterations}};
   j["at_solution"] = Summary(diagnosis);
   if (context.at_truth != nullptr) j["at_truth"] = Summary(*context.at_truth);
   if (context.calibration != nullptr) {
@@ -153,7 +157,8 @@ std::string DiagnosisJson(const std::string& name,
   j["factor_nonzeros"] = diagnosis.factor_nonzeros;
   j["wall_time_s"] = diagnosis.total_seconds;
   j["timings_s"] = {{"evaluate", diagnosis.evaluate_seconds},
-                    {"inversion", diagnosis.inversion_seconds}};
+                    {"inversion", diagnosis.inversion_seconds},
+                    {"scale_discrepancy", diagnosis.scale_discrepancy_seconds}};
   return j.dump(2) + "\n";
 }
 
