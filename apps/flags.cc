@@ -72,11 +72,11 @@ DEFINE_double(effective_from, 0.25,
 DEFINE_bool(posterior, true,
             "Also the posterior sigma of the full problem (selected "
             "inversion).");
-DEFINE_bool(scale_discrepancy, false,
+DEFINE_bool(scale_discrepancy, true,
             "The posterior sigma also counts the model error the solver's "
             "two finest scales disagree by (docs/sigma.md); false = the "
             "Laplace approximation alone.");
-DEFINE_int32(scale_discrepancy_iterations, 2,
+DEFINE_int32(scale_discrepancy_iterations, 1,
              "Iterations of the coarse re-solve behind --scale_discrepancy "
              "(>= 0).");
 

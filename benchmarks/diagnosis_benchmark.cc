@@ -1,7 +1,8 @@
 // The diagnostics issue's speed goal: `fls3d diagnose` on a 512x128 triplet
 // (diagnosis at the solution with the posterior σ, at the truth without,
 // and the outputs written) in at most 3 s; also at 128x32 and 256x64, with
-// where the time goes (linearization, selected inversion).
+// where the time goes (linearization, selected inversion, the scales'
+// discrepancy).
 //
 //   build-bench/benchmarks/bench_diagnosis [--benchmark_filter=512]
 //
@@ -39,7 +40,7 @@ void BM_DiagnoseTriplet(benchmark::State& state) {
   truth_options.posterior = false;
   ElevationDiagnosis diagnosis, at_truth;
   SigmaCalibration calibration;
-  double evaluate = 0, inversion = 0;
+  double evaluate = 0, inversion = 0, discrepancy = 0;
   for (auto _ : state) {
     CHECK(DiagnoseElevation(options, solver_options, problem,
                             solution.elevation_rad, &diagnosis, &error))
@@ -59,10 +60,12 @@ void BM_DiagnoseTriplet(benchmark::State& state) {
         << error;
     evaluate += diagnosis.evaluate_seconds;
     inversion += diagnosis.inversion_seconds;
+    discrepancy += diagnosis.scale_discrepancy_seconds;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["evaluate_s"] = evaluate / n;
   state.counters["inversion_s"] = inversion / n;
+  state.counters["scale_discrepancy_s"] = discrepancy / n;
   state.counters["factor_nnz"] = static_cast<double>(diagnosis.factor_nonzeros);
   state.counters["observable"] = diagnosis.observable_fraction;
   state.counters["within_2_sigma"] = calibration.within_2_sigma;

@@ -93,12 +93,13 @@ struct DiagnosisOptions {
   // The posterior σ also counts the model error the two scales of the
   // solver's pyramid disagree by (the header's "scales' discrepancy"); off
   // = the Laplace approximation alone. The coarse level is refined
-  // scale_discrepancy_iterations >= 0 times from φ̂. Off by default: it
-  // meets issue 15's coverage targets on 11 of 13 effective frames (5
-  // without) but costs 22% more instructions per diagnosis, over the
-  // budget of today's diagnose time (docs/sigma.md has both).
-  bool scale_discrepancy = false;
-  int scale_discrepancy_iterations = 2;
+  // scale_discrepancy_iterations >= 0 times from φ̂ (0 measures nothing:
+  // d is then φ̂ minus its own 2x2 means). On by default: errors within 2σ
+  // 0.80-0.99 on the effective frames of docs/sigma.md's sets (0.67-0.98
+  // without), for 18% more instructions per diagnosis; one iteration
+  // calibrates as two did at 23% less of that cost (docs/sigma.md).
+  bool scale_discrepancy = true;
+  int scale_discrepancy_iterations = 1;
 
   bool Check(std::string* error) const;
 };

@@ -222,8 +222,12 @@ TEST(ElevationDiagnosisTest, DiscardDataInformationLeavesTheBoundsPrior) {
   elevation.data()[0] = std::numeric_limits<float>::quiet_NaN();
   ElevationDiagnosis diagnosis;
   std::string error;
-  ASSERT_TRUE(DiagnoseElevation(DiagnosisOptions(), ElevationSolverOptions(),
-                                data, elevation, &diagnosis, &error))
+  // The Laplace σ alone: at the truth of this 24x12 frame the scales'
+  // discrepancy is the coarse re-solve's own error, near the bounds' size.
+  DiagnosisOptions options;
+  options.scale_discrepancy = false;
+  ASSERT_TRUE(DiagnoseElevation(options, ElevationSolverOptions(), data,
+                                elevation, &diagnosis, &error))
       << error;
   const double bound = sonar.max_elevation_rad();
   const double centre = 2.0 * bound / std::sqrt(12.0);

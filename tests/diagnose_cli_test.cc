@@ -61,6 +61,48 @@ TEST(DiagnoseCliTest, TellsTheRollTripletFromTheSurgeOne) {
             std::string::npos);
 }
 
+// The scales' discrepancy (on by default) brings the ω_x frame's σ toward
+// calibration against the sample's ground truth (measured: within 2σ 0.79
+// and RMS z 1.58 without it, 0.87 and 1.25 with it), and leaves the
+// degenerate t_x frame's σ, the bounds' prior, as it was.
+TEST(DiagnoseCliTest, ScaleDiscrepancyCalibratesTheRollFrame) {
+  const std::string dir = MakeTempDir("diagnose_discrepancy");
+  const std::string solved = dir + "/solved";
+  ASSERT_EQ(
+      RunFls3d("solve --dataset " + kSample + " --output " + solved).exit_code,
+      0);
+  // The diagnosis.json of frame `frame` of one run with `flags`.
+  auto diagnose = [&](const std::string& flags) {
+    const std::string out = dir + "/out" + std::to_string(flags.size());
+    const CliResult r =
+        RunFls3d("diagnose --dataset " + kSample + " --solution " + solved +
+                 " --output " + out + " " + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return [out](const std::string& frame) {
+      return nlohmann::json::parse(
+          ReadWholeFile(out + "/" + frame + ".diagnosis.json"));
+    };
+  };
+  const auto with_d = diagnose("");
+  const auto without_d = diagnose("--scale_discrepancy=false");
+  const nlohmann::json with = with_d("000000"), without = without_d("000000");
+  EXPECT_EQ(with["options"]["scale_discrepancy"], true);
+  EXPECT_EQ(without["options"]["scale_discrepancy"], false);
+  const double z_with = with["calibration"]["rms_z"].get<double>();
+  const double z_without = without["calibration"]["rms_z"].get<double>();
+  EXPECT_LT(std::abs(z_with - 1.0), std::abs(z_without - 1.0) - 0.1)
+      << z_with << " " << z_without;
+  EXPECT_GE(with["calibration"]["within_2_sigma"].get<double>(), 0.85);
+  EXPECT_GT(with["calibration"]["within_2_sigma"].get<double>(),
+            without["calibration"]["within_2_sigma"].get<double>() + 0.03);
+  EXPECT_GT(with["timings_s"]["scale_discrepancy"].get<double>(), 0.0);
+  const nlohmann::json tx_with = with_d("000001");
+  const nlohmann::json tx_without = without_d("000001");
+  EXPECT_EQ(tx_with["at_solution"]["median_sigma_rad"],
+            tx_without["at_solution"]["median_sigma_rad"]);
+  EXPECT_EQ(tx_with["timings_s"]["scale_discrepancy"].get<double>(), 0.0);
+}
+
 TEST(DiagnoseCliTest, FilterWritesOneRowPerTriplet) {
   const std::string dir = MakeTempDir("filter");
   const std::string solved = dir + "/solved";
@@ -105,6 +147,8 @@ TEST(DiagnoseCliTest, BadInputIsAOneLineErrorWithoutOutput) {
             "observable_sigma_fraction"},
            {"--dataset " + kSample + " --degenerate_below 0.5",
             "effective_from"},
+           {"--dataset " + kSample + " --scale_discrepancy_iterations -1",
+            "--scale_discrepancy_iterations"},
            {"--dataset " + kSample + " --frame 000000 --solution " + dir +
                 "/bad_solution",
             "000000.elevation.npy"}}) {
