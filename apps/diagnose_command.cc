@@ -94,12 +94,12 @@ bool DiagnoseFrame(const DiagnosisOptions& options,
   ElevationSolverOptions fixed_motion = solved_with;
   fixed_motion.refine_motion = false;
   const ElevationProblemData& problem = f->data.problem;
-  if (!DiagnoseElevation(options, fixed_motion, problem, f->elevation,
-                         &f->diagnosis, error)) {
+  const PhotometricFit fit = FrameFit(solved_with, problem, f->elevation);
+  if (!DiagnoseElevation(OptionsForFit(options, fit), fixed_motion, problem,
+                         f->elevation, &f->diagnosis, error)) {
     return false;
   }
-  ApplyPhotometricFit(FrameFit(solved_with, problem, f->elevation),
-                      f->elevation, problem.sonar->max_elevation_rad(),
+  ApplyPhotometricFit(fit, f->elevation, problem.sonar->max_elevation_rad(),
                       &f->diagnosis);
   // A truth map without a finite pixel has nothing to diagnose at or to
   // calibrate against; like filter and label, it is accepted (issue 21,

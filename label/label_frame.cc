@@ -139,8 +139,9 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   }
   record->final_cost = summary.final_cost;
   ElevationDiagnosis diagnosis;
-  if (!DiagnoseElevation(options.diagnosis, solver_options, data.problem,
-                         solution.elevation_rad, &diagnosis, &error)) {
+  if (!DiagnoseElevation(OptionsForFit(options.diagnosis, summary.fit),
+                         solver_options, data.problem, solution.elevation_rad,
+                         &diagnosis, &error)) {
     return fail("diagnosis: " + error);
   }
   record->observable_fraction = diagnosis.observable_fraction;

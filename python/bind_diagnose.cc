@@ -43,15 +43,18 @@ py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
       ok = SolveElevation(solver_options, data, &solution, &summary, &error);
       elevation_rad = std::move(solution.elevation_rad);
     }
-    ok = ok && DiagnoseElevation(options, solver_options, data, elevation_rad,
-                                 &diagnosis, &error);
+    // As `fls3d diagnose`: the photometric fit's verdict and its σ rule.
+    PhotometricFit fit;
     if (ok) {
-      // As `fls3d diagnose`: the photometric fit's verdict and its σ rule.
-      const PhotometricFit fit = AssessPhotometricFit(
-          solver_options.fit,
-          solver_options.photometric_model ? &solver_options.gain_field
-                                           : nullptr,
-          data, elevation_rad);
+      fit = AssessPhotometricFit(solver_options.fit,
+                                 solver_options.photometric_model
+                                     ? &solver_options.gain_field
+                                     : nullptr,
+                                 data, elevation_rad);
+    }
+    ok = ok && DiagnoseElevation(OptionsForFit(options, fit), solver_options,
+                                 data, elevation_rad, &diagnosis, &error);
+    if (ok) {
       ApplyPhotometricFit(fit, elevation_rad, data.sonar->max_elevation_rad(),
                           &diagnosis);
       context.motions = AnalyzeSourceMotions(data);

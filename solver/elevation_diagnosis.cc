@@ -324,6 +324,13 @@ void ApplyPhotometricFit(const PhotometricFit& fit, const Image& elevation_rad,
   }
 }
 
+DiagnosisOptions OptionsForFit(const DiagnosisOptions& options,
+                               const PhotometricFit& fit) {
+  DiagnosisOptions for_fit = options;
+  if (fit.poor) for_fit.scale_discrepancy = false;
+  return for_fit;
+}
+
 bool DiagnosisOptions::Check(std::string* error) const {
   if (!(observable_sigma_fraction > 0.0 && observable_sigma_fraction <= 1.0)) {
     return Fail(

@@ -170,6 +170,13 @@ void DiscardDataInformation(const Image& elevation_rad, double bound_rad,
 void ApplyPhotometricFit(const PhotometricFit& fit, const Image& elevation_rad,
                          double bound_rad, ElevationDiagnosis* diagnosis);
 
+// The options for a frame whose photometric fit is known before its
+// diagnosis: no scales' discrepancy where the fit is poor, since such a
+// frame is degenerate (none is computed) or unexplained (ApplyPhotometricFit
+// replaces σ by the bounds' prior), so σ is the same without its cost.
+DiagnosisOptions OptionsForFit(const DiagnosisOptions& options,
+                               const PhotometricFit& fit);
+
 // E[(φ − φ̂)²] for φ ~ N(φ̂, v) truncated to [lo, hi], the bounds taken as
 // a uniform prior: v (1 + (α ϕ(α) − β ϕ(β)) / Z), α = (lo − φ̂) / √v,
 // β = (hi − φ̂) / √v, Z = Φ(β) − Φ(α). It is v where the bounds are far,

@@ -284,6 +284,43 @@ TEST(ElevationDiagnosisTest, ApplyPhotometricFitOnlyActsOnAPoorFit) {
   EXPECT_EQ(degenerate.median_sigma_rad, diagnosis.median_sigma_rad);
 }
 
+// Where the fit is poor the discrepancy is skipped, and σ after the fit's
+// rule is what the full options give: the bounds' prior either way.
+TEST(ElevationDiagnosisTest, OptionsForAPoorFitSkipOnlyWhatTheFitDiscards) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  NoisyRollScene(sonar, 3, &data, &truth);
+  const DiagnosisOptions options;
+  ASSERT_TRUE(options.scale_discrepancy);  // the default
+  PhotometricFit fit;
+  fit.poor = false;
+  EXPECT_TRUE(OptionsForFit(options, fit).scale_discrepancy);
+  fit.poor = true;
+  const DiagnosisOptions for_fit = OptionsForFit(options, fit);
+  EXPECT_FALSE(for_fit.scale_discrepancy);
+  ElevationDiagnosis full, skipped;
+  std::string error;
+  ASSERT_TRUE(DiagnoseElevation(options, ElevationSolverOptions(), data, truth,
+                                &full, &error))
+      << error;
+  ASSERT_TRUE(DiagnoseElevation(for_fit, ElevationSolverOptions(), data, truth,
+                                &skipped, &error))
+      << error;
+  ASSERT_FALSE(full.degenerate);
+  EXPECT_FALSE(full.scale_discrepancy_rad.empty());
+  EXPECT_TRUE(skipped.scale_discrepancy_rad.empty());
+  const double bound = sonar.max_elevation_rad();
+  ApplyPhotometricFit(fit, truth, bound, &full);
+  ApplyPhotometricFit(fit, truth, bound, &skipped);
+  EXPECT_EQ(skipped.verdict, FrameVerdict::kUnexplained);
+  ASSERT_EQ(skipped.sigma_rad.size(), full.sigma_rad.size());
+  for (size_t p = 0; p < full.sigma_rad.size(); ++p) {
+    const float a = full.sigma_rad.data()[p], b = skipped.sigma_rad.data()[p];
+    EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << p;
+  }
+}
+
 // The bounds as a uniform prior: a narrow posterior keeps its variance, a
 // flat one becomes the uniform's mean square about the estimate.
 TEST(ElevationDiagnosisTest, BoundedMeanSquareLimits) {
