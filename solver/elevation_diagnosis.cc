@@ -2,13 +2,14 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
-#include "solver/ceres_options.h"
 #include "solver/elevation_objective.h"
 #include "solver/elevation_pyramid.h"
 #include "solver/gain_field.h"
@@ -213,71 +214,6 @@ Image ToImage(const UnknownIndex& index, const std::vector<double>& values) {
     image.data()[index.pixel(v)] = static_cast<float>(values[v]);
   }
   return image;
-}
-
-// The scales' discrepancy d (elevation_diagnosis.h) per unknown: φ̂ minus
-// the coarse level's optimum near φ̂, upsampled; 0 where the coarse level
-// has no estimate, and everywhere when the problem is too small to halve.
-std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
-                                     int iterations,
-                                     const ElevationProblemData& data,
-                                     const UnknownIndex& index,
-                                     const std::vector<double>& phi) {
-  std::vector<double> discrepancy(phi.size(), 0.0);
-  CoarseProblem coarse;
-  if (!HalveProblem(data, &coarse)) return discrepancy;
-  const int rows = coarse.data.target.rows(), cols = coarse.data.target.cols();
-  const double bound = coarse.data.sonar->max_elevation_rad();
-  // The coarse start: φ̂'s mean over each coarse pixel's 2x2 block.
-  UnknownIndex coarse_index(rows, cols);
-  std::vector<double> coarse_phi;
-  for (int i = 0; i < rows; ++i) {
-    for (int j = 0; j < cols; ++j) {
-      const size_t q = static_cast<size_t>(i) * cols + j;
-      if (!coarse.data.mask[q]) continue;
-      double sum = 0.0;
-      int count = 0;
-      for (int a = 0; a < 2; ++a) {
-        for (int b = 0; b < 2; ++b) {
-          const int v =
-              index[static_cast<size_t>(2 * i + a) * index.cols() + 2 * j + b];
-          if (v >= 0) sum += phi[v], ++count;
-        }
-      }
-      if (count == 0) continue;
-      coarse_index.Add(q);
-      coarse_phi.push_back(std::clamp(sum / count, -bound, bound));
-    }
-  }
-  if (coarse_phi.empty()) return discrepancy;
-  ElevationSolverOptions coarse_options = options;
-  coarse_options.refine_motion = false;
-  ElevationObjective objective(coarse_options, coarse.data,
-                               std::move(coarse_index), std::move(coarse_phi));
-  // The gains fitted at the level's start, as the solver does.
-  if (coarse_options.photometric_compensation) objective.FitCompensation();
-  if (coarse_options.photometric_model) {
-    std::vector<GainField> gain_fields;
-    FitGainFields(coarse_options.gain_field, coarse.data, objective.warps(),
-                  &objective.cache(), &gain_fields);
-  }
-  if (iterations > 0) {
-    ceres::Solver::Options ceres_options = CeresSolverOptions(coarse_options);
-    ceres_options.max_num_iterations = iterations;
-    ceres::Solver::Summary summary;
-    ceres::Solve(ceres_options, &objective.problem(), &summary);
-  }
-  std::vector<double> coarse_solution = objective.phi();
-  for (double& value : coarse_solution) {
-    value = std::clamp(value, -bound, bound);  // NaN stays NaN
-  }
-  const Image upsampled = UpsampleElevation(
-      ToImage(objective.index(), coarse_solution), index.rows(), index.cols());
-  for (int v = 0; v < index.num_unknowns(); ++v) {
-    const double up = upsampled.data()[index.pixel(v)];
-    if (std::isfinite(up)) discrepancy[v] = phi[v] - up;
-  }
-  return discrepancy;
 }
 
 }  // namespace
@@ -501,6 +437,140 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
     }
   }
   return true;
+}
+
+}  // namespace
+
+bool GaussNewtonStep(double bound, ElevationObjective* objective) {
+  objective->cache().Update();
+  ceres::Problem& problem = objective->problem();
+  std::vector<double>& phi = objective->phi();
+  const int n = static_cast<int>(phi.size());
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(n);
+  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<double> residuals, values;
+  std::vector<double*> blocks, jacobians;
+  std::vector<int> unknowns;
+  for (const std::vector<ceres::ResidualBlockId>* list :
+       {&objective->data_blocks(), &objective->smoothness_blocks()}) {
+    for (ceres::ResidualBlockId block : *list) {
+      const ceres::CostFunction* cost =
+          problem.GetCostFunctionForResidualBlock(block);
+      problem.GetParameterBlocksForResidualBlock(block, &blocks);
+      const int m = cost->num_residuals();
+      const int k = static_cast<int>(blocks.size());
+      residuals.resize(m);
+      values.assign(static_cast<size_t>(m) * k, 0.0);
+      jacobians.assign(k, nullptr);
+      unknowns.assign(k, -1);
+      for (int i = 0; i < k; ++i) {
+        if (blocks[i] >= phi.data() && blocks[i] < phi.data() + n) {
+          jacobians[i] = values.data() + static_cast<size_t>(i) * m;
+          unknowns[i] = static_cast<int>(blocks[i] - phi.data());
+        }
+      }
+      if (!cost->Evaluate(blocks.data(), residuals.data(), jacobians.data())) {
+        return false;
+      }
+      ApplyLoss(problem.GetLossFunctionForResidualBlock(block), k, &residuals,
+                &jacobians);
+      for (int i = 0; i < k; ++i) {
+        if (jacobians[i] == nullptr) continue;
+        for (int r = 0; r < m; ++r) {
+          gradient[unknowns[i]] += jacobians[i][r] * residuals[r];
+        }
+        for (int j = 0; j < k; ++j) {
+          if (jacobians[j] == nullptr) continue;
+          double product = 0.0;
+          for (int r = 0; r < m; ++r)
+            product += jacobians[i][r] * jacobians[j][r];
+          if (product != 0.0) {
+            entries.emplace_back(unknowns[i], unknowns[j], product);
+          }
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> normal(n, n);
+  normal.setFromTriplets(entries.begin(), entries.end());
+  // Ceres's Levenberg-Marquardt damping at its initial radius 1e4: the
+  // diagonal, clamped to [1e-6, 1e32], over the radius.
+  for (int v = 0; v < n; ++v) {
+    normal.coeffRef(v, v) += std::clamp(normal.coeff(v, v), 1e-6, 1e32) / 1e4;
+  }
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                        Eigen::AMDOrdering<int>>
+      ldlt(normal);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd step = ldlt.solve(-gradient);
+  for (int v = 0; v < n; ++v) {
+    phi[v] = std::clamp(phi[v] + step[v], -bound, bound);
+  }
+  return true;
+}
+
+namespace {
+
+// The scales' discrepancy d (elevation_diagnosis.h) per unknown: φ̂ minus
+// the coarse level's optimum near φ̂, upsampled; 0 where the coarse level
+// has no estimate, and everywhere when the problem is too small to halve.
+std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
+                                     int iterations,
+                                     const ElevationProblemData& data,
+                                     const UnknownIndex& index,
+                                     const std::vector<double>& phi) {
+  std::vector<double> discrepancy(phi.size(), 0.0);
+  CoarseProblem coarse;
+  if (!HalveProblem(data, &coarse)) return discrepancy;
+  const int rows = coarse.data.target.rows(), cols = coarse.data.target.cols();
+  const double bound = coarse.data.sonar->max_elevation_rad();
+  // The coarse start: φ̂'s mean over each coarse pixel's 2x2 block.
+  UnknownIndex coarse_index(rows, cols);
+  std::vector<double> coarse_phi;
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const size_t q = static_cast<size_t>(i) * cols + j;
+      if (!coarse.data.mask[q]) continue;
+      double sum = 0.0;
+      int count = 0;
+      for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) {
+          const int v =
+              index[static_cast<size_t>(2 * i + a) * index.cols() + 2 * j + b];
+          if (v >= 0) sum += phi[v], ++count;
+        }
+      }
+      if (count == 0) continue;
+      coarse_index.Add(q);
+      coarse_phi.push_back(std::clamp(sum / count, -bound, bound));
+    }
+  }
+  if (coarse_phi.empty()) return discrepancy;
+  ElevationSolverOptions coarse_options = options;
+  coarse_options.refine_motion = false;
+  ElevationObjective objective(coarse_options, coarse.data,
+                               std::move(coarse_index), std::move(coarse_phi));
+  // The gains fitted at the level's start, as the solver does.
+  if (coarse_options.photometric_compensation) objective.FitCompensation();
+  if (coarse_options.photometric_model) {
+    std::vector<GainField> gain_fields;
+    FitGainFields(coarse_options.gain_field, coarse.data, objective.warps(),
+                  &objective.cache(), &gain_fields);
+  }
+  for (int k = 0; k < iterations; ++k) {
+    if (!GaussNewtonStep(bound, &objective)) break;
+  }
+  std::vector<double> coarse_solution = objective.phi();
+  for (double& value : coarse_solution) {
+    value = std::clamp(value, -bound, bound);  // NaN stays NaN
+  }
+  const Image upsampled = UpsampleElevation(
+      ToImage(objective.index(), coarse_solution), index.rows(), index.cols());
+  for (int v = 0; v < index.num_unknowns(); ++v) {
+    const double up = upsampled.data()[index.pixel(v)];
+    if (std::isfinite(up)) discrepancy[v] = phi[v] - up;
+  }
+  return discrepancy;
 }
 
 // The posterior's noise model, measured at the point (only the posterior

@@ -39,7 +39,7 @@
 //     statistic of the residuals at φ̂ reveals (docs/sigma.md). The same
 //     cost on the problem halved (elevation_pyramid.h: 2x2 means, the
 //     coarser resolution cells) sees a different model error; its optimum
-//     near φ̂ (started from φ̂'s 2x2 means, refined a few times), upsampled,
+//     near φ̂ (started from φ̂'s 2x2 means, a Gauss-Newton step), upsampled,
 //     differs from φ̂ by d_p, and the variance gains d_p² (the mean square
 //     error = variance + model error², with d_p the model error's size at
 //     that pixel as the frame itself measures it).
@@ -79,6 +79,8 @@
 
 namespace fls3d {
 
+class ElevationObjective;
+
 struct DiagnosisOptions {
   // A pixel is observable when σ_data < this × aperture; in (0, 1].
   double observable_sigma_fraction = 0.2;
@@ -92,12 +94,12 @@ struct DiagnosisOptions {
   bool posterior = true;
   // The posterior σ also counts the model error the two scales of the
   // solver's pyramid disagree by (the header's "scales' discrepancy"); off
-  // = the Laplace approximation alone. The coarse level is refined
-  // scale_discrepancy_iterations >= 0 times from φ̂ (0 measures nothing:
-  // d is then φ̂ minus its own 2x2 means). On by default: errors within 2σ
-  // 0.80-0.99 on the effective frames of docs/sigma.md's sets (0.67-0.98
-  // without), for 18% more instructions per diagnosis; one iteration
-  // calibrates as two did at 23% less of that cost (docs/sigma.md).
+  // = the Laplace approximation alone. The coarse level takes
+  // scale_discrepancy_iterations >= 0 Gauss-Newton steps from φ̂ (0
+  // measures nothing: d is then φ̂ minus its own 2x2 means). On by
+  // default: errors within 2σ 0.80-1.00 on the effective frames of
+  // docs/sigma.md's sets (0.65-0.98 without), for 11% more instructions
+  // per diagnosis; one step calibrates as two did (docs/sigma.md).
   bool scale_discrepancy = true;
   int scale_discrepancy_iterations = 1;
 
@@ -176,6 +178,17 @@ void ApplyPhotometricFit(const PhotometricFit& fit, const Image& elevation_rad,
 // replaces σ by the bounds' prior), so σ is the same without its cost.
 DiagnosisOptions OptionsForFit(const DiagnosisOptions& options,
                                const PhotometricFit& fit);
+
+// One Gauss-Newton step of `objective`'s cost in the elevations (the
+// motions fixed), clamped to the bounds ±bound: the step of Ceres's first
+// Levenberg-Marquardt iteration from its initial trust region (the
+// diagonal damped by 1e-4 of itself), without what a solve adds around it
+// for one step (its preprocessing, a cost evaluation at the candidate, the
+// Jacobian at the new point for a next iteration: 40% of the scales'
+// discrepancy's instructions). The scales' discrepancy takes its coarse
+// steps with it. False, with the elevations unchanged, when a block cannot
+// be evaluated or the system does not factorize.
+bool GaussNewtonStep(double bound, ElevationObjective* objective);
 
 // E[(φ − φ̂)²] for φ ~ N(φ̂, v) truncated to [lo, hi], the bounds taken as
 // a uniform prior: v (1 + (α ϕ(α) − β ϕ(β)) / Z), α = (lo − φ̂) / √v,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/ceres_options.h"
 #include "solver/elevation_objective.h"
 #include "solver/elevation_solver.h"
 #include "solver/photometric_fit.h"
@@ -496,6 +497,42 @@ TEST(ElevationDiagnosisTest, ScaleDiscrepancyAddsTheScalesModelError) {
       << error;
   EXPECT_TRUE(sway_diagnosis.degenerate);
   EXPECT_TRUE(sway_diagnosis.scale_discrepancy_rad.empty());
+}
+
+// The scales' discrepancy's coarse step is Ceres's: one Levenberg-Marquardt
+// iteration of the same objective (the solver's, reweighted steps and all)
+// from the same start off the optimum.
+TEST(ElevationDiagnosisTest, GaussNewtonStepIsCeresFirstIteration) {
+  const SonarModel sonar(Geometry(24, 12));
+  ElevationProblemData data;
+  Image truth;
+  NoisyRollScene(sonar, 3, &data, &truth);
+  const double bound = sonar.max_elevation_rad();
+  UnknownIndex index(truth.rows(), truth.cols());
+  std::vector<double> start;
+  for (size_t p = 0; p < truth.size(); ++p) {
+    if (!data.mask[p] || !std::isfinite(truth.data()[p])) continue;
+    index.Add(p);
+    start.push_back(truth.data()[p] + 0.02 * std::sin(0.3 * p));
+  }
+  const ElevationSolverOptions options;
+  ASSERT_TRUE(options.reweighted_steps);
+  ElevationObjective by_ceres(options, data, index, start);
+  ElevationObjective by_step(options, data, index, start);
+  ceres::Solver::Options ceres_options = CeresSolverOptions(options);
+  ceres_options.max_num_iterations = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(ceres_options, &by_ceres.problem(), &summary);
+  // Iteration 0 (the start) and the one step, taken.
+  ASSERT_EQ(summary.iterations.size(), 2u) << summary.FullReport();
+  ASSERT_EQ(summary.num_unsuccessful_steps, 0) << summary.FullReport();
+  ASSERT_TRUE(GaussNewtonStep(bound, &by_step));
+  double moved = 0.0;
+  for (size_t v = 0; v < start.size(); ++v) {
+    EXPECT_NEAR(by_step.phi()[v], by_ceres.phi()[v], 1e-7) << v;
+    moved = std::max(moved, std::abs(by_step.phi()[v] - start[v]));
+  }
+  EXPECT_GT(moved, 1e-3);  // a step, not the start
 }
 
 TEST(ElevationDiagnosisTest, BadInputNamesTheField) {
