@@ -60,7 +60,9 @@ void FitGainFields(const GainFieldOptions& options,
                    std::vector<GainField>* fields) {
   const int rows = data.sonar->rows(), cols = data.sonar->cols();
   const int num_sources = cache->num_sources();
-  // Raw warped intensities at the current elevations, before any gain.
+  // Warped intensities at the current elevations, with the compensation
+  // (if any) but before the model's gains: the model multiplies those, so
+  // fitted on the raw ones it would undo the compensation's part twice.
   cache->Update();
   // The motion refinement's warp path has no beam term (warp_cache.h).
   const bool with_beam = options.beam_pattern && !cache->motion_enabled();
@@ -82,7 +84,7 @@ void FitGainFields(const GainFieldOptions& options,
       samples.push_back(
           {s, static_cast<float>(p.row), static_cast<float>(p.col),
            data.target(p.row, p.col),
-           static_cast<float>(cache->raw_intensity(cache->Slot(v, s))),
+           static_cast<float>(cache->compensated_intensity(cache->Slot(v, s))),
            static_cast<float>(*p.elevation_rad),
            static_cast<float>(source_elevation_rad)});
     }

@@ -37,6 +37,14 @@ void WarpCache::SetCompensation(int bands, int rows, std::vector<double> gain,
   Update();
 }
 
+double WarpCache::compensated_intensity(int slot) const {
+  if (gain_.empty()) return raw_intensity_[slot];
+  const int s = slot % num_sources_;
+  const int row = pixels_[slot / num_sources_].row;
+  const int k = std::min(bands_ - 1, row * bands_ / rows_) * num_sources_ + s;
+  return gain_[k] * raw_intensity_[slot] + bias_[k];
+}
+
 void WarpCache::SetPhotometricModel(std::vector<double> gain,
                                     const BeamPattern& beam) {
   slot_gain_ = std::move(gain);

@@ -80,6 +80,9 @@ class WarpCache : public ceres::EvaluationCallback {
   double derivative(int slot) const { return derivative_[slot]; }
   // The warped intensity before compensation.
   double raw_intensity(int slot) const { return raw_intensity_[slot]; }
+  // The warped intensity with the compensation, before the photometric
+  // model (what that model's gains multiply).
+  double compensated_intensity(int slot) const;
   const Pixel& pixel(int index) const { return pixels_[index]; }
   int num_pixels() const { return static_cast<int>(pixels_.size()); }
   int num_sources() const { return num_sources_; }
