@@ -109,7 +109,8 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << " gain_field=" << g.range_nodes << "x" << g.azimuth_nodes << ","
     << FormatDouble(g.prior_samples) << "," << FormatDouble(g.min_intensity)
     << "," << FormatDouble(g.outlier_scales) << "," << g.robust_passes
-    << " beam=" << g.beam_pattern << "," << FormatDouble(g.beam_prior_sd)
+    << " beam=" << g.beam_pattern << "," << FormatDouble(g.beam_prior_sd) << ","
+    << FormatDouble(g.beam_min_explained_share)
     << " sweep_cost=" << ToString(s.sweep.cost) << "," << s.sweep.zncc_radius
     << "," << FormatDouble(s.sweep.zncc_min_share)
     << " fit=" << FormatDouble(s.fit.max_scale_ratio) << ","

@@ -37,6 +37,11 @@ bool GainFieldOptions::Check(std::string* error) const {
     return Fail(error,
                 "beam_prior_sd = " + Num(beam_prior_sd) + " must be > 0");
   }
+  if (!(beam_min_explained_share >= 0.0 && beam_min_explained_share < 1.0)) {
+    return Fail(error,
+                "beam_min_explained_share = " + Num(beam_min_explained_share) +
+                    " must be in [0, 1)");
+  }
   if (robust_passes < 1) {
     return Fail(error, "robust_passes = " + std::to_string(robust_passes) +
                            " must be >= 1");
@@ -64,6 +69,33 @@ void Interval(double x, int size, int nodes, int* lower, double* t) {
   const double u = std::min(std::max(x / (size - 1), 0.0), 1.0) * (nodes - 1);
   *lower = std::min(static_cast<int>(u), nodes - 2);
   *t = u - *lower;
+}
+
+// The least-squares solution of A x = b with x(1) = c2 held <= 0: on the
+// bound the rest is solved with c2 = 0.
+Eigen::VectorXd SolveWithConcaveBeam(Eigen::MatrixXd a, Eigen::VectorXd b) {
+  Eigen::VectorXd x = a.ldlt().solve(b);
+  if (!(x(1) > 0.0)) return x;
+  a.row(1).setZero();
+  a.col(1).setZero();
+  a(1, 1) = 1.0;
+  b(1) = 0.0;
+  return a.ldlt().solve(b);
+}
+
+// The share of the residual variance (scale σ over `count` samples) that
+// the beam coefficients c = x(0..1) explain beyond the gains: c'S c /
+// (σ² count), S the Schur complement of the gains in the normal matrix
+// `a` (gains' prior included, the beam's not).
+double BeamExplainedShare(const Eigen::MatrixXd& a, const Eigen::VectorXd& x,
+                          double scale, int count) {
+  const int g = static_cast<int>(a.rows()) - 2;
+  const Eigen::MatrixXd s =
+      a.topLeftCorner(2, 2) -
+      a.topRightCorner(2, g) *
+          a.bottomRightCorner(g, g).ldlt().solve(a.bottomLeftCorner(g, 2));
+  const Eigen::Vector2d c = x.head<2>();
+  return c.dot(s * c) / (scale * scale * std::max(1, count));
 }
 
 }  // namespace
@@ -208,6 +240,7 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
   std::vector<uint8_t> inlier(rows_of.size(), 1);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<double> residual(rows_of.size());
+  Eigen::MatrixXd a;  // the last pass's normal matrix, without beam prior
   for (int pass = 0; pass < options.robust_passes; ++pass) {
     // The residuals' robust scale at the last pass's estimate (zero at the
     // first), and from the second pass the outliers against it.
@@ -223,7 +256,7 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
         inlier[k] = residual[k] <= options.outlier_scales * scale;
       }
     }
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    a = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
     for (size_t k = 0; k < rows_of.size(); ++k) {
       if (!inlier[k]) continue;
@@ -239,11 +272,24 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     // prior_samples on each log gain (as GainField's shrinkage).
     const double prior =
         scale * scale / (options.beam_prior_sd * options.beam_prior_sd);
-    a(0, 0) += prior;
-    a(1, 1) += prior;
     for (int m = 2; m < n; ++m) a(m, m) += options.prior_samples + 1e-9;
-    x = a.ldlt().solve(b);
+    Eigen::MatrixXd with_prior = a;
+    with_prior(0, 0) += prior;
+    with_prior(1, 1) += prior;
+    x = SolveWithConcaveBeam(std::move(with_prior), b);
     if (!x.allFinite()) return beam;
+  }
+  // The nested-model test, at the final pass's inliers and scale.
+  std::vector<double> kept;
+  for (size_t k = 0; k < rows_of.size(); ++k) {
+    if (inlier[k]) kept.push_back(std::abs(z[k] - predict(rows_of[k], x)));
+  }
+  if (kept.empty()) return beam;
+  std::nth_element(kept.begin(), kept.begin() + kept.size() / 2, kept.end());
+  const double scale = std::max(1e-6, 1.4826 * kept[kept.size() / 2]);
+  if (!(BeamExplainedShare(a, x, scale, static_cast<int>(kept.size())) >=
+        options.beam_min_explained_share)) {
+    return beam;
   }
   beam.c1 = x(0);
   beam.c2 = x(1);

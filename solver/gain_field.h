@@ -42,6 +42,11 @@ struct GainFieldOptions {
   // τ of the zero-mean Gaussian prior on each beam coefficient (c1, c2,
   // dimensionless: φ in units of the half aperture), > 0.
   double beam_prior_sd = 4.0;
+  // The nested-model test: the beam is kept only where it explains at least
+  // this share of the residual variance the gain fields leave, in [0, 1).
+  // Fine-level fits under speckle alone explain 0.03-1.7% (and their small
+  // beam costs t_z accuracy), every beam or bgs fit there 9% or more.
+  double beam_min_explained_share = 0.05;
 
   bool Check(std::string* error) const;
 };
@@ -112,8 +117,15 @@ struct BeamSample {
 // fields' own prior (worth prior_samples samples per node towards log g =
 // 0), the residual scale taken robustly (1.4826 MAD). Samples below
 // min_intensity are left out, and after each pass those beyond
-// outlier_scales robust scales. The gains found here are discarded: the
-// caller refits the fields (GainField::Fit) on the beam-corrected x.
+// outlier_scales robust scales. log b is held concave, c2 <= 0: a main
+// lobe, as is the seabed's backscatter against grazing angle (Lambert's
+// sin² of it); an anti-lobe (c2 > 0) is how the fit takes a plane's range
+// gain for a beam, and its φ-derivative then bends the map. The identity
+// unless the beam explains at least beam_min_explained_share of the
+// residual variance left by the gain fields alone (c'S c / (σ² n), S the
+// information on c with the gains profiled out). The gains found here are
+// discarded: the caller refits the fields (GainField::Fit) on the
+// beam-corrected x.
 BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            double half_aperture_rad, int rows, int cols,
                            int num_sources,

@@ -126,6 +126,52 @@ TEST(GainFieldTest, BeamPatternFitRecoversTheCoefficients) {
   EXPECT_TRUE(FitBeamPattern(options, h, 100, 50, 2, {}).identity());
 }
 
+// log b is held concave (a main lobe): samples of an anti-lobe (c2 > 0,
+// brighter towards the aperture's edges) give c2 = 0, not the anti-lobe.
+// And a beam too weak against the noise to explain 5% of the residual
+// variance is the identity, while the same beam under little noise is
+// found.
+TEST(GainFieldTest, BeamFitIsAConcaveLobeThatExplainsEnough) {
+  const double h = 0.12;
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> elevation(-h, h), texture(0.1, 0.9),
+      step(-0.02, 0.02);
+  auto make = [&](double c1, double c2, double noise_sd) {
+    BeamPattern beam;
+    beam.half_aperture_rad = h;
+    beam.c1 = c1;
+    beam.c2 = c2;
+    std::normal_distribution<double> noise(0.0, noise_sd);
+    std::vector<BeamSample> samples;
+    for (int k = 0; k < 20000; ++k) {
+      const double phi_t = elevation(random);
+      const double phi_s = phi_t + step(random);
+      const double x = texture(random);
+      const double y = beam.Ratio(phi_t, phi_s) * x * std::exp(noise(random));
+      samples.push_back({k % 2, static_cast<float>(k % 100),
+                         static_cast<float>(k / 100 % 50),
+                         static_cast<float>(y), static_cast<float>(x),
+                         static_cast<float>(phi_t), static_cast<float>(phi_s)});
+    }
+    return samples;
+  };
+  GainFieldOptions options;
+  const BeamPattern anti =
+      FitBeamPattern(options, h, 100, 50, 2, make(0.4, 2.0, 0.05));
+  EXPECT_EQ(anti.c2, 0.0) << anti.c1;
+  // c2 Δ(u²) has an RMS of ~0.1 · 0.2 = 0.02 against noise of 0.3 (a
+  // share of ~0.5%) or 0.01 (~400%).
+  const BeamPattern weak =
+      FitBeamPattern(options, h, 100, 50, 2, make(0.0, -0.1, 0.3));
+  EXPECT_TRUE(weak.identity()) << weak.c1 << " " << weak.c2;
+  const BeamPattern clear =
+      FitBeamPattern(options, h, 100, 50, 2, make(0.0, -0.1, 0.01));
+  EXPECT_NEAR(clear.c2, -0.1, 0.03);
+  options.beam_min_explained_share = 0.0;
+  EXPECT_FALSE(
+      FitBeamPattern(options, h, 100, 50, 2, make(0.0, -0.1, 0.3)).identity());
+}
+
 TEST(GainFieldTest, CheckNamesTheField) {
   GainFieldOptions options;
   std::string error;
@@ -141,6 +187,10 @@ TEST(GainFieldTest, CheckNamesTheField) {
   options.beam_prior_sd = 0.0;
   EXPECT_FALSE(options.Check(&error));
   EXPECT_NE(error.find("beam_prior_sd"), std::string::npos);
+  options = GainFieldOptions();
+  options.beam_min_explained_share = 1.0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("beam_min_explained_share"), std::string::npos);
 }
 
 }  // namespace

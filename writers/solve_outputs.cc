@@ -99,6 +99,8 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("gain_field", "robust_passes", o.gain_field.robust_passes);
   visit("gain_field", "beam_pattern", o.gain_field.beam_pattern);
   visit("gain_field", "beam_prior_sd", o.gain_field.beam_prior_sd);
+  visit("gain_field", "beam_min_explained_share",
+        o.gain_field.beam_min_explained_share);
   visit("", "pyramid_levels", o.pyramid_levels);
   visit("", "use_sweep", o.use_sweep);
   visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
