@@ -34,11 +34,9 @@ struct GainFieldOptions {
   double outlier_scales = 3.0;  // > 0
   int robust_passes = 3;        // >= 1 fits, each with the last's outliers
   // The vertical beam-pattern term (BeamPattern below), estimated per frame
-  // with the gain fields. Off by default: it halves the error of the beam
-  // and bgs cases of the robustness matrix, but on a plane (elevation
-  // following range) it turns a uniform 25% gain into a wrong map
-  // (docs/photometric_model.md).
-  bool beam_pattern = false;
+  // with the gain fields; on by default (robustness matrix before/after in
+  // docs/photometric_model.md), off = the gain fields alone.
+  bool beam_pattern = true;
   // τ of the zero-mean Gaussian prior on each beam coefficient (c1, c2,
   // dimensionless: φ in units of the half aperture), > 0.
   double beam_prior_sd = 4.0;
