@@ -42,8 +42,8 @@ struct GainFieldOptions {
   double beam_prior_sd = 4.0;
   // The nested-model test: the beam is kept only where it explains at least
   // this share of the residual variance the gain fields leave, in [0, 1).
-  // Fine-level fits under speckle alone explain 0.03-1.7% (and their small
-  // beam costs t_z accuracy), every beam or bgs fit there 9% or more.
+  // Fine-level fits under speckle alone explain 0.01-1.7% (and their small
+  // beam costs t_z accuracy), every beam or bgs fit there 8.8% or more.
   double beam_min_explained_share = 0.05;
 
   bool Check(std::string* error) const;
