@@ -28,6 +28,12 @@ ceres::Solver::Options CeresSolverOptions(
   // per iteration (15% of a solve). Plus() projects onto the bounds anyway,
   // and the line search changed no solution we measured (docs/speed.md).
   solver_options.max_num_line_search_step_size_iterations = 0;
+  // Ceres's Levenberg-Marquardt damps with diag(JᵀJ), so scaling J's columns
+  // to unit norm first changes no step: on ω_x 000000 the map is the same to
+  // the bit without it. The scaling cost 2.6% of a solve's instructions
+  // (two passes over J per iteration). The motion blocks' columns mix
+  // radians and metres with the elevations, so they keep it.
+  solver_options.jacobi_scaling = options.refine_motion;
   solver_options.num_threads = options.num_threads;
   solver_options.minimizer_progress_to_stdout = options.verbose;
   solver_options.logging_type =

@@ -1,6 +1,6 @@
 // The Ceres options of an elevation refinement, from the solver's options:
-// one definition for the solve's levels and the diagnosis's coarse re-solve,
-// so that both step alike.
+// one definition for the solve's levels and for the test that holds the
+// diagnosis's own Gauss-Newton step (GaussNewtonStep) to Ceres's first one.
 #ifndef FLS3D_SOLVER_CERES_OPTIONS_H_
 #define FLS3D_SOLVER_CERES_OPTIONS_H_
 
