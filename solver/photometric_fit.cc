@@ -60,33 +60,33 @@ void FitGainFields(const GainFieldOptions& options,
                    std::vector<GainField>* fields) {
   const int rows = data.sonar->rows(), cols = data.sonar->cols();
   const int num_sources = cache->num_sources();
+  // The motion refinement's warp path has no beam term (warp_cache.h).
+  const bool motion = cache->motion_enabled();
+  const bool with_beam = options.beam_pattern && !motion;
   // Warped intensities at the current elevations, with the compensation
   // (if any) but before the model's gains: the model multiplies those, so
   // fitted on the raw ones it would undo the compensation's part twice.
+  // The same warp says which source sees each slot and, for the beam's
+  // fit, at which source elevation: no second warp of the frame.
+  cache->RecordSourceElevations(with_beam);
   cache->Update();
-  // The motion refinement's warp path has no beam term (warp_cache.h).
-  const bool with_beam = options.beam_pattern && !cache->motion_enabled();
+  cache->RecordSourceElevations(false);
   std::vector<ModelSample> samples;
   samples.reserve(static_cast<size_t>(cache->num_pixels()) * num_sources);
   for (int s = 0; s < num_sources; ++s) {
     for (int v = 0; v < cache->num_pixels(); ++v) {
       const WarpCache::Pixel& p = cache->pixel(v);
-      // The source elevation (an atan2) only for the beam's fit.
-      double source_elevation_rad = 0.0;
-      if (with_beam) {
-        const WarpedPixel<double> w =
-            warps[s].Warp(p.row, p.col, *p.elevation_rad);
-        if (!w.inside) continue;
-        source_elevation_rad = w.elevation_rad;
-      } else if (!warps[s].Sees(p.row, p.col, *p.elevation_rad)) {
-        continue;
-      }
-      samples.push_back(
-          {s, static_cast<float>(p.row), static_cast<float>(p.col),
-           data.target(p.row, p.col),
-           static_cast<float>(cache->compensated_intensity(cache->Slot(v, s))),
-           static_cast<float>(*p.elevation_rad),
-           static_cast<float>(source_elevation_rad)});
+      const int slot = cache->Slot(v, s);
+      const bool seen = motion ? warps[s].Sees(p.row, p.col, *p.elevation_rad)
+                               : cache->inside(slot);
+      if (!seen) continue;
+      const double source_elevation_rad =
+          with_beam ? cache->source_elevation_rad(slot) : 0.0;
+      samples.push_back({s, static_cast<float>(p.row),
+                         static_cast<float>(p.col), data.target(p.row, p.col),
+                         static_cast<float>(cache->compensated_intensity(slot)),
+                         static_cast<float>(*p.elevation_rad),
+                         static_cast<float>(source_elevation_rad)});
     }
   }
   BeamPattern beam;

@@ -20,7 +20,13 @@ WarpCache::WarpCache(const std::vector<InverseWarp>* warps,
       num_threads_(std::max(1, num_threads)),
       intensity_(pixels_.size() * num_sources_, 0.0),
       derivative_(pixels_.size() * num_sources_, 0.0),
-      raw_intensity_(pixels_.size() * num_sources_, 0.0) {}
+      raw_intensity_(pixels_.size() * num_sources_, 0.0),
+      inside_(pixels_.size() * num_sources_, 0) {}
+
+void WarpCache::RecordSourceElevations(bool on) {
+  record_source_elevations_ = on;
+  if (on) source_elevation_rad_.assign(pixels_.size() * num_sources_, 0.0f);
+}
 
 void WarpCache::EnableWindows(const std::vector<std::array<int, 9>>& windows) {
   windows_ = windows;
@@ -78,10 +84,16 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
       for (int s = 0; s < num_sources_; ++s) {
         Jet value;
         WarpedPixel<Jet> warped;
-        // The source elevation only for the beam term (its atan2 costs).
-        (*warps_)[s].WarpAndSample(*(*sources_)[s], pixels_[k].row,
-                                   pixels_[k].col, phi, &value,
-                                   beam_.identity() ? nullptr : &warped);
+        // The source elevation only for the beam term and its fit (its
+        // atan2 costs).
+        const bool elevation = !beam_.identity() || record_source_elevations_;
+        inside_[Slot(k, s)] = (*warps_)[s].WarpAndSample(
+            *(*sources_)[s], pixels_[k].row, pixels_[k].col, phi, &value,
+            elevation ? &warped : nullptr);
+        if (record_source_elevations_) {
+          source_elevation_rad_[Slot(k, s)] =
+              static_cast<float>(warped.elevation_rad.a);
+        }
         raw_intensity_[Slot(k, s)] = value.a;
         if (!beam_.identity()) {
           value *= beam_.Ratio(phi, warped.elevation_rad);

@@ -14,6 +14,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "solver/gain_field.h"
@@ -83,6 +84,16 @@ class WarpCache : public ceres::EvaluationCallback {
   // The warped intensity with the compensation, before the photometric
   // model (what that model's gains multiply).
   double compensated_intensity(int slot) const;
+  // Whether the slot's warp fell inside the source fan at the last
+  // evaluation (not on the motion refinement's path).
+  bool inside(int slot) const { return inside_[slot] != 0; }
+  // With RecordSourceElevations(true) before an evaluation: the point's
+  // elevation in the source frame [rad] at that evaluation (what the beam
+  // term's fit needs; an atan2 per slot, so off by default).
+  void RecordSourceElevations(bool on);
+  double source_elevation_rad(int slot) const {
+    return source_elevation_rad_[slot];
+  }
   const Pixel& pixel(int index) const { return pixels_[index]; }
   int num_pixels() const { return static_cast<int>(pixels_.size()); }
   int num_sources() const { return num_sources_; }
@@ -113,6 +124,9 @@ class WarpCache : public ceres::EvaluationCallback {
   std::vector<double> intensity_;
   std::vector<double> derivative_;
   std::vector<double> raw_intensity_;
+  std::vector<uint8_t> inside_;
+  bool record_source_elevations_ = false;
+  std::vector<float> source_elevation_rad_;
   std::vector<std::array<int, 9>> windows_;
   std::vector<double> window_intensity_;
   std::vector<double> window_derivative_;
