@@ -379,6 +379,45 @@ void ApplyLoss(const ceres::LossFunction* loss, int num_blocks,
   for (double& r : *residuals) r *= residual_scaling;
 }
 
+// One residual block evaluated directly at the objective's current point,
+// the robust loss applied as Ceres's corrector does: its residuals, and its
+// Jacobian in the elevations only (motion blocks stay fixed), one column
+// per parameter block, nullptr where the block is not an elevation.
+struct BlockLinearization {
+  std::vector<double*> blocks;
+  std::vector<double> residuals;
+  std::vector<double*> jacobians;  // into values; [block][residual]
+  std::vector<int> unknowns;       // the elevation's index, or -1
+  std::vector<double> values;
+};
+
+bool LinearizeBlock(const ceres::Problem& problem, ceres::ResidualBlockId block,
+                    const std::vector<double>& phi, BlockLinearization* out) {
+  const ceres::CostFunction* cost =
+      problem.GetCostFunctionForResidualBlock(block);
+  problem.GetParameterBlocksForResidualBlock(block, &out->blocks);
+  const int m = cost->num_residuals();
+  const int k = static_cast<int>(out->blocks.size());
+  out->residuals.resize(m);
+  out->values.assign(static_cast<size_t>(m) * k, 0.0);
+  out->jacobians.assign(k, nullptr);
+  out->unknowns.assign(k, -1);
+  for (int i = 0; i < k; ++i) {
+    const double* b = out->blocks[i];
+    if (b >= phi.data() && b < phi.data() + phi.size()) {
+      out->jacobians[i] = out->values.data() + static_cast<size_t>(i) * m;
+      out->unknowns[i] = static_cast<int>(b - phi.data());
+    }
+  }
+  if (!cost->Evaluate(out->blocks.data(), out->residuals.data(),
+                      out->jacobians.data())) {
+    return false;
+  }
+  ApplyLoss(problem.GetLossFunctionForResidualBlock(block), k, &out->residuals,
+            &out->jacobians);
+  return true;
+}
+
 // The objective's data rows at the point (the solver's, photometric model
 // included, its gain fields fitted at the point), linearized with the
 // robust L1 folded in.
@@ -397,42 +436,24 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
   // Each block evaluated directly (as SmoothnessAtZero does): the cache is
   // current, and Problem::Evaluate would warp the frame again and build a
   // sparse Jacobian only to sum its squares.
-  ceres::Problem& problem = objective->problem();
+  const ceres::Problem& problem = objective->problem();
   const std::vector<double>& phi = objective->phi();
   const std::vector<uint8_t>& observed = objective->data_row_observed();
   linearization->information.assign(phi.size(), 0.0);
-  std::vector<double> residuals, values;
-  std::vector<double*> blocks, jacobians;
+  BlockLinearization b;
   size_t row = 0;
   for (ceres::ResidualBlockId block : objective->data_blocks()) {
-    const ceres::CostFunction* cost =
-        problem.GetCostFunctionForResidualBlock(block);
-    problem.GetParameterBlocksForResidualBlock(block, &blocks);
-    const int m = cost->num_residuals();
-    const int k = static_cast<int>(blocks.size());
-    residuals.resize(m);
-    values.assign(static_cast<size_t>(m) * k, 0.0);
-    jacobians.assign(k, nullptr);
-    for (int i = 0; i < k; ++i) {
-      // Only the elevations are linearized (motion blocks stay fixed).
-      const bool is_phi =
-          blocks[i] >= phi.data() && blocks[i] < phi.data() + phi.size();
-      if (is_phi) jacobians[i] = values.data() + static_cast<size_t>(i) * m;
-    }
-    if (!cost->Evaluate(blocks.data(), residuals.data(), jacobians.data())) {
-      return false;
-    }
-    ApplyLoss(problem.GetLossFunctionForResidualBlock(block), k, &residuals,
-              &jacobians);
-    for (int r = 0; r < m; ++r, ++row) {
+    if (!LinearizeBlock(problem, block, phi, &b)) return false;
+    const int k = static_cast<int>(b.blocks.size());
+    for (size_t r = 0; r < b.residuals.size(); ++r, ++row) {
       for (int i = 0; i < k; ++i) {
-        if (jacobians[i] == nullptr) continue;
-        const double j = jacobians[i][r];
-        linearization->information[blocks[i] - phi.data()] += j * j;
+        if (b.jacobians[i] == nullptr) continue;
+        const double j = b.jacobians[i][r];
+        linearization->information[b.unknowns[i]] += j * j;
       }
       if (row < observed.size() && observed[row]) {
         ++linearization->num_observed_rows;
-        linearization->sum_squares += residuals[r] * residuals[r];
+        linearization->sum_squares += b.residuals[r] * b.residuals[r];
       }
     }
   }
@@ -443,49 +464,31 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
 
 bool GaussNewtonStep(double bound, ElevationObjective* objective) {
   objective->cache().Update();
-  ceres::Problem& problem = objective->problem();
+  const ceres::Problem& problem = objective->problem();
   std::vector<double>& phi = objective->phi();
   const int n = static_cast<int>(phi.size());
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(n);
   std::vector<Eigen::Triplet<double>> entries;
-  std::vector<double> residuals, values;
-  std::vector<double*> blocks, jacobians;
-  std::vector<int> unknowns;
+  BlockLinearization b;
   for (const std::vector<ceres::ResidualBlockId>* list :
        {&objective->data_blocks(), &objective->smoothness_blocks()}) {
     for (ceres::ResidualBlockId block : *list) {
-      const ceres::CostFunction* cost =
-          problem.GetCostFunctionForResidualBlock(block);
-      problem.GetParameterBlocksForResidualBlock(block, &blocks);
-      const int m = cost->num_residuals();
-      const int k = static_cast<int>(blocks.size());
-      residuals.resize(m);
-      values.assign(static_cast<size_t>(m) * k, 0.0);
-      jacobians.assign(k, nullptr);
-      unknowns.assign(k, -1);
+      if (!LinearizeBlock(problem, block, phi, &b)) return false;
+      const int k = static_cast<int>(b.blocks.size());
+      const int m = static_cast<int>(b.residuals.size());
       for (int i = 0; i < k; ++i) {
-        if (blocks[i] >= phi.data() && blocks[i] < phi.data() + n) {
-          jacobians[i] = values.data() + static_cast<size_t>(i) * m;
-          unknowns[i] = static_cast<int>(blocks[i] - phi.data());
-        }
-      }
-      if (!cost->Evaluate(blocks.data(), residuals.data(), jacobians.data())) {
-        return false;
-      }
-      ApplyLoss(problem.GetLossFunctionForResidualBlock(block), k, &residuals,
-                &jacobians);
-      for (int i = 0; i < k; ++i) {
-        if (jacobians[i] == nullptr) continue;
+        if (b.jacobians[i] == nullptr) continue;
         for (int r = 0; r < m; ++r) {
-          gradient[unknowns[i]] += jacobians[i][r] * residuals[r];
+          gradient[b.unknowns[i]] += b.jacobians[i][r] * b.residuals[r];
         }
         for (int j = 0; j < k; ++j) {
-          if (jacobians[j] == nullptr) continue;
+          if (b.jacobians[j] == nullptr) continue;
           double product = 0.0;
-          for (int r = 0; r < m; ++r)
-            product += jacobians[i][r] * jacobians[j][r];
+          for (int r = 0; r < m; ++r) {
+            product += b.jacobians[i][r] * b.jacobians[j][r];
+          }
           if (product != 0.0) {
-            entries.emplace_back(unknowns[i], unknowns[j], product);
+            entries.emplace_back(b.unknowns[i], b.unknowns[j], product);
           }
         }
       }
