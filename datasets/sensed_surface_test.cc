@@ -95,7 +95,7 @@ TEST(SensedSurfaceTest, TheRenderedTruthLiesOnTheSensedSurface) {
   EXPECT_GT(m.cloud.fscores[1].precision, 0.98);
   EXPECT_GT(m.cloud.fscores[1].recall, 0.98);
   Image off = frame.elevation_rad;
-  for (int k = 0; k < off.size(); ++k) off.data()[k] += 0.002f;
+  for (size_t k = 0; k < off.size(); ++k) off.data()[k] += 0.002f;
   ASSERT_TRUE(EvaluateFrame(sonar, "flat", off, frame.elevation_rad, &surface,
                             EvalOptions(), &m, &error))
       << error;

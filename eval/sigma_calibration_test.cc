@@ -37,7 +37,9 @@ TEST(SigmaCalibrationTest, GaussianErrorsOfTheStatedScaleAreCalibrated) {
   for (size_t b = 0; b < c.bands.size(); ++b) {
     EXPECT_NEAR(c.bands[b].rms_error_rad / c.bands[b].rms_sigma_rad, 1.0, 0.1);
     EXPECT_NEAR(c.bands[b].median_sigma_over_abs_error, 1.0 / 0.674, 0.25);
-    if (b > 0) EXPECT_GE(c.bands[b].sigma_lo_rad, c.bands[b - 1].sigma_hi_rad);
+    if (b > 0) {
+      EXPECT_GE(c.bands[b].sigma_lo_rad, c.bands[b - 1].sigma_hi_rad);
+    }
   }
   const SigmaCalibration wide = CalibrateSigma(estimate, truth, sigma_10, 4);
   EXPECT_NEAR(wide.rms_z, 0.1, 0.005);
