@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/excerpt.h"
 #include "io/sonar_json.h"
 #include "util/check_error.h"
 
@@ -104,7 +105,7 @@ class ObjectReader {
   bool Finish() {
     for (auto it = object_.begin(); it != object_.end(); ++it) {
       if (used_.count(it.key()) == 0) {
-        return Fail(it.key(), "is not a known key (typo?)");
+        return Fail(Excerpt(it.key()), "is not a known key (typo?)");
       }
     }
     return true;
@@ -390,8 +391,10 @@ bool Recipe::Check(std::string* error) const {
   return true;
 }
 
-bool ParseRecipe(const std::string& text, const std::string& source_name,
-                 Recipe* recipe, std::string* error) {
+namespace {
+
+bool ParseRecipeText(const std::string& text, const std::string& source_name,
+                     Recipe* recipe, std::string* error) {
   Json root;
   try {
     root = Json::parse(text);
@@ -456,6 +459,17 @@ bool ParseRecipe(const std::string& text, const std::string& source_name,
   if (!r.Finish() || !result.Check(error)) return false;
   *recipe = result;
   return true;
+}
+
+}  // namespace
+
+bool ParseRecipe(const std::string& text, const std::string& source_name,
+                 Recipe* recipe, std::string* error) {
+  if (ParseRecipeText(text, source_name, recipe, error)) return true;
+  // The messages quote the file's keys and strings: one line whatever they
+  // hold (fuzz/recipe_fuzzer.cc found a key with a line break in it).
+  *error = EscapeControlCharacters(*error);
+  return false;
 }
 
 bool ReadRecipe(const std::string& path, Recipe* recipe, std::string* error) {

@@ -78,6 +78,11 @@ TEST(RecipeTest, BadRecipesGiveErrorsNamingFileAndKey) {
        "bad.json: terrain.relief_m must be a number"},
       {[](nlohmann::json* j) { (*j)["terain"] = nlohmann::json::object(); },
        "bad.json: terain is not a known key"},
+      // A key with a line break stays on one line (fuzz/recipe_fuzzer.cc).
+      {[](nlohmann::json* j) { (*j)["albedo"]["de\nnum_beams"] = 32; },
+       "bad.json: albedo.de\\nnum_beams is not a known key"},
+      {[](nlohmann::json* j) { (*j)["name"] = 7; },
+       "bad.json: name must be a string"},
       {[](nlohmann::json* j) { (*j)["renderer"]["elevation_rays"] = 1; },
        "bad.json: renderer.elevation_rays = 1"},
       {[](nlohmann::json* j) {
