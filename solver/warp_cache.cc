@@ -43,12 +43,20 @@ void WarpCache::SetCompensation(int bands, int rows, std::vector<double> gain,
   Update();
 }
 
+void WarpCache::Compensation(int row, int source, double* gain,
+                             double* bias) const {
+  *gain = 1.0;
+  *bias = 0.0;
+  if (gain_.empty()) return;
+  const int band = std::min(bands_ - 1, row * bands_ / rows_);
+  *gain = gain_[band * num_sources_ + source];
+  *bias = bias_[band * num_sources_ + source];
+}
+
 double WarpCache::compensated_intensity(int slot) const {
-  if (gain_.empty()) return raw_intensity_[slot];
-  const int s = slot % num_sources_;
-  const int row = pixels_[slot / num_sources_].row;
-  const int k = std::min(bands_ - 1, row * bands_ / rows_) * num_sources_ + s;
-  return gain_[k] * raw_intensity_[slot] + bias_[k];
+  double a, b;
+  Compensation(pixels_[slot / num_sources_].row, slot % num_sources_, &a, &b);
+  return a * raw_intensity_[slot] + b;
 }
 
 void WarpCache::SetPhotometricModel(std::vector<double> gain,
@@ -63,14 +71,6 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
   // computed; an old point needs nothing.
   if (!new_evaluation_point) return;
   using Jet = ceres::Jet<double, 1>;
-  auto gain = [&](int row, int s, double* a, double* b) {
-    *a = 1.0;
-    *b = 0.0;
-    if (gain_.empty()) return;
-    const int band = std::min(bands_ - 1, row * bands_ / rows_);
-    *a = gain_[band * num_sources_ + s];
-    *b = bias_[band * num_sources_ + s];
-  };
   const int n = static_cast<int>(pixels_.size());
   const int num_windows = static_cast<int>(windows_.size());
   if (motion_enabled()) UpdateMotionWarps();
@@ -99,7 +99,7 @@ void WarpCache::PrepareForEvaluation(bool /*evaluate_jacobians*/,
           value *= beam_.Ratio(phi, warped.elevation_rad);
         }
         double a, b;
-        gain(pixels_[k].row, s, &a, &b);
+        Compensation(pixels_[k].row, s, &a, &b);
         if (!slot_gain_.empty()) {
           a *= slot_gain_[Slot(k, s)];
           b *= slot_gain_[Slot(k, s)];

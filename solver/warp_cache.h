@@ -134,6 +134,9 @@ class WarpCache : public ceres::EvaluationCallback {
   int rows_ = 1;
   std::vector<double> gain_;  // empty = no compensation
   std::vector<double> bias_;
+  // The compensation's (gain, bias) of source `source` at a target row:
+  // (1, 0) without compensation.
+  void Compensation(int row, int source, double* gain, double* bias) const;
   // Motion refinement: the warps at the blocks' current values.
   void UpdateMotionWarps();
   void WarpPixelWithMotion(int k);

@@ -1,6 +1,7 @@
 // WarpCache's motion refinement: the warps rebuilt from the motion blocks and
 // the pixels warped with motion_warp.h's seven-derivative Jet.
-#include <algorithm>
+
+#include <utility>
 
 #include "solver/motion_block.h"
 #include "solver/motion_warp.h"
@@ -28,12 +29,8 @@ void WarpCache::WarpPixelWithMotion(int k) {
     MotionJet value;
     MotionWarpAndSample(motion_warps_[s], *(*sources_)[s], pixel.row, pixel.col,
                         *pixel.elevation_rad, &value);
-    double a = 1.0, b = 0.0;
-    if (!gain_.empty()) {
-      const int band = std::min(bands_ - 1, pixel.row * bands_ / rows_);
-      a = gain_[band * num_sources_ + s];
-      b = bias_[band * num_sources_ + s];
-    }
+    double a, b;
+    Compensation(pixel.row, s, &a, &b);
     const int slot = Slot(k, s);
     if (!slot_gain_.empty()) {  // the photometric model's gain field
       a *= slot_gain_[slot];
