@@ -94,7 +94,8 @@ bool DiagnoseFrame(const DiagnosisOptions& options,
   ElevationSolverOptions fixed_motion = solved_with;
   fixed_motion.refine_motion = false;
   const ElevationProblemData& problem = f->data.problem;
-  const PhotometricFit fit = FrameFit(solved_with, problem, f->elevation);
+  const PhotometricFit fit =
+      AssessSolutionFit(solved_with, problem, f->elevation);
   if (!DiagnoseElevation(OptionsForFit(options, fit), fixed_motion, problem,
                          f->elevation, &f->diagnosis, error)) {
     return false;

@@ -84,8 +84,9 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
       ++failures;
       continue;
     }
-    diagnosis.verdict = VerdictWithFit(
-        diagnosis.verdict, FrameFit(solved_with, data.problem, elevation));
+    diagnosis.verdict =
+        VerdictWithFit(diagnosis.verdict,
+                       AssessSolutionFit(solved_with, data.problem, elevation));
     std::string component, motion_verdict;
     DominantMotion(AnalyzeSourceMotions(data.problem), &component,
                    &motion_verdict);

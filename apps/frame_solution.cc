@@ -38,12 +38,4 @@ bool FrameSolution(const ElevationSolverOptions& options,
   return true;
 }
 
-PhotometricFit FrameFit(const ElevationSolverOptions& options,
-                        const ElevationProblemData& data,
-                        const Image& elevation_rad) {
-  return AssessPhotometricFit(
-      options.fit, options.photometric_model ? &options.gain_field : nullptr,
-      data, elevation_rad, options.num_threads);
-}
-
 }  // namespace fls3d

@@ -26,12 +26,6 @@ bool FrameSolution(const ElevationSolverOptions& options,
                    const TripletData& data, Image* elevation_rad,
                    ElevationSolverOptions* solved_with, std::string* error);
 
-// The photometric fit of `elevation_rad` under the solver's model
-// (solver/photometric_fit.h), for the verdict (VerdictWithFit).
-PhotometricFit FrameFit(const ElevationSolverOptions& options,
-                        const ElevationProblemData& data,
-                        const Image& elevation_rad);
-
 }  // namespace fls3d
 
 #endif  // FLS3D_APPS_FRAME_SOLUTION_H_

@@ -3,6 +3,7 @@
 // released while the Hessian is built and inverted.
 #include "python/options.h"
 #include "solver/elevation_diagnosis.h"
+#include "solver/elevation_solver.h"
 #include "solver/motion_observability.h"
 #include "writers/diagnosis_outputs.h"
 
@@ -37,20 +38,17 @@ py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
   bool ok = true;
   {
     py::gil_scoped_release release;
+    // As `fls3d diagnose`: the photometric fit's verdict and its σ rule,
+    // the solve's own self-check when it solves now.
+    PhotometricFit fit;
     if (elevation_rad.empty()) {  // as `fls3d diagnose` without --solution
       ElevationSolution solution;
       SolveSummary summary;
       ok = SolveElevation(solver_options, data, &solution, &summary, &error);
       elevation_rad = std::move(solution.elevation_rad);
-    }
-    // As `fls3d diagnose`: the photometric fit's verdict and its σ rule.
-    PhotometricFit fit;
-    if (ok) {
-      fit = AssessPhotometricFit(solver_options.fit,
-                                 solver_options.photometric_model
-                                     ? &solver_options.gain_field
-                                     : nullptr,
-                                 data, elevation_rad);
+      fit = summary.fit;
+    } else {
+      fit = AssessSolutionFit(solver_options, data, elevation_rad);
     }
     ok = ok && DiagnoseElevation(OptionsForFit(options, fit), solver_options,
                                  data, elevation_rad, &diagnosis, &error);

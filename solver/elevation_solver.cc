@@ -457,6 +457,14 @@ bool SolveLevel(const ElevationSolverOptions& options,
 
 }  // namespace
 
+PhotometricFit AssessSolutionFit(const ElevationSolverOptions& options,
+                                 const ElevationProblemData& data,
+                                 const Image& elevation_rad) {
+  return AssessPhotometricFit(
+      options.fit, options.photometric_model ? &options.gain_field : nullptr,
+      data, elevation_rad, options.num_threads);
+}
+
 bool SolveElevation(const ElevationSolverOptions& options,
                     const ElevationProblemData& data,
                     ElevationSolution* solution, SolveSummary* summary,
@@ -464,9 +472,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
   if (!SolveLevel(options, data, solution, summary, error)) return false;
   // The self-check of the final level only (the coarser ones are starts).
   const double start = Now();
-  summary->fit = AssessPhotometricFit(
-      options.fit, options.photometric_model ? &options.gain_field : nullptr,
-      data, solution->elevation_rad, options.num_threads);
+  summary->fit = AssessSolutionFit(options, data, solution->elevation_rad);
   summary->total_seconds += Now() - start;
   return true;
 }

@@ -214,6 +214,13 @@ struct SolveSummary {
 // against: ElevationSolverOptions() with the photometric model off.
 ElevationSolverOptions PreviousSolverDefaults();
 
+// The photometric self-check (photometric_fit.h) of `elevation_rad` under
+// the photometric model `options` solve with: SolveSummary::fit of a solve,
+// and the same for a map read back or solved elsewhere (diagnose, filter).
+PhotometricFit AssessSolutionFit(const ElevationSolverOptions& options,
+                                 const ElevationProblemData& data,
+                                 const Image& elevation_rad);
+
 // Solves one frame. Returns false with a message naming the field on bad
 // options or data, or when no mask pixel is seen by any source (e.g. the
 // sources do not overlap the target).
