@@ -560,15 +560,12 @@ std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
     FitGainFields(coarse_options.gain_field, coarse.data, objective.warps(),
                   &objective.cache(), &gain_fields);
   }
+  // The start and every step are clamped to the bounds already.
   for (int k = 0; k < iterations; ++k) {
     if (!GaussNewtonStep(bound, &objective)) break;
   }
-  std::vector<double> coarse_solution = objective.phi();
-  for (double& value : coarse_solution) {
-    value = std::clamp(value, -bound, bound);  // NaN stays NaN
-  }
   const Image upsampled = UpsampleElevation(
-      ToImage(objective.index(), coarse_solution), index.rows(), index.cols());
+      ToImage(objective.index(), objective.phi()), index.rows(), index.cols());
   for (int v = 0; v < index.num_unknowns(); ++v) {
     const double up = upsampled.data()[index.pixel(v)];
     if (std::isfinite(up)) discrepancy[v] = phi[v] - up;
