@@ -1,8 +1,6 @@
 #include "io/sonar_json.h"
 
 #include <cctype>
-#include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
