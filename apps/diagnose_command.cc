@@ -45,17 +45,37 @@ bool SolveWithMotion(const ElevationSolverOptions& options, TripletData* data,
 // Per source, the components the images fixed (posterior σ < half the
 // prior's).
 void PrintFixedComponents(const ElevationSolution& refined) {
-  const char* names[] = {"wx", "wy", "wz", "tx", "ty", "tz"};
   for (size_t s = 0; s < refined.motion_posterior.size(); ++s) {
     std::cout << "; source " << s << " motion fixed by the images:";
     bool any = false;
     for (int k = 0; k < 6; ++k) {
       if (!refined.motion_posterior[s].fixed_by_images[k]) continue;
-      std::cout << " " << names[k];
+      std::cout << " " << MotionComponentName(k);
       any = true;
     }
     if (!any) std::cout << " none";
   }
+}
+
+// A warning when the motions' remaining uncertainty (mostly the navigation
+// prior's, along the directions the images cannot see) implies a larger
+// elevation error than the images' own median σ: then the navigation, not
+// the images, limits the map (issue 16; docs/motion_refinement.md).
+void WarnIfNavigationLimits(const std::string& name,
+                            const ElevationSolution& refined,
+                            double median_sigma_rad) {
+  const ElevationErrorFromMotion& e = refined.motion_elevation_error;
+  if (!(e.mean_abs_error_rad > median_sigma_rad)) return;
+  std::cout << "warning: frame " << name
+            << ": the navigation limits this elevation map: the motions' "
+               "remaining uncertainty implies an elevation error of "
+            << e.mean_abs_error_rad << " rad (expected MAE; mostly "
+            << MotionComponentName(DominantComponent(e)) << "), "
+            << e.mean_abs_error_rad / median_sigma_rad
+            << "x the images' median sigma; only better navigation lowers it "
+               "(its sigma: --motion_prior_rot_deg, --motion_prior_trans_m "
+               "or frames.csv's per-frame sigma)"
+            << std::endl;
 }
 
 // One triplet's diagnosis and what its report points to (DiagnosisContext
@@ -142,8 +162,16 @@ void PrintFrame(const std::string& name, const FrameDiagnosis& f) {
     std::cout << "; calibration undefined: the ground truth has no finite "
                  "pixel";
   }
-  if (f.context.refined != nullptr) PrintFixedComponents(f.refined);
+  if (f.context.refined != nullptr) {
+    PrintFixedComponents(f.refined);
+    std::cout << "; the motions' uncertainty implies an elevation error of "
+              << f.refined.motion_elevation_error.mean_abs_error_rad
+              << " rad";
+  }
   std::cout << "; " << d.total_seconds << " s" << std::endl;
+  if (f.context.refined != nullptr) {
+    WarnIfNavigationLimits(name, f.refined, d.median_sigma_rad);
+  }
 }
 
 }  // namespace

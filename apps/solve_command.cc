@@ -64,6 +64,11 @@ int RunSolve(int /*argc*/, char** /*argv*/) {
                   << " pixels with finite ground truth has an estimate";
       }
     }
+    if (!solution.source_from_target.empty()) {
+      std::cout << "; the motions' uncertainty implies an elevation error of "
+                << solution.motion_elevation_error.mean_abs_error_rad
+                << " rad (expected MAE)";
+    }
     std::cout << std::endl;
     if (summary.fit.poor) {
       std::cout << "warning: frame " << triplet.target

@@ -46,4 +46,16 @@ nlohmann::ordered_json RefinedMotionsJson(const ElevationSolution& solution) {
   return all;
 }
 
+nlohmann::ordered_json MotionElevationErrorJson(
+    const ElevationSolution& solution) {
+  const ElevationErrorFromMotion& e = solution.motion_elevation_error;
+  nlohmann::ordered_json shares;
+  for (int k = 0; k < 6; ++k) {
+    shares[MotionComponentName(k)] = e.mean_abs_error_of_component_rad[k];
+  }
+  return {{"expected_mae_rad", e.mean_abs_error_rad},
+          {"of_component_rad", shares},
+          {"dominant_component", MotionComponentName(DominantComponent(e))}};
+}
+
 }  // namespace fls3d

@@ -17,6 +17,13 @@ namespace fls3d {
 // and `fixed_by_images` (same units and order as `correction`).
 nlohmann::ordered_json RefinedMotionsJson(const ElevationSolution& solution);
 
+// The elevation error the refined motions' remaining uncertainty implies
+// (solver/motion_block.h ElevationErrorFromMotion): `expected_mae_rad`, its
+// share per motion component `of_component_rad` {wx .. tz} (the cross terms
+// left out, so they do not add up) and the `dominant_component`.
+nlohmann::ordered_json MotionElevationErrorJson(
+    const ElevationSolution& solution);
+
 }  // namespace fls3d
 
 #endif  // FLS3D_IO_MOTION_JSON_H_

@@ -59,6 +59,7 @@ bool RefinedMotions(ElevationObjective* objective, ElevationSolution* solution,
   MotionPosterior posterior;
   if (!MotionPosteriorOf(objective, inflation, &posterior, error)) return false;
   solution->motion_posterior = posterior.sources;
+  solution->motion_elevation_error = posterior.elevation_error;
   summary->motion_posterior_seconds = posterior.seconds;
   return true;
 }

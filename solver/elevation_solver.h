@@ -178,6 +178,10 @@ struct ElevationSolution {
   std::vector<Rigid3d> source_from_target;
   std::vector<SourceMotionPosterior> motion_posterior;
   std::vector<MotionVector> motion_correction;  // ξ(refined, given)
+  // With refine_motion: the elevation error the motions' remaining
+  // uncertainty implies (motion_block.h): what the navigation, not the
+  // images, leaves in the map.
+  ElevationErrorFromMotion motion_elevation_error;
 };
 
 // What NAME.report.json serializes (our SolveSummary wrapping Ceres's).

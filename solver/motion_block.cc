@@ -42,4 +42,22 @@ MotionPriorCost::MotionPriorCost(const Rigid3d& navigation,
       navigation_translation_(navigation.translation),
       inverse_sigma_(sigma.cwiseInverse()) {}
 
+const char* MotionComponentName(int component) {
+  static const char* const kNames[6] = {"wx", "wy", "wz", "tx", "ty", "tz"};
+  if (component < 0 || component >= 6) return "none";
+  return kNames[component];
+}
+
+int DominantComponent(const ElevationErrorFromMotion& error) {
+  int dominant = -1;
+  double largest = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    if (error.mean_abs_error_of_component_rad[k] > largest) {
+      largest = error.mean_abs_error_of_component_rad[k];
+      dominant = k;
+    }
+  }
+  return dominant;
+}
+
 }  // namespace fls3d

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
 #include "solver/rigid_motion.h"
 
@@ -53,6 +54,30 @@ struct SourceMotionPosterior {
   // posterior_sigma < kMotionFixedRatio × prior_sigma, per component.
   bool fixed_by_images[6] = {};
 };
+
+// What the motions' remaining uncertainty does to the elevation map: at the
+// joint optimum an error δξ of the motions moves the elevations by
+//   δφ = -A δξ,   A = H_φφ⁻¹ H_φξ,
+// so with δξ ~ N(0, S⁻¹) the elevation error it implies has the covariance
+// A S⁻¹ Aᵀ. Its diagonal per unknown, and the share of each motion
+// component k (ω_x .. t_z over all sources: A's columns of k with S⁻¹'s
+// block of k, the cross terms between components left out).
+// mean_abs_error = √(2/π) mean σ is the expected MAE of that error alone;
+// the whole MAE is not below it (for an error independent of it with zero
+// mean, E|e + δφ| >= E|δφ| by Jensen).
+struct ElevationErrorFromMotion {
+  std::vector<double> sigma_rad;  // per unknown
+  double mean_abs_error_rad = 0.0;
+  double mean_abs_error_of_component_rad[6] = {};  // ω_x, ω_y, ω_z, t_x ..
+};
+
+// "wx", "wy", "wz", "tx", "ty", "tz": a MotionVector's components in its
+// order; "none" for any other index.
+const char* MotionComponentName(int component);
+
+// The component (0..5) with the largest share of the implied error; -1 when
+// every share is 0.
+int DominantComponent(const ElevationErrorFromMotion& error);
 
 // A component counts as fixed by the images when its posterior σ is below
 // this share of its prior σ.

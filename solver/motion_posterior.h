@@ -29,22 +29,6 @@
 
 namespace fls3d {
 
-// What the motions' remaining uncertainty does to the elevation map: at the
-// joint optimum an error δξ of the motions moves the elevations by
-//   δφ = -A δξ,   A = H_φφ⁻¹ H_φξ,
-// so with δξ ~ N(0, S⁻¹) the elevation error it implies has the covariance
-// A S⁻¹ Aᵀ. Its diagonal per unknown, and the share of each motion
-// component k (ω_x .. t_z over all sources: A's columns of k with S⁻¹'s
-// block of k, the cross terms between components left out).
-// mean_abs_error = √(2/π) mean σ is the expected MAE of that error alone;
-// the whole MAE is not below it (for an error independent of it with zero
-// mean, E|e + δφ| >= E|δφ| by Jensen).
-struct ElevationErrorFromMotion {
-  std::vector<double> sigma_rad;  // per unknown
-  double mean_abs_error_rad = 0.0;
-  double mean_abs_error_of_component_rad[6] = {};  // ω_x, ω_y, ω_z, t_x ..
-};
-
 struct MotionPosterior {
   std::vector<SourceMotionPosterior> sources;
   double residual_variance = 0.0;  // s² (before the inflation)

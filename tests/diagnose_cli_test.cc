@@ -239,5 +239,44 @@ TEST(DiagnoseCliTest, SolutionIsDiagnosedWithTheOptionsItWasSolvedWith) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 16: with refine_motion the diagnosis says how much elevation error
+// the motions' remaining uncertainty implies, and warns when it exceeds the
+// images' own median σ (the navigation, not the images, limits the map).
+// The implied error scales with the prior's σ (motion_posterior.h): a loose
+// prior (1°, 2 cm) must warn, a tight one (0.01°, 0.2 mm) must not.
+TEST(DiagnoseCliTest, RefineMotionSaysWhenTheNavigationLimitsTheMap) {
+  const std::string dir = MakeTempDir("diagnose_motion");
+  struct Case {
+    const char* prior;
+    bool warns;
+  };
+  double loose_error = 0.0, tight_error = 0.0;
+  for (const Case& c : {Case{"1 --motion_prior_trans_m 0.02", true},
+                        Case{"0.01 --motion_prior_trans_m 0.0002", false}}) {
+    const std::string out = dir + (c.warns ? "/loose" : "/tight");
+    const CliResult r = RunFls3d(
+        "diagnose --dataset " + kSample + " --frame 000000 --output " + out +
+        " --refine_motion --motion_prior_rot_deg " + c.prior);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json report =
+        nlohmann::json::parse(ReadWholeFile(out + "/000000.diagnosis.json"));
+    ASSERT_TRUE(report.contains("elevation_error_from_motion")) << r.out;
+    const nlohmann::json& e = report["elevation_error_from_motion"];
+    const double implied = e["expected_mae_rad"].get<double>();
+    EXPECT_GT(implied, 0.0);
+    EXPECT_EQ(e["of_component_rad"].size(), 6u);
+    const double median_sigma = report["at_solution"]["median_sigma_rad"].get<double>();
+    EXPECT_EQ(implied > median_sigma, c.warns) << implied << " " << median_sigma;
+    EXPECT_EQ(r.out.find("warning: frame 000000: the navigation limits") !=
+                  std::string::npos,
+              c.warns)
+        << r.out;
+    (c.warns ? loose_error : tight_error) = implied;
+  }
+  // 100x the prior's σ: far more than 10x the implied error.
+  EXPECT_GT(loose_error, 10.0 * tight_error);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -153,6 +153,8 @@ std::string DiagnosisJson(const std::string& name,
   j["source_motions"] = motions;
   if (context.refined != nullptr) {
     j["refined_motions"] = RefinedMotionsJson(*context.refined);
+    j["elevation_error_from_motion"] =
+        MotionElevationErrorJson(*context.refined);
   }
   j["factor_nonzeros"] = diagnosis.factor_nonzeros;
   j["wall_time_s"] = diagnosis.total_seconds;

@@ -55,6 +55,7 @@ std::string SolveReportJson(const std::string& name,
   j["failed_pyramid_levels"] = summary.failed_pyramid_levels;
   if (!solution.source_from_target.empty()) {
     j["refined_motions"] = RefinedMotionsJson(solution);
+    j["elevation_error_from_motion"] = MotionElevationErrorJson(solution);
   }
   if (truth != nullptr) {
     // An error over no pixel is undefined: null, never 0 (issue 21, case 10).
