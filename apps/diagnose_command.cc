@@ -34,10 +34,7 @@ bool SolveWithMotion(const ElevationSolverOptions& options, TripletData* data,
   if (!SolveElevation(options, data->problem, solution, &summary, error)) {
     return false;
   }
-  for (size_t s = 0; s < data->problem.sources.size(); ++s) {
-    data->problem.sources[s].source_from_target =
-        solution->source_from_target[s];
-  }
+  data->problem = WithRefinedMotions(data->problem, *solution);
   *elevation_rad = solution->elevation_rad;
   return true;
 }
@@ -165,8 +162,7 @@ void PrintFrame(const std::string& name, const FrameDiagnosis& f) {
   if (f.context.refined != nullptr) {
     PrintFixedComponents(f.refined);
     std::cout << "; the motions' uncertainty implies an elevation error of "
-              << f.refined.motion_elevation_error.mean_abs_error_rad
-              << " rad";
+              << f.refined.motion_elevation_error.mean_abs_error_rad << " rad";
   }
   std::cout << "; " << d.total_seconds << " s" << std::endl;
   if (f.context.refined != nullptr) {

@@ -138,9 +138,15 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
     return fail(error);
   }
   record->final_cost = summary.final_cost;
+  // With refine_motion the labels belong to the refined motions: the
+  // diagnosis holds them fixed, as `fls3d diagnose --refine_motion` does
+  // (it linearized at the navigation's before, with other σ).
+  data.problem = WithRefinedMotions(data.problem, solution);
+  ElevationSolverOptions diagnosed_with = solver_options;
+  diagnosed_with.refine_motion = false;
   ElevationDiagnosis diagnosis;
   if (!DiagnoseElevation(OptionsForFit(options.diagnosis, summary.fit),
-                         solver_options, data.problem, solution.elevation_rad,
+                         diagnosed_with, data.problem, solution.elevation_rad,
                          &diagnosis, &error)) {
     return fail("diagnosis: " + error);
   }

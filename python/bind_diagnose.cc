@@ -25,7 +25,12 @@ py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
   RejectUnusedKeywords("diagnose", unused, known);
   CheckDiagnosisOptions(options);
   CheckSolverOptions(&solver_options);
-  const ElevationProblemData data =
+  if (solver_options.refine_motion && !elevation.is_none()) {
+    throw py::value_error(
+        "diagnose: refine_motion solves the frame now; it cannot take "
+        "elevation");
+  }
+  ElevationProblemData data =
       ProblemFromArrays(target, sources, source_from_target, sonar, mask);
   Image elevation_rad;
   if (!elevation.is_none()) {
@@ -34,23 +39,30 @@ py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
   }
   ElevationDiagnosis diagnosis;
   DiagnosisContext context;
+  ElevationSolution solution;
   std::string error;
   bool ok = true;
   {
     py::gil_scoped_release release;
     // As `fls3d diagnose`: the photometric fit's verdict and its σ rule,
-    // the solve's own self-check when it solves now.
+    // the solve's own self-check when it solves now; with refine_motion the
+    // diagnosis holds the refined motions fixed and reports them.
     PhotometricFit fit;
+    ElevationSolverOptions diagnosed_with = solver_options;
+    diagnosed_with.refine_motion = false;
     if (elevation_rad.empty()) {  // as `fls3d diagnose` without --solution
-      ElevationSolution solution;
       SolveSummary summary;
       ok = SolveElevation(solver_options, data, &solution, &summary, &error);
-      elevation_rad = std::move(solution.elevation_rad);
+      elevation_rad = solution.elevation_rad;
       fit = summary.fit;
+      if (ok && solver_options.refine_motion) {
+        data = WithRefinedMotions(data, solution);
+        context.refined = &solution;
+      }
     } else {
       fit = AssessSolutionFit(solver_options, data, elevation_rad);
     }
-    ok = ok && DiagnoseElevation(OptionsForFit(options, fit), solver_options,
+    ok = ok && DiagnoseElevation(OptionsForFit(options, fit), diagnosed_with,
                                  data, elevation_rad, &diagnosis, &error);
     if (ok) {
       ApplyPhotometricFit(fit, elevation_rad, data.sonar->max_elevation_rad(),

@@ -458,6 +458,17 @@ bool SolveLevel(const ElevationSolverOptions& options,
 
 }  // namespace
 
+ElevationProblemData WithRefinedMotions(const ElevationProblemData& data,
+                                        const ElevationSolution& solution) {
+  ElevationProblemData refined = data;
+  const size_t n =
+      std::min(refined.sources.size(), solution.source_from_target.size());
+  for (size_t s = 0; s < n; ++s) {
+    refined.sources[s].source_from_target = solution.source_from_target[s];
+  }
+  return refined;
+}
+
 PhotometricFit AssessSolutionFit(const ElevationSolverOptions& options,
                                  const ElevationProblemData& data,
                                  const Image& elevation_rad) {
@@ -473,7 +484,14 @@ bool SolveElevation(const ElevationSolverOptions& options,
   if (!SolveLevel(options, data, solution, summary, error)) return false;
   // The self-check of the final level only (the coarser ones are starts).
   const double start = Now();
-  summary->fit = AssessSolutionFit(options, data, solution->elevation_rad);
+  if (solution->source_from_target.empty()) {
+    summary->fit = AssessSolutionFit(options, data, solution->elevation_rad);
+  } else {
+    // Judged with the navigation's motions, a refined map that fits the
+    // images well looked 4.5x worse (motion_refinement_test.cc).
+    summary->fit = AssessSolutionFit(
+        options, WithRefinedMotions(data, *solution), solution->elevation_rad);
+  }
   summary->total_seconds += Now() - start;
   return true;
 }

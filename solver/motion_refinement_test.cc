@@ -167,6 +167,9 @@ struct PerturbedSolve {
   double mae_rad = 0.0;
   double before_error[6] = {};  // |ξ(given, truth)| averaged over sources
   double after_error[6] = {};   // |ξ(refined, truth)|
+  // The self-check: the solve's, and recomputed at the solution with the
+  // given and with the refined motions.
+  double fit_scale = 0.0, fit_scale_given = 0.0, fit_scale_refined = 0.0;
 };
 
 PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
@@ -204,6 +207,18 @@ PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
   PerturbedSolve out;
   int count = 0;
   out.mae_rad = test_util::Mae(solution.elevation_rad, truth, &count);
+  out.fit_scale = summary.fit.residual_scale;
+  out.fit_scale_given =
+      AssessSolutionFit(options, data, solution.elevation_rad).residual_scale;
+  if (refine) {
+    ElevationProblemData refined = data;
+    for (size_t s = 0; s < data.sources.size(); ++s) {
+      refined.sources[s].source_from_target = solution.source_from_target[s];
+    }
+    out.fit_scale_refined =
+        AssessSolutionFit(options, refined, solution.elevation_rad)
+            .residual_scale;
+  }
   for (size_t s = 0; s < exact.size(); ++s) {
     const MotionVector before =
         MotionDifference(data.sources[s].source_from_target, exact[s]);
@@ -237,6 +252,10 @@ TEST(MotionRefinementTest, FixesTheComponentsTheImagesSee) {
   EXPECT_GT(noisy.mae_rad, 4.0 * exact.mae_rad);
   EXPECT_LT(refined.mae_rad, 2.0 * exact.mae_rad)
       << "exact " << exact.mae_rad << " noisy " << noisy.mae_rad;
+  // The self-check judges the map with the motions it was solved with: the
+  // refined ones, which explain the images better than the navigation's.
+  EXPECT_EQ(refined.fit_scale, refined.fit_scale_refined);
+  EXPECT_LT(refined.fit_scale, refined.fit_scale_given);
 }
 
 TEST(MotionRefinementTest, ExactPosesAndATightPriorChangeNothing) {

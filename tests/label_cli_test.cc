@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
@@ -315,6 +316,36 @@ TEST(LabelCliTest, AFailedFrameGivesExitCodeOneAndAManifestRow) {
   EXPECT_EQ(rows[0].status, kLabelFailed);
   EXPECT_NE(rows[0].error.find("c0_000000_prev.png"), std::string::npos);
   EXPECT_EQ(rows[1].status, kLabelDegenerate);
+  fs::remove_all(dir);
+}
+
+// Issue 16: with --refine_motion the labels belong to the refined motions.
+// The label's diagnosis holds them fixed, as `diagnose --refine_motion`
+// does; it linearized at the navigation's motions before (observable
+// fraction 0.093 against diagnose's 0.075 on the sample's first frame).
+TEST(LabelCliTest, RefineMotionDiagnosesAtTheRefinedMotions) {
+  const std::string dir = MakeTempDir("label_motion");
+  const std::string sample = std::string(FLS3D_SOURCE_DIR) + "/datasets/sample";
+  const CliResult labelled =
+      RunFls3d("label --dataset " + sample + " --output " + dir +
+               "/label --refine_motion");
+  ASSERT_EQ(labelled.exit_code, 0) << labelled.err;
+  const CliResult diagnosed =
+      RunFls3d("diagnose --dataset " + sample + " --frame 000000 --output " +
+               dir + "/diagnose --refine_motion");
+  ASSERT_EQ(diagnosed.exit_code, 0) << diagnosed.err;
+  const nlohmann::json label = nlohmann::json::parse(
+      ReadWholeFile(dir + "/label/000000.diagnosis.json"));
+  const nlohmann::json diagnose = nlohmann::json::parse(
+      ReadWholeFile(dir + "/diagnose/000000.diagnosis.json"));
+  // Threads differ (label solves each frame on one), so within rounding.
+  const double fraction = diagnose["observable_fraction"].get<double>();
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_NEAR(label["observable_fraction"].get<double>(), fraction, 1e-6);
+  const double sigma =
+      diagnose["at_solution"]["median_sigma_rad"].get<double>();
+  EXPECT_NEAR(label["at_solution"]["median_sigma_rad"].get<double>(), sigma,
+              1e-6 * sigma);
   fs::remove_all(dir);
 }
 

@@ -152,3 +152,26 @@ def test_diagnose_equals_the_command(sample, triplet, cli_solution, tmp_path):
     bad = run_cli("diagnose", "--dataset", SAMPLE, "--output", tmp_path,
                   "--effective_from=2", check=False)
     assert str(raised.value) == cli_error(bad)
+
+
+def test_diagnose_refine_motion_equals_the_command(sample, triplet, tmp_path):
+    # Issue 16: with refine_motion the diagnosis holds the refined motions
+    # fixed and reports them, as `fls3d diagnose --refine_motion` does.
+    name = triplet["target_name"]
+    run_cli("diagnose", "--dataset", SAMPLE, "--frame", name,
+            "--refine_motion", "--output", tmp_path, "--threads", 2)
+    cli = json.loads((tmp_path / f"{name}.diagnosis.json").read_text())
+    result = fls3d.diagnose(triplet["target"], triplet["sources"],
+                            triplet["source_from_target"], sample.sonar,
+                            mask=triplet["mask"], refine_motion=True,
+                            threads=2)
+    assert result["observable_fraction"] == pytest.approx(
+        cli["observable_fraction"], rel=1e-6)
+    assert len(result["refined_motions"]) == 2
+    assert result["elevation_error_from_motion"]["expected_mae_rad"] == \
+        pytest.approx(cli["elevation_error_from_motion"]["expected_mae_rad"],
+                      rel=1e-5)  # the joint Hessian's round-off (1.4e-6)
+    with pytest.raises(ValueError, match="cannot take elevation"):
+        fls3d.diagnose(triplet["target"], triplet["sources"],
+                       triplet["source_from_target"], sample.sonar,
+                       elevation=result["elevation_rad"], refine_motion=True)
