@@ -29,11 +29,12 @@ constexpr char kName[] = "diagnose";
 // Hessian, solver/motion_posterior.h).
 bool SolveWithMotion(const ElevationSolverOptions& options, TripletData* data,
                      ElevationSolution* solution, Image* elevation_rad,
-                     std::string* error) {
+                     PhotometricFit* fit, std::string* error) {
   SolveSummary summary;
   if (!SolveElevation(options, data->problem, solution, &summary, error)) {
     return false;
   }
+  *fit = summary.fit;  // judged with the refined motions
   data->problem = WithRefinedMotions(data->problem, *solution);
   *elevation_rad = solution->elevation_rad;
   return true;
@@ -84,6 +85,7 @@ struct FrameDiagnosis {
   DiagnosisContext context;
   SigmaCalibration calibration;
   ElevationSolution refined;
+  PhotometricFit fit;         // the elevation's photometric self-check
   bool truth_pixels = false;  // a ground truth with a finite pixel
 };
 
@@ -94,12 +96,12 @@ bool FrameElevation(const ElevationSolverOptions& solver_options,
                     ElevationSolverOptions* solved_with, std::string* error) {
   if (!FLAGS_refine_motion) {
     return FrameSolution(solver_options, FLAGS_solution, name, f->data,
-                         &f->elevation, solved_with, error);
+                         &f->elevation, solved_with, &f->fit, error);
   }
   *solved_with = solver_options;
   f->context.refined = &f->refined;
   return SolveWithMotion(solver_options, &f->data, &f->refined, &f->elevation,
-                         error);
+                         &f->fit, error);
 }
 
 // Diagnoses the elevation at the solution and, with ground truth, at the
@@ -111,8 +113,7 @@ bool DiagnoseFrame(const DiagnosisOptions& options,
   ElevationSolverOptions fixed_motion = solved_with;
   fixed_motion.refine_motion = false;
   const ElevationProblemData& problem = f->data.problem;
-  const PhotometricFit fit =
-      AssessSolutionFit(solved_with, problem, f->elevation);
+  const PhotometricFit& fit = f->fit;
   if (!DiagnoseElevation(OptionsForFit(options, fit), fixed_motion, problem,
                          f->elevation, &f->diagnosis, error)) {
     return false;

@@ -71,9 +71,10 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
     Image elevation;
     ElevationDiagnosis diagnosis;
     ElevationSolverOptions solved_with;
+    PhotometricFit fit;
     if (!LoadTripletData(sequence, triplet, sonar, &data, &error) ||
         !FrameSolution(solver_options, FLAGS_solution, triplet.target, data,
-                       &elevation, &solved_with, &error) ||
+                       &elevation, &solved_with, &fit, &error) ||
         !DiagnoseElevation(options, solved_with, data.problem, elevation,
                            &diagnosis, &error)) {
       ReportFrameError(kName, triplet.target, error);
@@ -84,9 +85,7 @@ int RunFilter(int /*argc*/, char** /*argv*/) {
       ++failures;
       continue;
     }
-    diagnosis.verdict =
-        VerdictWithFit(diagnosis.verdict,
-                       AssessSolutionFit(solved_with, data.problem, elevation));
+    diagnosis.verdict = VerdictWithFit(diagnosis.verdict, fit);
     std::string component, motion_verdict;
     DominantMotion(AnalyzeSourceMotions(data.problem), &component,
                    &motion_verdict);

@@ -9,7 +9,8 @@ namespace fls3d {
 bool FrameSolution(const ElevationSolverOptions& options,
                    const std::string& solution_folder, const std::string& name,
                    const TripletData& data, Image* elevation_rad,
-                   ElevationSolverOptions* solved_with, std::string* error) {
+                   ElevationSolverOptions* solved_with, PhotometricFit* fit,
+                   std::string* error) {
   *solved_with = options;
   if (!solution_folder.empty()) {
     const std::string report = JoinPath(solution_folder, name + ".report.json");
@@ -27,6 +28,7 @@ bool FrameSolution(const ElevationSolverOptions& options,
                "with --refine_motion instead)";
       return false;
     }
+    *fit = AssessSolutionFit(*solved_with, data.problem, *elevation_rad);
     return true;
   }
   ElevationSolution solution;
@@ -35,6 +37,7 @@ bool FrameSolution(const ElevationSolverOptions& options,
     return false;
   }
   *elevation_rad = solution.elevation_rad;
+  *fit = summary.fit;
   return true;
 }
 

@@ -21,10 +21,13 @@ namespace fls3d {
 // it records none (a report of fls3d infer, or of a solve before the key).
 // A report of a solve that refined the motions is refused: that elevation
 // belongs to motions --solution does not read (--refine_motion solves them).
+// `fit`: the photometric self-check of the map under *solved_with (the
+// solve's own when solved now: computing it again cost 3% of a diagnose).
 bool FrameSolution(const ElevationSolverOptions& options,
                    const std::string& solution_folder, const std::string& name,
                    const TripletData& data, Image* elevation_rad,
-                   ElevationSolverOptions* solved_with, std::string* error);
+                   ElevationSolverOptions* solved_with, PhotometricFit* fit,
+                   std::string* error);
 
 }  // namespace fls3d
 
