@@ -492,7 +492,8 @@ bool SolveElevation(const ElevationSolverOptions& options,
     summary->fit = AssessSolutionFit(
         options, WithRefinedMotions(data, *solution), solution->elevation_rad);
   }
-  summary->total_seconds += Now() - start;
+  summary->fit_seconds = Now() - start;
+  summary->total_seconds += summary->fit_seconds;
   return true;
 }
 

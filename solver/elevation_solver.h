@@ -204,6 +204,7 @@ struct SolveSummary {
   double jacobian_seconds = 0.0;       // Ceres: residual + Jacobian evaluation
   double linear_solver_seconds = 0.0;  // Ceres: linear solves
   double motion_posterior_seconds = 0.0;  // refine_motion's σ
+  double fit_seconds = 0.0;               // the photometric self-check
   double total_seconds = 0.0;
   // Coarser pyramid levels that failed, coarsest first, one line each
   // ("ROWSxCOLS: why"); the level above a failed one starts from the sweep.

@@ -30,6 +30,10 @@ TEST(SolveCliTest, SolvesOneFrameOfTheSample) {
   EXPECT_LE(report["final_cost"].get<double>(),
             report["initial_cost"].get<double>());
   EXPECT_GT(report["pixels"]["solved"].get<int>(), 0);
+  // The stages' times: the coarser levels and the self-check counted too.
+  EXPECT_GT(report["timings_s"]["pyramid"].get<double>(), 0.0);
+  EXPECT_GT(report["timings_s"]["self_check"].get<double>(), 0.0);
+  EXPECT_EQ(report["timings_s"]["motion_posterior"].get<double>(), 0.0);
   // The sample's first triplet is a w_x one: solved well below 1 degree.
   EXPECT_LT(report["ground_truth"]["mae_rad"].get<double>(), 0.03);
   // The photometric self-check: a well-solved w_x frame fits (issue 14).

@@ -33,11 +33,15 @@ std::string SolveReportJson(const std::string& name,
                 {"smoothness", summary.smoothness_cost}};
   j["iterations"] = summary.iterations;
   j["wall_time_s"] = summary.total_seconds;
-  j["timings_s"] = {{"sweep", summary.sweep_seconds},
+  // The coarser pyramid levels as one stage, then the finest level's.
+  j["timings_s"] = {{"pyramid", summary.pyramid_seconds},
+                    {"sweep", summary.sweep_seconds},
                     {"setup", summary.setup_seconds},
                     {"refine", summary.refine_seconds},
                     {"jacobian_evaluation", summary.jacobian_seconds},
-                    {"linear_solver", summary.linear_solver_seconds}};
+                    {"linear_solver", summary.linear_solver_seconds},
+                    {"motion_posterior", summary.motion_posterior_seconds},
+                    {"self_check", summary.fit_seconds}};
   // How well the photometric model explains the data at the solution
   // (solver/photometric_fit.h; docs/format_extensions.md).
   j["fit"] = {{"num_pixels", summary.fit.num_pixels},
