@@ -32,6 +32,32 @@ void CheckShape(const py::array& array, const SonarModel& sonar,
   }
 }
 
+// Per source refine_motion's prior σ; None = zeros (the options' σ).
+void SetMotionPriorSigma(const py::object& motion_prior_sigma,
+                         ElevationProblemData* data) {
+  if (motion_prior_sigma.is_none()) return;
+  const auto sigmas = motion_prior_sigma.cast<py::sequence>();
+  if (sigmas.size() != data->sources.size()) {
+    throw py::value_error(
+        "motion_prior_sigma must have one entry per source (" +
+        std::to_string(data->sources.size()) + "), not " +
+        std::to_string(sigmas.size()));
+  }
+  for (size_t s = 0; s < sigmas.size(); ++s) {
+    const auto v =
+        py::array_t<double, py::array::c_style | py::array::forcecast>(
+            sigmas[s]);
+    if (v.ndim() != 1 || v.shape(0) != 6) {
+      throw py::value_error("motion_prior_sigma[" + std::to_string(s) +
+                            "]: shape " + ShapeText(v) +
+                            " must be (6,) (wx, wy, wz [rad], tx, ty, tz [m])");
+    }
+    for (int k = 0; k < 6; ++k) {
+      data->sources[s].motion_prior_sigma[k] = v.at(k);
+    }
+  }
+}
+
 }  // namespace
 
 Image ImageFromArray(const FloatArray& array, const SonarModel& sonar,
@@ -106,7 +132,8 @@ ElevationProblemData ProblemFromArrays(const FloatArray& target,
                                        const py::sequence& sources,
                                        const py::sequence& source_from_target,
                                        const SonarModel& sonar,
-                                       const py::object& mask) {
+                                       const py::object& mask,
+                                       const py::object& motion_prior_sigma) {
   if (sources.size() != source_from_target.size()) {
     throw py::value_error(
         "sources and source_from_target must have the same length");
@@ -132,9 +159,17 @@ ElevationProblemData ProblemFromArrays(const FloatArray& target,
                         "source_from_target" + index);
     data.sources.push_back(std::move(source));
   }
+  SetMotionPriorSigma(motion_prior_sigma, &data);
   std::string error;
   if (!data.Check(&error)) throw py::value_error(error);
   return data;
+}
+
+py::array_t<double> ArrayFromMotionSigma(
+    const Eigen::Matrix<double, 6, 1>& sigma) {
+  py::array_t<double> array(6);
+  for (int k = 0; k < 6; ++k) array.mutable_at(k) = sigma[k];
+  return array;
 }
 
 py::dict DictFromJson(const std::string& text) {

@@ -14,7 +14,9 @@ namespace {
 py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
                   const py::sequence& source_from_target,
                   const SonarModel& sonar, const py::object& mask,
-                  const py::object& elevation, const py::kwargs& kwargs) {
+                  const py::object& elevation,
+                  const py::object& motion_prior_sigma,
+                  const py::kwargs& kwargs) {
   ElevationSolverOptions solver_options = DefaultSolverOptions();
   DiagnosisOptions options;
   std::vector<std::string> unused = KeywordNames(kwargs);
@@ -30,8 +32,8 @@ py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
         "diagnose: refine_motion solves the frame now; it cannot take "
         "elevation");
   }
-  ElevationProblemData data =
-      ProblemFromArrays(target, sources, source_from_target, sonar, mask);
+  ElevationProblemData data = ProblemFromArrays(
+      target, sources, source_from_target, sonar, mask, motion_prior_sigma);
   Image elevation_rad;
   if (!elevation.is_none()) {
     elevation_rad =
@@ -88,14 +90,15 @@ void BindDiagnose(py::module_& m) {
   m.def("diagnose", &Diagnose, py::arg("target"), py::arg("sources"),
         py::arg("source_from_target"), py::arg("sonar"), py::kw_only(),
         py::arg("mask") = py::none(), py::arg("elevation") = py::none(),
+        py::arg("motion_prior_sigma") = py::none(),
         R"doc(Diagnoses whether one frame's elevation is observable.
 
-The arguments of solve(); elevation: the map to diagnose at (default: solve
-now, as `fls3d diagnose` without --solution). Options: the flags of
-`fls3d diagnose` (diagnose_options()) and of `fls3d solve`. Returns a dict
-with the fields of NAME.diagnosis.json (verdict, degenerate,
-observable_fraction, ...) and the float32 H x W maps sigma_rad (posterior
-sigma), sigma_data_rad (data only, inf = no information) and
+The arguments of solve() (with motion_prior_sigma); elevation: the map to
+diagnose at (default: solve now, as `fls3d diagnose` without --solution).
+Options: the flags of `fls3d diagnose` (diagnose_options()) and of `fls3d
+solve`. Returns a dict with the fields of NAME.diagnosis.json (verdict,
+degenerate, observable_fraction, ...) and the float32 H x W maps sigma_rad
+(posterior sigma), sigma_data_rad (data only, inf = no information) and
 elevation_rad.)doc");
 }
 

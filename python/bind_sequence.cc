@@ -99,9 +99,11 @@ py::dict TripletArrays(const PySequence& s, const py::object& which) {
   if (!LoadTripletData(s.sequence, *triplet, *s.sonar, &data, &error)) {
     throw py::value_error(error);
   }
-  py::list sources, source_from_target;
+  py::list sources, source_from_target, motion_prior_sigma;
   for (ElevationSource& source : data.problem.sources) {
     source_from_target.append(MatrixFromRigid(source.source_from_target));
+    // frames.csv's navigation σ, which the CLI's refine_motion takes.
+    motion_prior_sigma.append(ArrayFromMotionSigma(source.motion_prior_sigma));
     sources.append(ArrayFromImage(std::move(source.image)));
   }
   py::dict d;
@@ -111,6 +113,7 @@ py::dict TripletArrays(const PySequence& s, const py::object& which) {
   d["target"] = ArrayFromImage(std::move(data.problem.target));
   d["sources"] = sources;
   d["source_from_target"] = source_from_target;
+  d["motion_prior_sigma"] = motion_prior_sigma;
   d["truth_elevation_rad"] =
       data.has_truth
           ? py::object(ArrayFromImage(std::move(data.truth_elevation_rad)))
@@ -166,7 +169,9 @@ void BindSequence(py::module_& m) {
            "elevation/NAME.npy [rad] as float32 H x W, or None.")
       .def("triplet", &TripletArrays, py::arg("which"),
            "A triplet (index or target name) as a dict: target, sources, "
-           "source_from_target, mask, truth_elevation_rad, names.");
+           "source_from_target, motion_prior_sigma (per source, frames.csv's "
+           "navigation sigma for refine_motion; zeros = none), mask, "
+           "truth_elevation_rad, names.");
   m.def("_read_sequence", &ReadSequence, py::arg("path"));
 }
 

@@ -10,15 +10,16 @@ namespace {
 
 py::tuple Solve(const FloatArray& target, const py::sequence& sources,
                 const py::sequence& source_from_target, const SonarModel& sonar,
-                const py::object& mask, const py::kwargs& kwargs) {
+                const py::object& mask, const py::object& motion_prior_sigma,
+                const py::kwargs& kwargs) {
   const OptionTable<ElevationSolverOptions>& table = SolverOptionTable();
   ElevationSolverOptions options = DefaultSolverOptions();
   std::vector<std::string> unused = KeywordNames(kwargs);
   table.Apply(kwargs, &options, &unused);
   RejectUnusedKeywords("solve", unused, table.names());
   CheckSolverOptions(&options);
-  const ElevationProblemData data =
-      ProblemFromArrays(target, sources, source_from_target, sonar, mask);
+  const ElevationProblemData data = ProblemFromArrays(
+      target, sources, source_from_target, sonar, mask, motion_prior_sigma);
   ElevationSolution solution;
   SolveSummary summary;
   std::string error;
@@ -42,14 +43,19 @@ void BindSolve(py::module_& m) {
   m.def("solve", &Solve, py::arg("target"), py::arg("sources"),
         py::arg("source_from_target"), py::arg("sonar"), py::kw_only(),
         py::arg("mask") = py::none(),
+        py::arg("motion_prior_sigma") = py::none(),
         R"doc(Solves one frame's elevation map (the paper's Eq. 15-17).
 
 target: float32 H x W intensities in [0, 1]; sources: a list of such
 images; source_from_target: a list of 4 x 4 transforms (FORMAT.md:
 inverse(world_from_sonar[s]) @ world_from_sonar[t]); sonar: a SonarModel;
 mask: H x W, non-zero = solve here (default: target > 0.01, as a sequence
-without masks). Options are the flags of `fls3d solve` as keywords (see
-solve_options()); a bad value raises ValueError with the CLI's message.
+without masks); motion_prior_sigma: per source refine_motion's prior
+sigma, 6 values (wx, wy, wz [rad], tx, ty, tz [m]; zeros = the options'),
+as triplet()'s "motion_prior_sigma" holds frames.csv's (default: the
+options' for every source). Options are the flags of `fls3d solve` as
+keywords (see solve_options()); a bad value raises ValueError with the
+CLI's message.
 Returns (elevation_rad float32 H x W with NaN where unsolved, report dict
 with the fields of NAME.report.json).)doc");
 }

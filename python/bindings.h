@@ -42,11 +42,18 @@ Rigid3d RigidFromMatrix(const py::array_t<double>& matrix,
 py::array_t<double> MatrixFromRigid(const Rigid3d& transform);
 
 // The problem of one triplet from numpy arrays (see fls3d.solve).
+// `motion_prior_sigma`: None, or per source refine_motion's prior σ (6
+// values: ω_x, ω_y, ω_z [rad], t_x, t_y, t_z [m]; zeros = the options'),
+// as Sequence.triplet() gives it from frames.csv.
 ElevationProblemData ProblemFromArrays(const FloatArray& target,
                                        const py::sequence& sources,
                                        const py::sequence& source_from_target,
                                        const SonarModel& sonar,
-                                       const py::object& mask);
+                                       const py::object& mask,
+                                       const py::object& motion_prior_sigma);
+// A source's σ as Sequence.triplet() returns it: float64 (6,).
+py::array_t<double> ArrayFromMotionSigma(
+    const Eigen::Matrix<double, 6, 1>& sigma);
 
 // json.loads(text), for the reports the CLI writes as JSON.
 py::dict DictFromJson(const std::string& text);

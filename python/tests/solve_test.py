@@ -1,6 +1,7 @@
 """fls3d.solve and fls3d.diagnose against the fls3d command."""
 import json
 import re
+import shutil
 import threading
 import time
 
@@ -175,3 +176,60 @@ def test_diagnose_refine_motion_equals_the_command(sample, triplet, tmp_path):
         fls3d.diagnose(triplet["target"], triplet["sources"],
                        triplet["source_from_target"], sample.sonar,
                        elevation=result["elevation_rad"], refine_motion=True)
+
+
+def test_refine_motion_takes_the_frames_navigation_sigma(tmp_path):
+    # frames.csv's per-frame navigation sigma sets refine_motion's prior in
+    # the CLI (io/triplet_problem.h: per source sqrt(s_source^2 +
+    # s_target^2)); the triplet's arrays carry it, so that solve and
+    # diagnose of seq.triplet(i) equal the commands on such a sequence.
+    # Before, they solved with the options' 0.3 deg / 5 mm: here expected
+    # MAE from the motions 0.0204 rad against the CLI's 0.0549.
+    shutil.copytree(SAMPLE, tmp_path / "seq")
+    frames = tmp_path / "seq" / "frames.csv"
+    lines = frames.read_text().splitlines()
+    frames.write_text("\n".join([lines[0] + ",rot_sigma_deg,trans_sigma_m"] +
+                                [line + ",0.6,0.01" for line in lines[1:]]) +
+                      "\n")
+    seq = fls3d.read_sequence(tmp_path / "seq")
+    t = seq.triplet(0)
+    name = t["target_name"]
+    expected = [np.hypot(0.6, 0.6) * np.pi / 180.0] * 3 + \
+        [np.hypot(0.01, 0.01)] * 3
+    for sigma in t["motion_prior_sigma"]:
+        np.testing.assert_allclose(sigma, expected, rtol=1e-12)
+    run_cli("diagnose", "--dataset", tmp_path / "seq", "--frame", name,
+            "--refine_motion", "--output", tmp_path / "d", "--threads", 2)
+    cli = json.loads((tmp_path / "d" / f"{name}.diagnosis.json").read_text())
+    result = fls3d.diagnose(t["target"], t["sources"],
+                            t["source_from_target"], seq.sonar,
+                            mask=t["mask"],
+                            motion_prior_sigma=t["motion_prior_sigma"],
+                            refine_motion=True, threads=2)
+    assert result["elevation_error_from_motion"]["expected_mae_rad"] == \
+        pytest.approx(cli["elevation_error_from_motion"]["expected_mae_rad"],
+                      rel=1e-5)
+    assert result["observable_fraction"] == pytest.approx(
+        cli["observable_fraction"], rel=1e-6)
+    run_cli("solve", "--dataset", tmp_path / "seq", "--frame", name,
+            "--refine_motion", "--output", tmp_path / "s", "--threads", 2)
+    elevation, report = fls3d.solve(
+        t["target"], t["sources"], t["source_from_target"], seq.sonar,
+        mask=t["mask"], motion_prior_sigma=t["motion_prior_sigma"],
+        refine_motion=True, threads=2)
+    cli_elevation = np.load(tmp_path / "s" / f"{name}.elevation.npy")
+    cli_report = json.loads((tmp_path / "s" / f"{name}.report.json")
+                            .read_text())
+    solved = ~np.isnan(elevation)
+    error = np.abs(elevation[solved] - cli_elevation[solved])
+    # The motions' 4 x 4 round trip moves a refine_motion solve by up to
+    # 7e-5 rad without any sigma; the options' sigma moved it by 6.5e-3.
+    assert np.median(error) <= 1e-5 and np.max(error) <= 1e-4
+    assert report["elevation_error_from_motion"]["expected_mae_rad"] == \
+        pytest.approx(
+            cli_report["elevation_error_from_motion"]["expected_mae_rad"],
+            rel=1e-4)
+    # A sigma that is neither all zero nor all positive is refused.
+    with pytest.raises(ValueError, match="motion_prior_sigma"):
+        fls3d.solve(t["target"], t["sources"], t["source_from_target"],
+                    seq.sonar, motion_prior_sigma=[[0.01] * 5 + [0.0]] * 2)
