@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "io/atomic_file.h"
 #include "label/label_outputs.h"
@@ -20,6 +21,35 @@ bool SameFolder(const std::string& a, const std::string& b) {
   const fs::path pa = fs::weakly_canonical(fs::absolute(a, ec), ec);
   const fs::path pb = fs::weakly_canonical(fs::absolute(b, ec), ec);
   return !ec && pa == pb;
+}
+
+// The first "key=value" item of options text `a` that `b` does not hold;
+// empty when `b` only holds more items.
+std::string FirstDifference(const std::string& a, const std::string& b) {
+  std::istringstream in_a(a), in_b(b);
+  std::string item_a, item_b;
+  while (in_a >> item_a) {
+    if (!(in_b >> item_b) || item_a != item_b) return item_a;
+  }
+  return "";
+}
+
+// Both runs recorded their options (label_run.json before the field did
+// not) and they differ: the shards' labels belong to different maps.
+bool SameOptions(const std::string& run, const LabelRunInfo& info,
+                 const std::string& first_folder, const LabelRunInfo& first,
+                 std::string* error) {
+  if (info.options.empty() || first.options.empty() ||
+      info.options == first.options) {
+    return true;
+  }
+  const std::string ours = FirstDifference(info.options, first.options);
+  const std::string theirs = FirstDifference(first.options, info.options);
+  return Fail(error, run + ": field 'options' has " +
+                         (ours.empty() ? "no " + theirs : ours) + ", but " +
+                         first_folder + " labelled with " +
+                         (theirs.empty() ? "no " + ours : theirs) +
+                         " (label every shard with the same options)");
 }
 
 }  // namespace
@@ -62,6 +92,7 @@ bool MergeLabelShards(const std::vector<std::string>& shard_folders,
                              shard_folders[0] + " is one of " +
                              std::to_string(first.shard_count) + " shards");
     }
+    if (!SameOptions(run, info, shard_folders[0], first, error)) return false;
     const auto [it, inserted] = shard_of.emplace(info.shard_index, folder);
     if (!inserted) {
       return Fail(error, folder + " and " + it->second + " are both shard " +

@@ -225,6 +225,7 @@ bool WriteLabelRunInfo(const std::string& folder, const LabelRunInfo& info,
   j["frames"] = info.num_frames;
   j["finished"] = info.num_finished;
   j["failed"] = info.num_failed;
+  if (!info.options.empty()) j["options"] = info.options;
   return WriteFileAtomically(JoinPath(folder, kLabelRunName), j.dump(2) + "\n",
                              error);
 }
@@ -252,6 +253,13 @@ bool ReadLabelRunInfo(const std::string& folder, LabelRunInfo* info,
         !ReadIntField(j.at("failed"), path, "failed", &info->num_failed,
                       error)) {
       return false;
+    }
+    info->options.clear();
+    if (j.contains("options")) {
+      if (!j["options"].is_string()) {
+        return Fail(error, path + ": field 'options': expected a string");
+      }
+      info->options = j["options"].get<std::string>();
     }
   } catch (const nlohmann::json::exception& e) {
     return Fail(error, path + ": " + e.what());

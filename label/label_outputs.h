@@ -81,6 +81,10 @@ struct LabelRunInfo {
   int num_frames = 0;    // triplets in this shard
   int num_finished = 0;  // ok + degenerate + not_converged
   int num_failed = 0;
+  // The options every listed frame was labelled with (label_fingerprint.h's
+  // LabelOptionsText): shards labelled with others must not be merged.
+  // Empty = unknown (a run before the field).
+  std::string options;
 };
 bool WriteLabelRunInfo(const std::string& folder, const LabelRunInfo& info,
                        std::string* error);

@@ -139,10 +139,12 @@ TEST_F(LabelOutputsTest, RunInfoRoundTrips) {
   info.num_frames = 9;
   info.num_finished = 8;
   info.num_failed = 1;
+  info.options = "beta=0.3 lambda_r=2";
   std::string error;
   ASSERT_TRUE(WriteLabelRunInfo(dir_, info, &error)) << error;
   LabelRunInfo back;
   ASSERT_TRUE(ReadLabelRunInfo(dir_, &back, &error)) << error;
+  EXPECT_EQ(back.options, "beta=0.3 lambda_r=2");
   EXPECT_EQ(back.dataset, "/data/seq");
   EXPECT_EQ(back.shard_index, 2);
   EXPECT_EQ(back.shard_count, 5);
@@ -152,6 +154,19 @@ TEST_F(LabelOutputsTest, RunInfoRoundTrips) {
   WriteText("label_run.json", "{\"dataset\": 3}");
   EXPECT_FALSE(ReadLabelRunInfo(dir_, &back, &error));
   EXPECT_TRUE(Contains(error, "label_run.json"));
+  // The options of an older run (no key) are unknown: empty.
+  WriteText("label_run.json",
+            "{\"dataset\": \"/d\", \"shard\": {\"index\": 0, \"count\": 1}, "
+            "\"frames\": 1, \"finished\": 1, \"failed\": 0}");
+  ASSERT_TRUE(ReadLabelRunInfo(dir_, &back, &error)) << error;
+  EXPECT_EQ(back.options, "");
+  WriteText("label_run.json",
+            "{\"dataset\": \"/d\", \"shard\": {\"index\": 0, \"count\": 1}, "
+            "\"frames\": 1, \"finished\": 1, \"failed\": 0, \"options\": 5}");
+  EXPECT_FALSE(ReadLabelRunInfo(dir_, &back, &error));
+  EXPECT_TRUE(
+      Contains(error, "label_run.json: field 'options': expected a string"))
+      << error;
 }
 
 }  // namespace

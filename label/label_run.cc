@@ -52,10 +52,14 @@ class FolderLock {
 
 // What `output` covers, from the records: the shard's frames, and those
 // recorded finished or failed (listed).
-LabelRunInfo RunInfo(const std::string& dataset, const Shard& shard,
+LabelRunInfo RunInfo(const LabelRunOptions& options, const std::string& dataset,
                      const std::vector<LabelRecord>& records,
                      const std::vector<char>& listed) {
+  const Shard& shard = options.shard;
   LabelRunInfo info;
+  // The listed frames' fingerprints all hold these options (ReadEarlierRuns
+  // lists no frame labelled with others).
+  info.options = LabelOptionsText(options.frame);
   std::error_code ec;
   info.dataset = std::filesystem::weakly_canonical(
                      std::filesystem::absolute(dataset, ec), ec)
@@ -294,7 +298,7 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
   // a run killed from here on leaves the folder marked as this dataset's and
   // this shard's, and incomplete for the merge.
   const LabelRunInfo before =
-      RunInfo(dataset, options.shard, plan.records, plan.listed);
+      RunInfo(options, dataset, plan.records, plan.listed);
   if (!CheckSameRun(output, before, error) ||
       !WriteLabelRunInfo(output, before, error)) {
     return false;
@@ -313,9 +317,9 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
       plan.total - summary->num_resumed - summary->num_failed;
   return WriteLabelManifest(JoinPath(output, kLabelManifestName),
                             summary->records, error) &&
-         WriteLabelRunInfo(
-             output, RunInfo(dataset, options.shard, plan.records, plan.listed),
-             error);
+         WriteLabelRunInfo(output,
+                           RunInfo(options, dataset, plan.records, plan.listed),
+                           error);
 }
 
 }  // namespace fls3d

@@ -424,5 +424,32 @@ TEST(LabelCliTest, ShardsAndTheirMerge) {
   fs::remove_all(dir);
 }
 
+// Shards labelled with other solver or diagnosis options hold labels of
+// different maps; merged, one manifest mixed them (a shard resubmitted with
+// --refine_motion --beta 0.9 merged silently with a default one).
+TEST(LabelCliTest, MergeRefusesShardsLabelledWithOtherOptions) {
+  const std::string dir = MakeTempDir("label_shard_options");
+  const std::string seq = MakeSampleCopies(dir + "/seq", 1);
+  const std::string label = "label --dataset " + seq + " --threads 1 --output ";
+  ASSERT_EQ(RunFls3d(label + dir + "/shard_0 --shard 0/2").exit_code, 0);
+  ASSERT_EQ(RunFls3d(label + dir + "/shard_1 --shard 1/2 --beta 0.5").exit_code,
+            0);
+  const std::string merge =
+      "label --merge " + dir + "/shard_0," + dir + "/shard_1 --output " + dir;
+  const CliResult bad = RunFls3d(merge + "/merged");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("shard_1/label_run.json: field 'options' has "
+                         "beta=0.5, but " +
+                         dir + "/shard_0 labelled with beta=0.3"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(dir + "/merged/manifest.csv"));
+  // Relabelled with the same options, the shards merge.
+  ASSERT_EQ(RunFls3d(label + dir + "/shard_1 --shard 1/2").exit_code, 0);
+  const CliResult r = RunFls3d(merge + "/merged");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace fls3d
