@@ -197,7 +197,7 @@ case "${1:-}" in
     ;;
   format)
     ensure_packages clang-format
-    bad=$(git ls-files '*.cc' '*.h' | xargs clang-format --dry-run -Werror 2>&1 | grep -c warning || true)
+    bad=$(git ls-files '*.cc' '*.h' | xargs clang-format --dry-run -Werror 2>&1 | grep -c 'clang-format-violations' || true)
     if [ "$bad" != "0" ]; then
       git ls-files '*.cc' '*.h' | xargs clang-format --dry-run -Werror
       exit 1

@@ -254,9 +254,9 @@ TEST(DiagnoseCliTest, RefineMotionSaysWhenTheNavigationLimitsTheMap) {
   for (const Case& c : {Case{"1 --motion_prior_trans_m 0.02", true},
                         Case{"0.01 --motion_prior_trans_m 0.0002", false}}) {
     const std::string out = dir + (c.warns ? "/loose" : "/tight");
-    const CliResult r = RunFls3d(
-        "diagnose --dataset " + kSample + " --frame 000000 --output " + out +
-        " --refine_motion --motion_prior_rot_deg " + c.prior);
+    const CliResult r =
+        RunFls3d("diagnose --dataset " + kSample + " --frame 000000 --output " +
+                 out + " --refine_motion --motion_prior_rot_deg " + c.prior);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json report =
         nlohmann::json::parse(ReadWholeFile(out + "/000000.diagnosis.json"));
@@ -265,8 +265,10 @@ TEST(DiagnoseCliTest, RefineMotionSaysWhenTheNavigationLimitsTheMap) {
     const double implied = e["expected_mae_rad"].get<double>();
     EXPECT_GT(implied, 0.0);
     EXPECT_EQ(e["of_component_rad"].size(), 6u);
-    const double median_sigma = report["at_solution"]["median_sigma_rad"].get<double>();
-    EXPECT_EQ(implied > median_sigma, c.warns) << implied << " " << median_sigma;
+    const double median_sigma =
+        report["at_solution"]["median_sigma_rad"].get<double>();
+    EXPECT_EQ(implied > median_sigma, c.warns)
+        << implied << " " << median_sigma;
     EXPECT_EQ(r.out.find("warning: frame 000000: the navigation limits") !=
                   std::string::npos,
               c.warns)
