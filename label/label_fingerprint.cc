@@ -123,6 +123,17 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
       << FormatDouble(s.motion_prior_translation_m)
       << " motion_prior_weight=" << FormatDouble(s.motion_prior_weight)
       << " calibrate_motion_prior=" << s.calibrate_motion_prior;
+    // Only when not the defaults, so that those fingerprints stay.
+    const ElevationSolverOptions defaults;
+    if (s.motion_alignment_iterations != defaults.motion_alignment_iterations) {
+      t << " motion_alignment=" << s.motion_alignment_iterations << ","
+        << s.motion_alignment_starts_level;
+    }
+    if (s.motion_coarsest_level_only) t << " motion_coarsest_level_only=1";
+  }
+  // The training mask's σ threshold; only when not the default, as above.
+  if (options.max_sigma_fraction != LabelFrameOptions().max_sigma_fraction) {
+    t << " max_sigma_fraction=" << FormatDouble(options.max_sigma_fraction);
   }
   return t.str();
 }

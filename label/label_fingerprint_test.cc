@@ -50,5 +50,29 @@ TEST(LabelFingerprintTest, ScaleDiscrepancyChangesTheOptionsText) {
   EXPECT_NE(LabelOptionsText(options), plain);
 }
 
+// The training mask's σ threshold and refine_motion's alignment options
+// change the labels too; they were missing, so a library run resumed with
+// another max_sigma_fraction reused masks cut at the old one. The defaults
+// keep the text as it was (the fingerprints of existing folders stay).
+TEST(LabelFingerprintTest, MaskThresholdAndMotionAlignmentChangeTheText) {
+  const std::string plain = LabelOptionsText(LabelFrameOptions());
+  LabelFrameOptions options;
+  options.max_sigma_fraction = 0.2;
+  EXPECT_NE(LabelOptionsText(options), plain);
+  options = LabelFrameOptions();
+  options.solver.refine_motion = true;
+  const std::string refined = LabelOptionsText(options);
+  EXPECT_EQ(refined.find("alignment"), std::string::npos) << refined;
+  options.solver.motion_alignment_iterations = 3;
+  const std::string aligned = LabelOptionsText(options);
+  EXPECT_NE(aligned, refined);
+  options.solver.motion_alignment_starts_level = false;
+  EXPECT_NE(LabelOptionsText(options), aligned);
+  options = LabelFrameOptions();
+  options.solver.refine_motion = true;
+  options.solver.motion_coarsest_level_only = true;
+  EXPECT_NE(LabelOptionsText(options), refined);
+}
+
 }  // namespace
 }  // namespace fls3d
