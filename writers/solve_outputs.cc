@@ -111,6 +111,8 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
   visit("sweep", "window_radius", o.sweep.window_radius);
   visit("sweep", "cost", o.sweep.cost);  // its name (ToString)
+  visit("sweep", "zncc_radius", o.sweep.zncc_radius);
+  visit("sweep", "zncc_min_share", o.sweep.zncc_min_share);
   visit("", "initial_elevation_rad", o.initial_elevation_rad);
   visit("", "use_refinement", o.use_refinement);
   visit("", "linear_solver", o.linear_solver);  // its name (ToString)
@@ -122,6 +124,13 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("", "motion_prior_translation_m", o.motion_prior_translation_m);
   visit("", "motion_prior_weight", o.motion_prior_weight);
   visit("", "calibrate_motion_prior", o.calibrate_motion_prior);
+  visit("", "motion_alignment_iterations", o.motion_alignment_iterations);
+  visit("", "motion_alignment_starts_level", o.motion_alignment_starts_level);
+  visit("", "motion_coarsest_level_only", o.motion_coarsest_level_only);
+  // The self-check's thresholds: diagnose --solution's verdict.
+  visit("fit", "max_scale_ratio", o.fit.max_scale_ratio);
+  visit("fit", "max_flat_share", o.fit.max_flat_share);
+  visit("fit", "window_radius", o.fit.window_radius);
 }
 
 // The options recorded by their names (ToString / *FromString).

@@ -113,6 +113,17 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   solved.sweep.cost = SweepCost::kZncc;
   solved.photometric_model = false;
   solved.motion_prior_weight = 2.5;
+  // The self-check's thresholds (diagnose --solution's verdict), the
+  // sweep's ZNCC window and the motion alignment: in the label fingerprint
+  // but were not in the report, so --solution judged with the defaults.
+  solved.fit.max_flat_share = 0.5;
+  solved.fit.max_scale_ratio = 4.0;
+  solved.fit.window_radius = 1;
+  solved.sweep.zncc_radius = 3;
+  solved.sweep.zncc_min_share = 0.7;
+  solved.motion_alignment_iterations = 2;
+  solved.motion_alignment_starts_level = false;
+  solved.motion_coarsest_level_only = true;
   const std::string path = Path("f1.report.json");
   std::string error;
   ASSERT_TRUE(WriteFileAtomically(
@@ -140,6 +151,14 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   EXPECT_EQ(j["options"]["sweep"]["cost"], "zncc");
   EXPECT_FALSE(read.photometric_model);
   EXPECT_EQ(read.motion_prior_weight, 2.5);
+  EXPECT_EQ(read.fit.max_flat_share, 0.5);
+  EXPECT_EQ(read.fit.max_scale_ratio, 4.0);
+  EXPECT_EQ(read.fit.window_radius, 1);
+  EXPECT_EQ(read.sweep.zncc_radius, 3);
+  EXPECT_EQ(read.sweep.zncc_min_share, 0.7);
+  EXPECT_EQ(read.motion_alignment_iterations, 2);
+  EXPECT_FALSE(read.motion_alignment_starts_level);
+  EXPECT_TRUE(read.motion_coarsest_level_only);
   EXPECT_EQ(read.num_threads, 3);
   EXPECT_EQ(SolverOptionsJson(read), SolverOptionsJson(solved));
 
