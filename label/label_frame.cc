@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/elevation_map.h"
 #include "io/triplet_problem.h"
 #include "label/label_fingerprint.h"
 #include "label/label_outputs.h"
@@ -64,6 +65,10 @@ bool WriteLabels(const LabelFrameOptions& options,
   SigmaCalibration calibration;
   if (data.has_truth) {
     stats = CompareElevation(solution.elevation_rad, data.truth_elevation_rad);
+  }
+  // As fls3d diagnose: a truth without a finite pixel has no calibration
+  // (an all-zero one read as "0% within 2 sigma").
+  if (data.has_truth && CountFinitePixels(data.truth_elevation_rad) > 0) {
     calibration = CalibrateSigma(solution.elevation_rad,
                                  data.truth_elevation_rad, diagnosis.sigma_rad);
     diagnosis_context.calibration = &calibration;

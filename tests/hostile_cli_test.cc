@@ -146,6 +146,16 @@ TEST_F(HostileCliTest, AllNanTruthIsUndefinedNotZeroAndAcceptedByAll) {
   EXPECT_NE(diagnose.out.find("calibration undefined"), std::string::npos)
       << diagnose.out;
   EXPECT_EQ(RunFls3d("filter" + args + dir_ + "/filter").exit_code, 0);
+  const nlohmann::json diagnosed = nlohmann::json::parse(
+      ReadWholeFile(dir_ + "/diagnose/000000.diagnosis.json"));
+  EXPECT_FALSE(diagnosed.contains("calibration")) << diagnosed.dump();
+  // label wrote a calibration over no pixel, all zeros: "0% of the errors
+  // within 2 sigma", where diagnose says it is undefined.
+  const CliResult label = RunFls3d("label" + args + dir_ + "/label");
+  ASSERT_EQ(label.exit_code, 0) << label.err;
+  const nlohmann::json labelled = nlohmann::json::parse(
+      ReadWholeFile(dir_ + "/label/000000.diagnosis.json"));
+  EXPECT_FALSE(labelled.contains("calibration")) << labelled.dump();
 }
 
 // Case 12: one rule for truth and predictions: NaN = no value, else finite
