@@ -164,6 +164,27 @@ const char* TypeName(const nlohmann::json&, double) { return "a number"; }
 const char* TypeName(const nlohmann::json&, LinearSolver) { return "a string"; }
 const char* TypeName(const nlohmann::json&, SweepCost) { return "a string"; }
 
+bool Recorded(const nlohmann::json& recorded, const std::string& group,
+              const std::string& key) {
+  if (group.empty()) return recorded.contains(key);
+  return recorded.contains(group) && recorded[group].is_object() &&
+         recorded[group].contains(key);
+}
+
+// Keys recorded since after "options" itself (e301d98): an older report
+// without one was solved as the solver did before it, not with today's
+// default. The beam-pattern term came with its key (9225072) and is on
+// since d545475; reweighted steps came on with theirs (ff3a537).
+void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
+                                ElevationSolverOptions* options) {
+  if (!Recorded(recorded, "gain_field", "beam_pattern")) {
+    options->gain_field.beam_pattern = false;
+  }
+  if (!Recorded(recorded, "", "reweighted_steps")) {
+    options->reweighted_steps = false;
+  }
+}
+
 }  // namespace
 
 std::string SolverOptionsJson(const ElevationSolverOptions& options) {
@@ -206,6 +227,7 @@ bool ReadSolveReportOptions(const std::string& path,
     return false;
   }
   ElevationSolverOptions read = *options;
+  ApplySolverBeforeLaterKeys(recorded, &read);
   std::string bad;
   VisitRecordedOptions(read, [&](const std::string& group,
                                  const std::string& key, auto& field) {

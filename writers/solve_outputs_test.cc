@@ -236,5 +236,28 @@ TEST_F(SolveOutputsTest, RefinedMotionsAddTheMotionPicture) {
   EXPECT_EQ(picture.substr(1, 3), "PNG");
 }
 
+// A key that later solvers record, absent from an older report's options,
+// is what the solver did before the key: no beam-pattern term (the key came
+// with the term, 9225072, and the term is on by default since d545475) and
+// no reweighted steps (ff3a537). Read as today's defaults, diagnose
+// --solution linearized a beam term the map was never solved with.
+TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
+  const std::string path = Path("older.report.json");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(
+      path,
+      "{\"options\": {\"beta\": 0.4, \"photometric_model\": true, "
+      "\"gain_field\": {\"range_nodes\": 4}}}",
+      &error));
+  ElevationSolverOptions read;
+  ASSERT_TRUE(read.gain_field.beam_pattern && read.reweighted_steps);
+  bool found = false;
+  ASSERT_TRUE(ReadSolveReportOptions(path, &read, &found, &error)) << error;
+  EXPECT_TRUE(found);
+  EXPECT_EQ(read.beta, 0.4);
+  EXPECT_FALSE(read.gain_field.beam_pattern);
+  EXPECT_FALSE(read.reweighted_steps);
+}
+
 }  // namespace
 }  // namespace fls3d
