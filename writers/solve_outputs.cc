@@ -331,24 +331,30 @@ bool WriteSolveOutputs(
   }
   // The report, written last, is the file that says the set is complete.
   AtomicFileGroup group;
-  return WriteNpyFloat32(JoinPath(folder, name + ".elevation.npy"),
-                         solution.elevation_rad, error) &&
-         WriteFileAtomically(JoinPath(folder, name + ".ply"),
-                             SolvedPointCloudPly(sonar, target, solution),
-                             error) &&
-         WritePicture(JoinPath(folder, name + ".solve.png"),
-                      Montage(pictures, titles), error) &&
-         (solution.motion_correction.empty() ||
-          WritePicture(
-              JoinPath(folder, name + ".motion.png"),
-              MotionCorrectionPicture(solution, true_motion_correction),
-              error)) &&
-         WriteFileAtomically(
-             JoinPath(folder, name + ".report.json"),
-             SolveReportJson(name, summary, solution,
-                             truth != nullptr ? &stats : nullptr, &options),
-             error) &&
-         group.Commit(error);
+  const bool written =
+      WriteNpyFloat32(JoinPath(folder, name + ".elevation.npy"),
+                      solution.elevation_rad, error) &&
+      WriteFileAtomically(JoinPath(folder, name + ".ply"),
+                          SolvedPointCloudPly(sonar, target, solution),
+                          error) &&
+      WritePicture(JoinPath(folder, name + ".solve.png"),
+                   Montage(pictures, titles), error) &&
+      (solution.motion_correction.empty() ||
+       WritePicture(JoinPath(folder, name + ".motion.png"),
+                    MotionCorrectionPicture(solution, true_motion_correction),
+                    error)) &&
+      WriteFileAtomically(
+          JoinPath(folder, name + ".report.json"),
+          SolveReportJson(name, summary, solution,
+                          truth != nullptr ? &stats : nullptr, &options),
+          error) &&
+      group.Commit(error);
+  // An earlier refine_motion solve's picture does not belong to this map.
+  if (written && solution.motion_correction.empty()) {
+    std::error_code ignored;
+    std::filesystem::remove(JoinPath(folder, name + ".motion.png"), ignored);
+  }
+  return written;
 }
 
 }  // namespace fls3d

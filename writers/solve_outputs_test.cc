@@ -234,6 +234,13 @@ TEST_F(SolveOutputsTest, RefinedMotionsAddTheMotionPicture) {
   const std::string picture = ReadText(Path("refined.motion.png"));
   ASSERT_GT(picture.size(), 8u);
   EXPECT_EQ(picture.substr(1, 3), "PNG");
+  // Solved again into the folder without refine_motion: the picture of the
+  // earlier solve's corrections stayed beside a map that has none.
+  ASSERT_TRUE(WriteSolveOutputs(Path(""), "refined", sonar, Image(8, 4, 0.5f),
+                                SmallSolution(), summary, nullptr,
+                                ElevationSolverOptions(), &error))
+      << error;
+  EXPECT_FALSE(std::filesystem::exists(Path("refined.motion.png")));
 }
 
 // A key that later solvers record, absent from an older report's options,
