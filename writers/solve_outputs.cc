@@ -111,6 +111,8 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
   visit("sweep", "window_radius", o.sweep.window_radius);
   visit("sweep", "cost", o.sweep.cost);  // its name (ToString)
+  visit("sweep", "zncc_radius", o.sweep.zncc_radius);
+  visit("sweep", "zncc_min_share", o.sweep.zncc_min_share);
   visit("", "initial_elevation_rad", o.initial_elevation_rad);
   visit("", "use_refinement", o.use_refinement);
   visit("", "linear_solver", o.linear_solver);  // its name (ToString)
@@ -122,6 +124,13 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("", "motion_prior_translation_m", o.motion_prior_translation_m);
   visit("", "motion_prior_weight", o.motion_prior_weight);
   visit("", "calibrate_motion_prior", o.calibrate_motion_prior);
+  visit("", "motion_alignment_iterations", o.motion_alignment_iterations);
+  visit("", "motion_alignment_starts_level", o.motion_alignment_starts_level);
+  visit("", "motion_coarsest_level_only", o.motion_coarsest_level_only);
+  // The self-check's thresholds: diagnose --solution's verdict.
+  visit("fit", "max_scale_ratio", o.fit.max_scale_ratio);
+  visit("fit", "max_flat_share", o.fit.max_flat_share);
+  visit("fit", "window_radius", o.fit.window_radius);
 }
 
 // The options recorded by their names (ToString / *FromString).
@@ -154,6 +163,27 @@ const char* TypeName(const nlohmann::json&, int) { return "an integer"; }
 const char* TypeName(const nlohmann::json&, double) { return "a number"; }
 const char* TypeName(const nlohmann::json&, LinearSolver) { return "a string"; }
 const char* TypeName(const nlohmann::json&, SweepCost) { return "a string"; }
+
+bool Recorded(const nlohmann::json& recorded, const std::string& group,
+              const std::string& key) {
+  if (group.empty()) return recorded.contains(key);
+  return recorded.contains(group) && recorded[group].is_object() &&
+         recorded[group].contains(key);
+}
+
+// Keys recorded since after "options" itself (e301d98): an older report
+// without one was solved as the solver did before it, not with today's
+// default. The beam-pattern term came with its key (9225072) and is on
+// since d545475; reweighted steps came on with theirs (ff3a537).
+void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
+                                ElevationSolverOptions* options) {
+  if (!Recorded(recorded, "gain_field", "beam_pattern")) {
+    options->gain_field.beam_pattern = false;
+  }
+  if (!Recorded(recorded, "", "reweighted_steps")) {
+    options->reweighted_steps = false;
+  }
+}
 
 }  // namespace
 
@@ -197,6 +227,7 @@ bool ReadSolveReportOptions(const std::string& path,
     return false;
   }
   ElevationSolverOptions read = *options;
+  ApplySolverBeforeLaterKeys(recorded, &read);
   std::string bad;
   VisitRecordedOptions(read, [&](const std::string& group,
                                  const std::string& key, auto& field) {
@@ -300,24 +331,30 @@ bool WriteSolveOutputs(
   }
   // The report, written last, is the file that says the set is complete.
   AtomicFileGroup group;
-  return WriteNpyFloat32(JoinPath(folder, name + ".elevation.npy"),
-                         solution.elevation_rad, error) &&
-         WriteFileAtomically(JoinPath(folder, name + ".ply"),
-                             SolvedPointCloudPly(sonar, target, solution),
-                             error) &&
-         WritePicture(JoinPath(folder, name + ".solve.png"),
-                      Montage(pictures, titles), error) &&
-         (solution.motion_correction.empty() ||
-          WritePicture(
-              JoinPath(folder, name + ".motion.png"),
-              MotionCorrectionPicture(solution, true_motion_correction),
-              error)) &&
-         WriteFileAtomically(
-             JoinPath(folder, name + ".report.json"),
-             SolveReportJson(name, summary, solution,
-                             truth != nullptr ? &stats : nullptr, &options),
-             error) &&
-         group.Commit(error);
+  const bool written =
+      WriteNpyFloat32(JoinPath(folder, name + ".elevation.npy"),
+                      solution.elevation_rad, error) &&
+      WriteFileAtomically(JoinPath(folder, name + ".ply"),
+                          SolvedPointCloudPly(sonar, target, solution),
+                          error) &&
+      WritePicture(JoinPath(folder, name + ".solve.png"),
+                   Montage(pictures, titles), error) &&
+      (solution.motion_correction.empty() ||
+       WritePicture(JoinPath(folder, name + ".motion.png"),
+                    MotionCorrectionPicture(solution, true_motion_correction),
+                    error)) &&
+      WriteFileAtomically(
+          JoinPath(folder, name + ".report.json"),
+          SolveReportJson(name, summary, solution,
+                          truth != nullptr ? &stats : nullptr, &options),
+          error) &&
+      group.Commit(error);
+  // An earlier refine_motion solve's picture does not belong to this map.
+  if (written && solution.motion_correction.empty()) {
+    std::error_code ignored;
+    std::filesystem::remove(JoinPath(folder, name + ".motion.png"), ignored);
+  }
+  return written;
 }
 
 }  // namespace fls3d

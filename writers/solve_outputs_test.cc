@@ -113,6 +113,17 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   solved.sweep.cost = SweepCost::kZncc;
   solved.photometric_model = false;
   solved.motion_prior_weight = 2.5;
+  // The self-check's thresholds (diagnose --solution's verdict), the
+  // sweep's ZNCC window and the motion alignment: in the label fingerprint
+  // but were not in the report, so --solution judged with the defaults.
+  solved.fit.max_flat_share = 0.5;
+  solved.fit.max_scale_ratio = 4.0;
+  solved.fit.window_radius = 1;
+  solved.sweep.zncc_radius = 3;
+  solved.sweep.zncc_min_share = 0.7;
+  solved.motion_alignment_iterations = 2;
+  solved.motion_alignment_starts_level = false;
+  solved.motion_coarsest_level_only = true;
   const std::string path = Path("f1.report.json");
   std::string error;
   ASSERT_TRUE(WriteFileAtomically(
@@ -140,6 +151,14 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   EXPECT_EQ(j["options"]["sweep"]["cost"], "zncc");
   EXPECT_FALSE(read.photometric_model);
   EXPECT_EQ(read.motion_prior_weight, 2.5);
+  EXPECT_EQ(read.fit.max_flat_share, 0.5);
+  EXPECT_EQ(read.fit.max_scale_ratio, 4.0);
+  EXPECT_EQ(read.fit.window_radius, 1);
+  EXPECT_EQ(read.sweep.zncc_radius, 3);
+  EXPECT_EQ(read.sweep.zncc_min_share, 0.7);
+  EXPECT_EQ(read.motion_alignment_iterations, 2);
+  EXPECT_FALSE(read.motion_alignment_starts_level);
+  EXPECT_TRUE(read.motion_coarsest_level_only);
   EXPECT_EQ(read.num_threads, 3);
   EXPECT_EQ(SolverOptionsJson(read), SolverOptionsJson(solved));
 
@@ -215,6 +234,36 @@ TEST_F(SolveOutputsTest, RefinedMotionsAddTheMotionPicture) {
   const std::string picture = ReadText(Path("refined.motion.png"));
   ASSERT_GT(picture.size(), 8u);
   EXPECT_EQ(picture.substr(1, 3), "PNG");
+  // Solved again into the folder without refine_motion: the picture of the
+  // earlier solve's corrections stayed beside a map that has none.
+  ASSERT_TRUE(WriteSolveOutputs(Path(""), "refined", sonar, Image(8, 4, 0.5f),
+                                SmallSolution(), summary, nullptr,
+                                ElevationSolverOptions(), &error))
+      << error;
+  EXPECT_FALSE(std::filesystem::exists(Path("refined.motion.png")));
+}
+
+// A key that later solvers record, absent from an older report's options,
+// is what the solver did before the key: no beam-pattern term (the key came
+// with the term, 9225072, and the term is on by default since d545475) and
+// no reweighted steps (ff3a537). Read as today's defaults, diagnose
+// --solution linearized a beam term the map was never solved with.
+TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
+  const std::string path = Path("older.report.json");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(
+      path,
+      "{\"options\": {\"beta\": 0.4, \"photometric_model\": true, "
+      "\"gain_field\": {\"range_nodes\": 4}}}",
+      &error));
+  ElevationSolverOptions read;
+  ASSERT_TRUE(read.gain_field.beam_pattern && read.reweighted_steps);
+  bool found = false;
+  ASSERT_TRUE(ReadSolveReportOptions(path, &read, &found, &error)) << error;
+  EXPECT_TRUE(found);
+  EXPECT_EQ(read.beta, 0.4);
+  EXPECT_FALSE(read.gain_field.beam_pattern);
+  EXPECT_FALSE(read.reweighted_steps);
 }
 
 }  // namespace
