@@ -21,6 +21,7 @@ add_library(fls3d_solver
   pixel_data_cost.cc
   rigid_motion.cc
   sonar_model.cc
+  speckle_filter.cc
   warp_cache.cc
   residual_noise.cc
   warp_cache_motion.cc
@@ -51,6 +52,7 @@ if(BUILD_TESTING)
       rigid_motion_test.cc
       smoothness_cost_test.cc
       sonar_model_test.cc
+      speckle_filter_test.cc
       ssim_cost_test.cc
       unknown_index_test.cc
       warp_cache_test.cc

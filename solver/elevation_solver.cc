@@ -20,6 +20,7 @@
 #include "solver/photometric_cost.h"
 #include "solver/pixel_data_cost.h"
 #include "solver/smoothness_cost.h"
+#include "solver/speckle_filter.h"
 #include "solver/ssim_cost.h"
 #include "solver/unknown_index.h"
 #include "solver/warp_cache.h"
@@ -141,6 +142,14 @@ bool ElevationSolverOptions::Check(std::string* error) const {
                 "compensation_bands = " + std::to_string(compensation_bands) +
                     " must be >= 1");
   }
+  if (!NonNegative(speckle_smoothing_px)) {
+    return Fail(error, "speckle_smoothing_px = " + Num(speckle_smoothing_px) +
+                           " must be >= 0");
+  }
+  if (!NonNegative(speckle_min_relative_noise)) {
+    return Fail(error, "speckle_min_relative_noise = " +
+                           Num(speckle_min_relative_noise) + " must be >= 0");
+  }
   if (pyramid_levels < 1) {
     return Fail(error, "pyramid_levels = " + std::to_string(pyramid_levels) +
                            " must be >= 1");
@@ -182,6 +191,7 @@ bool ElevationSolverOptions::Check(std::string* error) const {
 ElevationSolverOptions PreviousSolverDefaults() {
   ElevationSolverOptions options;
   options.photometric_model = false;
+  options.speckle_smoothing_px = 0.0;
   return options;
 }
 
@@ -204,8 +214,9 @@ struct CoarseStart {
 };
 
 bool SolveLevel(const ElevationSolverOptions& options,
-                const ElevationProblemData& data, ElevationSolution* solution,
-                SolveSummary* summary, std::string* error);
+                const ElevationProblemData& data, double smoothing_px,
+                ElevationSolution* solution, SolveSummary* summary,
+                std::string* error);
 
 // The options and data, and whether this Ceres can run the linear solver.
 bool CheckSolveInputs(const ElevationSolverOptions& options,
@@ -247,8 +258,9 @@ CoarseStart SolveCoarserLevels(const ElevationSolverOptions& options,
   ElevationSolution coarse_solution;
   SolveSummary coarse_summary;
   std::string coarse_error;
-  const bool solved = SolveLevel(coarse_options, coarse.data, &coarse_solution,
-                                 &coarse_summary, &coarse_error);
+  const bool solved =
+      SolveLevel(coarse_options, coarse.data, /*smoothing_px=*/0.0,
+                 &coarse_solution, &coarse_summary, &coarse_error);
   summary->pyramid_seconds = Now() - start;
   // The even coarser levels' failures first.
   summary->failed_pyramid_levels = coarse_summary.failed_pyramid_levels;
@@ -400,13 +412,19 @@ void ExtractElevation(const ElevationObjective& objective,
 }
 
 // One pyramid level (and, recursively, the coarser ones) of SolveElevation.
+// `smoothing_px` > 0: this level's data term sees `given`'s images smoothed
+// by it (speckle_filter.h); the coarser levels are halved from `given`.
 bool SolveLevel(const ElevationSolverOptions& options,
-                const ElevationProblemData& data, ElevationSolution* solution,
-                SolveSummary* summary, std::string* error) {
+                const ElevationProblemData& given, double smoothing_px,
+                ElevationSolution* solution, SolveSummary* summary,
+                std::string* error) {
   const double start = Now();
   *summary = SolveSummary();
-  if (!CheckSolveInputs(options, data, error)) return false;
-  const CoarseStart coarse = SolveCoarserLevels(options, data, start, summary);
+  if (!CheckSolveInputs(options, given, error)) return false;
+  const CoarseStart coarse = SolveCoarserLevels(options, given, start, summary);
+  ElevationProblemData smoothed;
+  if (smoothing_px > 0.0) smoothed = SmoothedProblem(given, smoothing_px);
+  const ElevationProblemData& data = smoothing_px > 0.0 ? smoothed : given;
 
   const double sweep_start = Now();
   const ElevationSweepResult sweep = InitialSweep(options, data, coarse);
@@ -481,8 +499,23 @@ bool SolveElevation(const ElevationSolverOptions& options,
                     const ElevationProblemData& data,
                     ElevationSolution* solution, SolveSummary* summary,
                     std::string* error) {
-  if (!SolveLevel(options, data, solution, summary, error)) return false;
-  // The self-check of the final level only (the coarser ones are starts).
+  // The noise is measured before SolveLevel checks the inputs: check first.
+  if (!CheckSolveInputs(options, data, error)) return false;
+  const double noise_start = Now();
+  const double relative_noise =
+      RelativeNoise(data.target, data.mask, kSpeckleMinIntensity);
+  const double smoothing_px =
+      relative_noise >= options.speckle_min_relative_noise
+          ? options.speckle_smoothing_px
+          : 0.0;
+  const double noise_seconds = Now() - noise_start;
+  if (!SolveLevel(options, data, smoothing_px, solution, summary, error)) {
+    return false;
+  }
+  summary->relative_noise = relative_noise;
+  summary->speckle_smoothing_px = smoothing_px;
+  // The self-check of the final level only (the coarser ones are starts),
+  // on the images as given: it judges the model, not the smoothing.
   const double start = Now();
   if (solution->source_from_target.empty()) {
     summary->fit = AssessSolutionFit(options, data, solution->elevation_rad);
@@ -493,7 +526,7 @@ bool SolveElevation(const ElevationSolverOptions& options,
         options, WithRefinedMotions(data, *solution), solution->elevation_rad);
   }
   summary->fit_seconds = Now() - start;
-  summary->total_seconds += summary->fit_seconds;
+  summary->total_seconds += noise_seconds + summary->fit_seconds;
   return true;
 }
 

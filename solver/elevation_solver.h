@@ -97,6 +97,16 @@ struct ElevationSolverOptions {
   bool photometric_model = true;
   GainFieldOptions gain_field;
   PhotometricFitOptions fit;  // the self-check's thresholds
+  // Speckle smoothing (solver/speckle_filter.h): when the target's relative
+  // noise is at least speckle_min_relative_noise, the finest pyramid
+  // level's data term sees the target and sources smoothed by a Gaussian of
+  // speckle_smoothing_px; the coarser levels (whose 2x2 blocks average
+  // speckle) and the self-check see the images as they are. Clean renders
+  // measure 0.04-0.07, speckle of 64 to 4 looks 0.13-0.46; on clean images
+  // the smoothing would cost accuracy (docs/photometric_model.md,
+  // "Speckle").
+  double speckle_smoothing_px = 1.0;        // >= 0 [pixels]; 0 = never
+  double speckle_min_relative_noise = 0.1;  // >= 0
 
   // Stages.
   // Coarse-to-fine: with levels > 1 the problem is first solved at half the
@@ -209,6 +219,10 @@ struct SolveSummary {
   // Coarser pyramid levels that failed, coarsest first, one line each
   // ("ROWSxCOLS: why"); the level above a failed one starts from the sweep.
   std::vector<std::string> failed_pyramid_levels;
+  // The target's relative noise (speckle_filter.h) and the speckle
+  // smoothing it chose for the finest level [pixels], 0 = none.
+  double relative_noise = 0.0;
+  double speckle_smoothing_px = 0.0;
   // How well the photometric model explains the data at the solution.
   PhotometricFit fit;
 

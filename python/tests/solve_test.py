@@ -138,10 +138,14 @@ def test_diagnose_equals_the_command(sample, triplet, cli_solution, tmp_path):
     for key in ("sigma", "sigma_data"):
         expected = np.load(tmp_path / f"{name}.{key}.npy")
         got = result[key + "_rad"]
-        np.testing.assert_array_equal(np.isfinite(got), np.isfinite(expected))
         # Where the data say (almost) nothing, sigma_data = sqrt(s^2 / H_pp)
-        # with H_pp near 0 is round-off (1e13 rad): compare the sigmas that
-        # mean something, below the aperture.
+        # with H_pp near 0 is round-off (1e13 rad, or inf on one side: one
+        # pixel of the speckle-smoothed solution had inf against 4e15), so
+        # "no information" is anything beyond 1e6 rad; compare the sigmas
+        # that mean something, below the aperture.
+        def informed(sigma):
+            return np.isfinite(sigma) & (sigma < 1e6)
+        np.testing.assert_array_equal(informed(got), informed(expected))
         meaningful = np.isfinite(expected) & (expected < 0.25)
         assert meaningful.sum() > 0.5 * np.isfinite(expected).sum(), key
         np.testing.assert_allclose(got[meaningful], expected[meaningful],
