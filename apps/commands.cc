@@ -46,6 +46,8 @@ const Flags kSolverFlags = {"beta",
                             "sweep_cost",
                             "compensation",
                             "photometric_model",
+                            "speckle_smoothing_px",
+                            "speckle_min_relative_noise",
                             "max_iterations",
                             "reweighted_steps",
                             "linear_solver"};

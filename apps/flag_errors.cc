@@ -34,6 +34,8 @@ const FieldFlags& SolverFieldFlags() {
       {"sweep_cost", "sweep_cost"},
       {"photometric_compensation", "compensation"},
       {"photometric_model", "photometric_model"},
+      {"speckle_smoothing_px", "speckle_smoothing_px"},
+      {"speckle_min_relative_noise", "speckle_min_relative_noise"},
       {"max_iterations", "max_iterations"},
       {"linear_solver", "linear_solver"},
       {"refine_motion", "refine_motion"},

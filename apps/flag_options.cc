@@ -56,6 +56,8 @@ bool SolverOptionsFromFlags(ElevationSolverOptions* options,
   options->reweighted_steps = FLAGS_reweighted_steps;
   options->photometric_compensation = FLAGS_compensation;
   options->photometric_model = FLAGS_photometric_model;
+  options->speckle_smoothing_px = FLAGS_speckle_smoothing_px;
+  options->speckle_min_relative_noise = FLAGS_speckle_min_relative_noise;
   std::string why;
   if (!LinearSolverFromString(FLAGS_linear_solver, &options->linear_solver,
                               &why) ||

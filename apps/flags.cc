@@ -38,6 +38,12 @@ DEFINE_bool(compensation, false,
 DEFINE_bool(photometric_model, true,
             "Smooth per-source gain field (range x azimuth) fitted robustly "
             "with the elevation; false = the solver before issue 14.");
+DEFINE_double(speckle_smoothing_px, 1.0,
+              "Gaussian smoothing [px] of the finest pyramid level's images "
+              "when the target is speckled (0 = never).");
+DEFINE_double(speckle_min_relative_noise, 0.1,
+              "The target's relative noise (log-intensity steps along "
+              "range) from which speckle_smoothing_px applies.");
 DEFINE_int32(max_iterations, 5, "Ceres iterations at most, per pyramid level.");
 DEFINE_bool(reweighted_steps, true,
             "Steps on the robust L1 terms from their reweighted model (off: "

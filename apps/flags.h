@@ -25,6 +25,8 @@ DECLARE_bool(refine);
 DECLARE_int32(sweep_hypotheses);
 DECLARE_bool(compensation);
 DECLARE_bool(photometric_model);
+DECLARE_double(speckle_smoothing_px);
+DECLARE_double(speckle_min_relative_noise);
 DECLARE_string(sweep_cost);
 DECLARE_int32(max_iterations);
 DECLARE_bool(reweighted_steps);

@@ -111,6 +111,8 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << "," << FormatDouble(g.outlier_scales) << "," << g.robust_passes
     << " beam=" << g.beam_pattern << "," << FormatDouble(g.beam_prior_sd) << ","
     << FormatDouble(g.beam_min_explained_share)
+    << " speckle=" << FormatDouble(s.speckle_smoothing_px) << ","
+    << FormatDouble(s.speckle_min_relative_noise)
     << " sweep_cost=" << ToString(s.sweep.cost) << "," << s.sweep.zncc_radius
     << "," << FormatDouble(s.sweep.zncc_min_share)
     << " fit=" << FormatDouble(s.fit.max_scale_ratio) << ","

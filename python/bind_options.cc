@@ -92,6 +92,8 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
             [](const O& o) { return std::string(ToString(o.sweep.cost)); })
         .Member("compensation", &O::photometric_compensation)
         .Member("photometric_model", &O::photometric_model)
+        .Member("speckle_smoothing_px", &O::speckle_smoothing_px)
+        .Member("speckle_min_relative_noise", &O::speckle_min_relative_noise)
         // the motion flags (apps/flags.cc)
         .Member("refine_motion", &O::refine_motion)
         .Converted<double>(

@@ -50,6 +50,10 @@ std::string SolveReportJson(const std::string& name,
               {"scale_ratio", summary.fit.scale_ratio},
               {"flat_share", summary.fit.flat_share},
               {"poor", summary.fit.poor}};
+  // The target's relative noise and the finest level's speckle smoothing it
+  // chose (solver/speckle_filter.h).
+  j["speckle"] = {{"relative_noise", summary.relative_noise},
+                  {"smoothing_px", summary.speckle_smoothing_px}};
   j["num_parameters"] = summary.num_parameters;
   j["num_residual_blocks"] = summary.num_residual_blocks;
   j["pixels"] = {{"mask", solution.num_mask_pixels},
@@ -106,6 +110,8 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("gain_field", "beam_prior_sd", o.gain_field.beam_prior_sd);
   visit("gain_field", "beam_min_explained_share",
         o.gain_field.beam_min_explained_share);
+  visit("", "speckle_smoothing_px", o.speckle_smoothing_px);
+  visit("", "speckle_min_relative_noise", o.speckle_min_relative_noise);
   visit("", "pyramid_levels", o.pyramid_levels);
   visit("", "use_sweep", o.use_sweep);
   visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
