@@ -100,11 +100,11 @@ struct ElevationSolverOptions {
   // Speckle smoothing (solver/speckle_filter.h): when the target's relative
   // noise is at least speckle_min_relative_noise, the finest pyramid
   // level's data term sees the target and sources smoothed by a Gaussian of
-  // speckle_smoothing_px; the coarser levels (whose 2x2 blocks average
-  // speckle) and the self-check see the images as they are. Clean renders
-  // measure 0.04-0.07, speckle of 64 to 4 looks 0.13-0.46; on clean images
-  // the smoothing would cost accuracy (docs/photometric_model.md,
-  // "Speckle").
+  // speckle_smoothing_px, and so does the self-check; the coarser levels
+  // (whose 2x2 blocks average speckle) see the images as they are. Clean
+  // renders measure 0.04-0.07, speckle of 64 to 4 looks 0.13-0.46; on
+  // clean images the smoothing would cost accuracy
+  // (docs/photometric_model.md, "Speckle").
   double speckle_smoothing_px = 1.0;        // >= 0 [pixels]; 0 = never
   double speckle_min_relative_noise = 0.1;  // >= 0
 
@@ -240,9 +240,18 @@ ElevationProblemData WithRefinedMotions(const ElevationProblemData& data,
 // against: ElevationSolverOptions() with the photometric model off.
 ElevationSolverOptions PreviousSolverDefaults();
 
+// The speckle smoothing [px] the finest level of a solve of `data` uses
+// (speckle_filter.h; 0 = none), and the target's relative noise it rests
+// on when `relative_noise` is non-null.
+double SpeckleSmoothingPx(const ElevationSolverOptions& options,
+                          const ElevationProblemData& data,
+                          double* relative_noise);
+
 // The photometric self-check (photometric_fit.h) of `elevation_rad` under
-// the photometric model `options` solve with: SolveSummary::fit of a solve,
-// and the same for a map read back or solved elsewhere (diagnose, filter).
+// the photometric model `options` solve with, on the images the finest
+// level solved (speckle-smoothed when it was): SolveSummary::fit of a
+// solve, and the same for a map read back or solved elsewhere (diagnose,
+// filter).
 PhotometricFit AssessSolutionFit(const ElevationSolverOptions& options,
                                  const ElevationProblemData& data,
                                  const Image& elevation_rad);

@@ -50,6 +50,7 @@ void SmoothAxis(const std::vector<double>& kernel, bool along_rows,
 double RelativeNoise(const Image& image, const Mask& mask,
                      double min_intensity) {
   std::vector<double> steps;
+  if (mask.size() != image.size()) return 0.0;  // Check()ed data never
   const size_t cols = image.cols();
   for (size_t p = 0; p + cols < image.size(); ++p) {
     const size_t q = p + cols;  // the next range row
