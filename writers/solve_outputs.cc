@@ -180,7 +180,8 @@ bool Recorded(const nlohmann::json& recorded, const std::string& group,
 // Keys recorded since after "options" itself (e301d98): an older report
 // without one was solved as the solver did before it, not with today's
 // default. The beam-pattern term came with its key (9225072) and is on
-// since d545475; reweighted steps came on with theirs (ff3a537).
+// since d545475; reweighted steps came on with theirs (ff3a537), and so did
+// the speckle smoothing (75a3fdb, its self-check too).
 void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
                                 ElevationSolverOptions* options) {
   if (!Recorded(recorded, "gain_field", "beam_pattern")) {
@@ -188,6 +189,9 @@ void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
   }
   if (!Recorded(recorded, "", "reweighted_steps")) {
     options->reweighted_steps = false;
+  }
+  if (!Recorded(recorded, "", "speckle_smoothing_px")) {
+    options->speckle_smoothing_px = 0.0;
   }
 }
 

@@ -246,7 +246,8 @@ TEST_F(SolveOutputsTest, RefinedMotionsAddTheMotionPicture) {
 // A key that later solvers record, absent from an older report's options,
 // is what the solver did before the key: no beam-pattern term (the key came
 // with the term, 9225072, and the term is on by default since d545475) and
-// no reweighted steps (ff3a537). Read as today's defaults, diagnose
+// no reweighted steps (ff3a537), no speckle smoothing. Read as today's
+// defaults, diagnose
 // --solution linearized a beam term the map was never solved with.
 TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
   const std::string path = Path("older.report.json");
@@ -257,13 +258,15 @@ TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
       "\"gain_field\": {\"range_nodes\": 4}}}",
       &error));
   ElevationSolverOptions read;
-  ASSERT_TRUE(read.gain_field.beam_pattern && read.reweighted_steps);
+  ASSERT_TRUE(read.gain_field.beam_pattern && read.reweighted_steps &&
+              read.speckle_smoothing_px > 0.0);
   bool found = false;
   ASSERT_TRUE(ReadSolveReportOptions(path, &read, &found, &error)) << error;
   EXPECT_TRUE(found);
   EXPECT_EQ(read.beta, 0.4);
   EXPECT_FALSE(read.gain_field.beam_pattern);
   EXPECT_FALSE(read.reweighted_steps);
+  EXPECT_EQ(read.speckle_smoothing_px, 0.0);
 }
 
 }  // namespace
