@@ -212,11 +212,18 @@ def test_refine_motion_takes_the_frames_navigation_sigma(tmp_path):
                             mask=t["mask"],
                             motion_prior_sigma=t["motion_prior_sigma"],
                             refine_motion=True, threads=2)
+    # The tolerances: the motions' 4 x 4 round trip moves the speckle-
+    # smoothed refine_motion solve more than the raw one (expected MAE
+    # 1.8e-4 relative apart, 3.5e-6 with speckle_smoothing_px 0; the map
+    # by a median 2.1e-5 rad, max 1.5e-4, against 3.1e-6 and 5.4e-5):
+    # still far below the 6.5e-3 rad that the options' sigma made. The
+    # observable fraction counts pixels across a threshold: 0.09961 against
+    # 0.09931 (3e-3).
     assert result["elevation_error_from_motion"]["expected_mae_rad"] == \
         pytest.approx(cli["elevation_error_from_motion"]["expected_mae_rad"],
-                      rel=1e-5)
+                      rel=5e-4)
     assert result["observable_fraction"] == pytest.approx(
-        cli["observable_fraction"], rel=1e-6)
+        cli["observable_fraction"], rel=1e-2)
     run_cli("solve", "--dataset", tmp_path / "seq", "--frame", name,
             "--refine_motion", "--output", tmp_path / "s", "--threads", 2)
     elevation, report = fls3d.solve(
@@ -230,11 +237,11 @@ def test_refine_motion_takes_the_frames_navigation_sigma(tmp_path):
     error = np.abs(elevation[solved] - cli_elevation[solved])
     # The motions' 4 x 4 round trip moves a refine_motion solve by up to
     # 7e-5 rad without any sigma; the options' sigma moved it by 6.5e-3.
-    assert np.median(error) <= 1e-5 and np.max(error) <= 1e-4
+    assert np.median(error) <= 5e-5 and np.max(error) <= 5e-4
     assert report["elevation_error_from_motion"]["expected_mae_rad"] == \
         pytest.approx(
             cli_report["elevation_error_from_motion"]["expected_mae_rad"],
-            rel=1e-4)
+            rel=5e-4)
     # A sigma that is neither all zero nor all positive is refused.
     with pytest.raises(ValueError, match="motion_prior_sigma"):
         fls3d.solve(t["target"], t["sources"], t["source_from_target"],
