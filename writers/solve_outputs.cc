@@ -50,6 +50,10 @@ std::string SolveReportJson(const std::string& name,
               {"scale_ratio", summary.fit.scale_ratio},
               {"flat_share", summary.fit.flat_share},
               {"poor", summary.fit.poor}};
+  // The target's relative noise and the finest level's speckle smoothing it
+  // chose (solver/speckle_filter.h).
+  j["speckle"] = {{"relative_noise", summary.relative_noise},
+                  {"smoothing_px", summary.speckle_smoothing_px}};
   j["num_parameters"] = summary.num_parameters;
   j["num_residual_blocks"] = summary.num_residual_blocks;
   j["pixels"] = {{"mask", solution.num_mask_pixels},
@@ -106,6 +110,8 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("gain_field", "beam_prior_sd", o.gain_field.beam_prior_sd);
   visit("gain_field", "beam_min_explained_share",
         o.gain_field.beam_min_explained_share);
+  visit("", "speckle_smoothing_px", o.speckle_smoothing_px);
+  visit("", "speckle_min_relative_noise", o.speckle_min_relative_noise);
   visit("", "pyramid_levels", o.pyramid_levels);
   visit("", "use_sweep", o.use_sweep);
   visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
@@ -174,7 +180,8 @@ bool Recorded(const nlohmann::json& recorded, const std::string& group,
 // Keys recorded since after "options" itself (e301d98): an older report
 // without one was solved as the solver did before it, not with today's
 // default. The beam-pattern term came with its key (9225072) and is on
-// since d545475; reweighted steps came on with theirs (ff3a537).
+// since d545475; reweighted steps came on with theirs (ff3a537), and so did
+// the speckle smoothing (75a3fdb, its self-check too).
 void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
                                 ElevationSolverOptions* options) {
   if (!Recorded(recorded, "gain_field", "beam_pattern")) {
@@ -182,6 +189,9 @@ void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
   }
   if (!Recorded(recorded, "", "reweighted_steps")) {
     options->reweighted_steps = false;
+  }
+  if (!Recorded(recorded, "", "speckle_smoothing_px")) {
+    options->speckle_smoothing_px = 0.0;
   }
 }
 
