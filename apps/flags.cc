@@ -28,7 +28,7 @@ DEFINE_int32(pyramid_levels, 2,
 DEFINE_bool(sweep, true, "Initialize with the discrete elevation sweep.");
 DEFINE_bool(refine, true, "Refine with Ceres after initialization.");
 DEFINE_int32(sweep_hypotheses, 57, "Elevation hypotheses of the sweep.");
-DEFINE_string(sweep_cost, "l1",
+DEFINE_string(sweep_cost, "zncc",
               "The sweep's cost: l1, or zncc (brightness-invariant patch "
               "correlation).");
 DEFINE_bool(compensation, false,

@@ -32,7 +32,7 @@ TEST(LabelFingerprintTest, PhotometricAndSweepOptionsChangeTheOptionsText) {
   options.solver.gain_field.range_nodes = 8;
   EXPECT_NE(LabelOptionsText(options), plain);
   options = LabelFrameOptions();
-  options.solver.sweep.cost = SweepCost::kZncc;
+  options.solver.sweep.cost = SweepCost::kL1;  // not the default
   EXPECT_NE(LabelOptionsText(options), plain);
   options = LabelFrameOptions();
   options.solver.fit.max_flat_share = 0.5;

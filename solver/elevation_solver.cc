@@ -192,6 +192,7 @@ ElevationSolverOptions PreviousSolverDefaults() {
   ElevationSolverOptions options;
   options.photometric_model = false;
   options.speckle_smoothing_px = 0.0;
+  options.sweep.cost = SweepCost::kL1;
   return options;
 }
 

@@ -40,7 +40,11 @@ struct ElevationSweepOptions {
   int num_hypotheses = 57;  // K >= 2, spanning [-aperture/2, +aperture/2]
   int window_radius = 2;    // R >= 0 [pixels], the cost aggregation window
   int num_threads = 2;      // >= 1
-  SweepCost cost = SweepCost::kL1;
+  // ZNCC by default (docs/photometric_model.md, "Brightness-invariant
+  // initialization"): with the beam term and the speckle smoothing, the L1
+  // sweep's start left t_z frames with a vertical beam pattern in a basin
+  // offset by up to 0.05 rad that the refinement does not leave.
+  SweepCost cost = SweepCost::kZncc;
   // kZncc: the patch radius r >= 1 [pixels], and the least share of the
   // patch that a source must see (mask pixels warped inside its fan) for
   // its correlation to count, in (0, 1].

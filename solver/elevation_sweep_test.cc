@@ -21,6 +21,13 @@ ElevationSweepOptions ZnccSweep() {
   return options;
 }
 
+// The L1 sweep (the default until 2026-12-24).
+ElevationSweepOptions L1Sweep() {
+  ElevationSweepOptions options;
+  options.cost = SweepCost::kL1;
+  return options;
+}
+
 // Every source image mapped through I' = gain(i) I + offset, with gain a
 // function of the source's range row.
 template <typename Gain>
@@ -65,7 +72,7 @@ TEST(ElevationSweepTest, ZnccRecoversThePlaneUnderAGainChangeWhereL1Fails) {
   Image truth;
   test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
   ElevationSweepResult l1_constant, zncc_constant;
-  SweepElevation(ElevationSweepOptions(), data, &l1_constant);
+  SweepElevation(L1Sweep(), data, &l1_constant);
   SweepElevation(ZnccSweep(), data, &zncc_constant);
   // A receiver gain falling from 1.3 to 0.7 over the range rows (a time-
   // varied gain curve that the target does not share).
@@ -73,7 +80,7 @@ TEST(ElevationSweepTest, ZnccRecoversThePlaneUnderAGainChangeWhereL1Fails) {
   ChangeBrightness([rows](int i) { return 1.3 - 0.6 * i / (rows - 1.0); }, 0.0,
                    &data);
   ElevationSweepResult l1, zncc;
-  SweepElevation(ElevationSweepOptions(), data, &l1);
+  SweepElevation(L1Sweep(), data, &l1);
   SweepElevation(ZnccSweep(), data, &zncc);
   int count = 0;
   const double l1_mae_constant = Mae(l1_constant.elevation_rad, truth, &count);

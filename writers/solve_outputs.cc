@@ -181,7 +181,8 @@ bool Recorded(const nlohmann::json& recorded, const std::string& group,
 // without one was solved as the solver did before it, not with today's
 // default. The beam-pattern term came with its key (9225072) and is on
 // since d545475; reweighted steps came on with theirs (ff3a537), and so did
-// the speckle smoothing (75a3fdb, its self-check too).
+// the speckle smoothing (75a3fdb, its self-check too). The sweep cost was
+// recorded since its option came (0b291e2): absent, it was the L1.
 void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
                                 ElevationSolverOptions* options) {
   if (!Recorded(recorded, "gain_field", "beam_pattern")) {
@@ -192,6 +193,9 @@ void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
   }
   if (!Recorded(recorded, "", "speckle_smoothing_px")) {
     options->speckle_smoothing_px = 0.0;
+  }
+  if (!Recorded(recorded, "sweep", "cost")) {
+    options->sweep.cost = SweepCost::kL1;  // the default until 2026-12-24
   }
 }
 

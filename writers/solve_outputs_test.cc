@@ -110,7 +110,7 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   solved.beta = 0.5;
   solved.sweep.num_hypotheses = 33;
   solved.linear_solver = LinearSolver::kCgnr;
-  solved.sweep.cost = SweepCost::kZncc;
+  solved.sweep.cost = SweepCost::kL1;  // not the default
   solved.photometric_model = false;
   solved.motion_prior_weight = 2.5;
   // The self-check's thresholds (diagnose --solution's verdict), the
@@ -147,8 +147,8 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   EXPECT_EQ(read.sweep.num_hypotheses, 33);
   EXPECT_EQ(read.linear_solver, LinearSolver::kCgnr);
   EXPECT_EQ(j["options"]["linear_solver"], "cgnr");
-  EXPECT_EQ(read.sweep.cost, SweepCost::kZncc);
-  EXPECT_EQ(j["options"]["sweep"]["cost"], "zncc");
+  EXPECT_EQ(read.sweep.cost, SweepCost::kL1);
+  EXPECT_EQ(j["options"]["sweep"]["cost"], "l1");
   EXPECT_FALSE(read.photometric_model);
   EXPECT_EQ(read.motion_prior_weight, 2.5);
   EXPECT_EQ(read.fit.max_flat_share, 0.5);
@@ -259,7 +259,8 @@ TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
       &error));
   ElevationSolverOptions read;
   ASSERT_TRUE(read.gain_field.beam_pattern && read.reweighted_steps &&
-              read.speckle_smoothing_px > 0.0);
+              read.speckle_smoothing_px > 0.0 &&
+              read.sweep.cost == SweepCost::kZncc);
   bool found = false;
   ASSERT_TRUE(ReadSolveReportOptions(path, &read, &found, &error)) << error;
   EXPECT_TRUE(found);
@@ -267,6 +268,7 @@ TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
   EXPECT_FALSE(read.gain_field.beam_pattern);
   EXPECT_FALSE(read.reweighted_steps);
   EXPECT_EQ(read.speckle_smoothing_px, 0.0);
+  EXPECT_EQ(read.sweep.cost, SweepCost::kL1);
 }
 
 }  // namespace
