@@ -4,14 +4,10 @@
 #include <cmath>
 #include <vector>
 
+#include "util/statistics.h"
+
 namespace fls3d {
 namespace {
-
-double Median(std::vector<double> values) {
-  const auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 // Half of a normalized Gaussian kernel: weights for offsets 0..3σ.
 std::vector<double> HalfKernel(double sigma_px) {
@@ -60,9 +56,9 @@ double RelativeNoise(const Image& image, const Mask& mask,
     steps.push_back(std::log(a / b));
   }
   if (steps.empty()) return 0.0;
-  const double centre = Median(steps);
+  const double centre = Median(&steps);
   for (double& step : steps) step = std::abs(step - centre);
-  return 1.4826 * Median(steps) / std::sqrt(2.0);
+  return 1.4826 * Median(&steps) / std::sqrt(2.0);
 }
 
 void GaussianSmooth(double sigma_px, Image* image) {
