@@ -215,9 +215,9 @@ struct CoarseStart {
 };
 
 bool SolveLevel(const ElevationSolverOptions& options,
-                const ElevationProblemData& data, double smoothing_px,
-                ElevationSolution* solution, SolveSummary* summary,
-                std::string* error);
+                const ElevationProblemData& given,
+                const ElevationProblemData& data, ElevationSolution* solution,
+                SolveSummary* summary, std::string* error);
 
 // The options and data, and whether this Ceres can run the linear solver.
 bool CheckSolveInputs(const ElevationSolverOptions& options,
@@ -260,8 +260,8 @@ CoarseStart SolveCoarserLevels(const ElevationSolverOptions& options,
   SolveSummary coarse_summary;
   std::string coarse_error;
   const bool solved =
-      SolveLevel(coarse_options, coarse.data, /*smoothing_px=*/0.0,
-                 &coarse_solution, &coarse_summary, &coarse_error);
+      SolveLevel(coarse_options, coarse.data, coarse.data, &coarse_solution,
+                 &coarse_summary, &coarse_error);
   summary->pyramid_seconds = Now() - start;
   // The even coarser levels' failures first.
   summary->failed_pyramid_levels = coarse_summary.failed_pyramid_levels;
@@ -413,19 +413,17 @@ void ExtractElevation(const ElevationObjective& objective,
 }
 
 // One pyramid level (and, recursively, the coarser ones) of SolveElevation.
-// `smoothing_px` > 0: this level's data term sees `given`'s images smoothed
-// by it (speckle_filter.h); the coarser levels are halved from `given`.
+// This level's data term sees `data`: `given` itself, or its images
+// speckle-smoothed (speckle_filter.h); the coarser levels are halved from
+// `given`.
 bool SolveLevel(const ElevationSolverOptions& options,
-                const ElevationProblemData& given, double smoothing_px,
-                ElevationSolution* solution, SolveSummary* summary,
-                std::string* error) {
+                const ElevationProblemData& given,
+                const ElevationProblemData& data, ElevationSolution* solution,
+                SolveSummary* summary, std::string* error) {
   const double start = Now();
   *summary = SolveSummary();
   if (!CheckSolveInputs(options, given, error)) return false;
   const CoarseStart coarse = SolveCoarserLevels(options, given, start, summary);
-  ElevationProblemData smoothed;
-  if (smoothing_px > 0.0) smoothed = SmoothedProblem(given, smoothing_px);
-  const ElevationProblemData& data = smoothing_px > 0.0 ? smoothed : given;
 
   const double sweep_start = Now();
   const ElevationSweepResult sweep = InitialSweep(options, data, coarse);
@@ -499,24 +497,32 @@ double SpeckleSmoothingPx(const ElevationSolverOptions& options,
              : 0.0;
 }
 
+namespace {
+
+// The self-check on `solved`, the images the finest level solved (the
+// cost it minimized). Judged on the raw images, the smoothed solutions of
+// the robustness matrix's speckled cases looked flat at more pixels (t_z
+// speckle: flat share 0.321, 5/5 poor fits, against 0.240 and 2/5 before
+// the smoothing; 0.239 and 1/5 judged on the smoothed images).
+PhotometricFit FitOnSolvedImages(const ElevationSolverOptions& options,
+                                 const ElevationProblemData& solved,
+                                 const Image& elevation_rad) {
+  return AssessPhotometricFit(
+      options.fit, options.photometric_model ? &options.gain_field : nullptr,
+      solved, elevation_rad, options.num_threads);
+}
+
+}  // namespace
+
 PhotometricFit AssessSolutionFit(const ElevationSolverOptions& options,
                                  const ElevationProblemData& data,
                                  const Image& elevation_rad) {
-  const GainFieldOptions* gains =
-      options.photometric_model ? &options.gain_field : nullptr;
-  // On the images the finest level solved, the cost it minimized. Judged
-  // on the raw images, the smoothed solutions of the robustness matrix's
-  // speckled cases looked flat at more pixels (t_z speckle: flat share
-  // 0.321, 5/5 poor fits, against 0.240 and 2/5 before the smoothing;
-  // 0.239 and 1/5 judged on the smoothed images).
   const double smoothing_px = SpeckleSmoothingPx(options, data, nullptr);
   if (smoothing_px > 0.0) {
-    return AssessPhotometricFit(options.fit, gains,
-                                SmoothedProblem(data, smoothing_px),
-                                elevation_rad, options.num_threads);
+    return FitOnSolvedImages(options, SmoothedProblem(data, smoothing_px),
+                             elevation_rad);
   }
-  return AssessPhotometricFit(options.fit, gains, data, elevation_rad,
-                              options.num_threads);
+  return FitOnSolvedImages(options, data, elevation_rad);
 }
 
 bool SolveElevation(const ElevationSolverOptions& options,
@@ -525,12 +531,17 @@ bool SolveElevation(const ElevationSolverOptions& options,
                     std::string* error) {
   // The noise is measured before SolveLevel checks the inputs: check first.
   if (!CheckSolveInputs(options, data, error)) return false;
+  // The noise measured and the images smoothed once, for the finest level
+  // and its self-check.
   const double noise_start = Now();
   double relative_noise = 0.0;
   const double smoothing_px =
       SpeckleSmoothingPx(options, data, &relative_noise);
+  ElevationProblemData smoothed;
+  if (smoothing_px > 0.0) smoothed = SmoothedProblem(data, smoothing_px);
+  const ElevationProblemData& solved = smoothing_px > 0.0 ? smoothed : data;
   const double noise_seconds = Now() - noise_start;
-  if (!SolveLevel(options, data, smoothing_px, solution, summary, error)) {
+  if (!SolveLevel(options, data, solved, solution, summary, error)) {
     return false;
   }
   summary->relative_noise = relative_noise;
@@ -538,12 +549,13 @@ bool SolveElevation(const ElevationSolverOptions& options,
   // The self-check of the final level only (the coarser ones are starts).
   const double start = Now();
   if (solution->source_from_target.empty()) {
-    summary->fit = AssessSolutionFit(options, data, solution->elevation_rad);
+    summary->fit = FitOnSolvedImages(options, solved, solution->elevation_rad);
   } else {
     // Judged with the navigation's motions, a refined map that fits the
     // images well looked 4.5x worse (motion_refinement_test.cc).
-    summary->fit = AssessSolutionFit(
-        options, WithRefinedMotions(data, *solution), solution->elevation_rad);
+    summary->fit =
+        FitOnSolvedImages(options, WithRefinedMotions(solved, *solution),
+                          solution->elevation_rad);
   }
   summary->fit_seconds = Now() - start;
   summary->total_seconds += noise_seconds + summary->fit_seconds;
