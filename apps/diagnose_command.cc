@@ -35,7 +35,7 @@ bool SolveWithMotion(const ElevationSolverOptions& options, TripletData* data,
     return false;
   }
   *fit = summary.fit;  // judged with the refined motions
-  data->problem = WithRefinedMotions(data->problem, *solution);
+  UseRefinedMotions(*solution, &data->problem);
   *elevation_rad = solution->elevation_rad;
   return true;
 }

@@ -146,7 +146,7 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   // With refine_motion the labels belong to the refined motions: the
   // diagnosis holds them fixed, as `fls3d diagnose --refine_motion` does
   // (it linearized at the navigation's before, with other σ).
-  data.problem = WithRefinedMotions(data.problem, solution);
+  UseRefinedMotions(solution, &data.problem);
   ElevationSolverOptions diagnosed_with = solver_options;
   diagnosed_with.refine_motion = false;
   ElevationDiagnosis diagnosis;

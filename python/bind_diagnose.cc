@@ -58,7 +58,7 @@ py::dict Diagnose(const FloatArray& target, const py::sequence& sources,
       elevation_rad = solution.elevation_rad;
       fit = summary.fit;
       if (ok && solver_options.refine_motion) {
-        data = WithRefinedMotions(data, solution);
+        UseRefinedMotions(solution, &data);
         context.refined = &solution;
       }
     } else {

@@ -475,15 +475,13 @@ bool SolveLevel(const ElevationSolverOptions& options,
 
 }  // namespace
 
-ElevationProblemData WithRefinedMotions(const ElevationProblemData& data,
-                                        const ElevationSolution& solution) {
-  ElevationProblemData refined = data;
+void UseRefinedMotions(const ElevationSolution& solution,
+                       ElevationProblemData* data) {
   const size_t n =
-      std::min(refined.sources.size(), solution.source_from_target.size());
+      std::min(data->sources.size(), solution.source_from_target.size());
   for (size_t s = 0; s < n; ++s) {
-    refined.sources[s].source_from_target = solution.source_from_target[s];
+    data->sources[s].source_from_target = solution.source_from_target[s];
   }
-  return refined;
 }
 
 double SpeckleSmoothingPx(const ElevationSolverOptions& options,
@@ -553,9 +551,9 @@ bool SolveElevation(const ElevationSolverOptions& options,
   } else {
     // Judged with the navigation's motions, a refined map that fits the
     // images well looked 4.5x worse (motion_refinement_test.cc).
-    summary->fit =
-        FitOnSolvedImages(options, WithRefinedMotions(solved, *solution),
-                          solution->elevation_rad);
+    ElevationProblemData refined = solved;
+    UseRefinedMotions(*solution, &refined);
+    summary->fit = FitOnSolvedImages(options, refined, solution->elevation_rad);
   }
   summary->fit_seconds = Now() - start;
   summary->total_seconds += noise_seconds + summary->fit_seconds;

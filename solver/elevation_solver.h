@@ -229,12 +229,12 @@ struct SolveSummary {
   std::string BriefReport() const;
 };
 
-// With refine_motion the map belongs to the refined motions: `data` with
-// each source's source_from_target replaced by the solution's (unchanged
-// when the solution has none). What judges or diagnoses the map after the
-// solve (the self-check, the diagnosis, the labels) must use it.
-ElevationProblemData WithRefinedMotions(const ElevationProblemData& data,
-                                        const ElevationSolution& solution);
+// With refine_motion the map belongs to the refined motions: each source's
+// source_from_target in `data` replaced by the solution's (unchanged when
+// the solution has none). What judges or diagnoses the map after the solve
+// (the self-check, the diagnosis, the labels) must use them.
+void UseRefinedMotions(const ElevationSolution& solution,
+                       ElevationProblemData* data);
 
 // The defaults before the photometric model (issue 14), to measure it
 // against: ElevationSolverOptions() with the photometric model off.
