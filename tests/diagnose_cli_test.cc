@@ -280,5 +280,27 @@ TEST(DiagnoseCliTest, RefineMotionSaysWhenTheNavigationLimitsTheMap) {
   std::filesystem::remove_all(dir);
 }
 
+// A diagnosis without ground truth has no reliability diagram: an earlier
+// run's diagram in the same folder is removed, not left beside the new
+// diagnosis as if it were its own.
+TEST(DiagnoseCliTest, NoStaleReliabilityDiagramWithoutTruth) {
+  const std::string dir = MakeTempDir("diagnose_stale");
+  std::filesystem::copy(kSample, dir + "/seq",
+                        std::filesystem::copy_options::recursive);
+  const std::string args = "diagnose --dataset " + dir +
+                           "/seq --frame 000000 --output " + dir + "/out";
+  const CliResult with_truth = RunFls3d(args);
+  ASSERT_EQ(with_truth.exit_code, 0) << with_truth.err;
+  ASSERT_TRUE(std::filesystem::exists(dir + "/out/000000.reliability.png"));
+  std::filesystem::remove_all(dir + "/seq/elevation");
+  const CliResult without = RunFls3d(args);
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  const nlohmann::json j =
+      nlohmann::json::parse(ReadWholeFile(dir + "/out/000000.diagnosis.json"));
+  EXPECT_FALSE(j.contains("calibration"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/000000.reliability.png"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace fls3d

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -184,23 +185,35 @@ bool WriteDiagnosisOutputs(const std::string& folder, const std::string& name,
       ColourPicture(FanView(sonar, log_post, fan_width), lo, hi, unit)};
   const std::vector<std::string> titles = {"sigma_data", "sigma",
                                            "sigma_data (fan)", "sigma (fan)"};
+  const std::string reliability_path =
+      JoinPath(folder, name + ".reliability.png");
+  const bool has_reliability =
+      context.calibration != nullptr && !context.calibration->bands.empty();
   AtomicFileGroup group;  // all files of the frame, or none
-  if (context.calibration != nullptr && !context.calibration->bands.empty() &&
-      !WritePicture(JoinPath(folder, name + ".reliability.png"),
+  if (has_reliability &&
+      !WritePicture(reliability_path,
                     ReliabilityPicture(*context.calibration, aperture),
                     error)) {
     return false;
   }
-  return WriteNpyFloat32(JoinPath(folder, name + ".sigma.npy"),
-                         diagnosis.sigma_rad, error) &&
-         WriteNpyFloat32(JoinPath(folder, name + ".sigma_data.npy"),
-                         diagnosis.sigma_data_rad, error) &&
-         WritePicture(JoinPath(folder, name + ".diagnosis.png"),
-                      Montage(pictures, titles), error) &&
-         WriteFileAtomically(JoinPath(folder, name + ".diagnosis.json"),
-                             DiagnosisJson(name, options, diagnosis, context),
-                             error) &&
-         group.Commit(error);
+  const bool written =
+      WriteNpyFloat32(JoinPath(folder, name + ".sigma.npy"),
+                      diagnosis.sigma_rad, error) &&
+      WriteNpyFloat32(JoinPath(folder, name + ".sigma_data.npy"),
+                      diagnosis.sigma_data_rad, error) &&
+      WritePicture(JoinPath(folder, name + ".diagnosis.png"),
+                   Montage(pictures, titles), error) &&
+      WriteFileAtomically(JoinPath(folder, name + ".diagnosis.json"),
+                          DiagnosisJson(name, options, diagnosis, context),
+                          error) &&
+      group.Commit(error);
+  // An earlier run's reliability diagram (with ground truth) does not
+  // belong to this diagnosis.
+  if (written && !has_reliability) {
+    std::error_code ignored;
+    std::filesystem::remove(reliability_path, ignored);
+  }
+  return written;
 }
 
 }  // namespace fls3d
