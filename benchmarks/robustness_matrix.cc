@@ -228,6 +228,14 @@ std::string Header(const std::vector<std::string>& settings) {
   return names + rule + "\n";
 }
 
+// The first setting's MAE of each triplet, in the sequence's order: what
+// the median hides (one triplet in a basin moves it little).
+std::string PerTriplet(const CaseResult& r) {
+  std::string line = "  per triplet [rad]:";
+  for (double mae : r.mae_rad.front()) line += " " + Fixed(mae, 4);
+  return line + "\n";
+}
+
 std::string Row(const std::string& motion, const std::string& name,
                 const CaseResult& r) {
   auto cell = [&](const std::vector<double>& v, int digits) {
@@ -274,7 +282,7 @@ int Run() {
         return 2;
       }
       md << Row(motion, name, r);
-      std::cerr << Row(motion, name, r);
+      std::cerr << Row(motion, name, r) << PerTriplet(r);
     }
   }
   md << "\nMedians over " << FLAGS_triplets << " " << FLAGS_split
