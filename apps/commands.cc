@@ -48,6 +48,7 @@ const Flags kSolverFlags = {"beta",
                             "photometric_model",
                             "speckle_smoothing_px",
                             "speckle_min_relative_noise",
+                            "finer_level_rounds",
                             "max_iterations",
                             "reweighted_steps",
                             "linear_solver"};

@@ -36,6 +36,7 @@ const FieldFlags& SolverFieldFlags() {
       {"photometric_model", "photometric_model"},
       {"speckle_smoothing_px", "speckle_smoothing_px"},
       {"speckle_min_relative_noise", "speckle_min_relative_noise"},
+      {"finer_level_rounds", "finer_level_rounds"},
       {"max_iterations", "max_iterations"},
       {"linear_solver", "linear_solver"},
       {"refine_motion", "refine_motion"},

@@ -58,6 +58,7 @@ bool SolverOptionsFromFlags(ElevationSolverOptions* options,
   options->photometric_model = FLAGS_photometric_model;
   options->speckle_smoothing_px = FLAGS_speckle_smoothing_px;
   options->speckle_min_relative_noise = FLAGS_speckle_min_relative_noise;
+  options->finer_level_rounds = FLAGS_finer_level_rounds;
   std::string why;
   if (!LinearSolverFromString(FLAGS_linear_solver, &options->linear_solver,
                               &why) ||

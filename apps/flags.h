@@ -28,6 +28,7 @@ DECLARE_bool(photometric_model);
 DECLARE_double(speckle_smoothing_px);
 DECLARE_double(speckle_min_relative_noise);
 DECLARE_string(sweep_cost);
+DECLARE_int32(finer_level_rounds);
 DECLARE_int32(max_iterations);
 DECLARE_bool(reweighted_steps);
 DECLARE_string(linear_solver);

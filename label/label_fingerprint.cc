@@ -113,6 +113,7 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << FormatDouble(g.beam_min_explained_share)
     << " speckle=" << FormatDouble(s.speckle_smoothing_px) << ","
     << FormatDouble(s.speckle_min_relative_noise)
+    << " finer_level_rounds=" << s.finer_level_rounds
     << " sweep_cost=" << ToString(s.sweep.cost) << "," << s.sweep.zncc_radius
     << "," << FormatDouble(s.sweep.zncc_min_share)
     << " fit=" << FormatDouble(s.fit.max_scale_ratio) << ","

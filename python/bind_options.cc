@@ -94,6 +94,7 @@ const OptionTable<ElevationSolverOptions>& SolverOptionTable() {
         .Member("photometric_model", &O::photometric_model)
         .Member("speckle_smoothing_px", &O::speckle_smoothing_px)
         .Member("speckle_min_relative_noise", &O::speckle_min_relative_noise)
+        .Member("finer_level_rounds", &O::finer_level_rounds)
         // the motion flags (apps/flags.cc)
         .Member("refine_motion", &O::refine_motion)
         .Converted<double>(

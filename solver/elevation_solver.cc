@@ -137,6 +137,11 @@ bool ElevationSolverOptions::Check(std::string* error) const {
   if (photometric_model && !use_warp_cache) {
     return Fail(error, "photometric_model needs use_warp_cache");
   }
+  if (finer_level_rounds < 1 || finer_level_rounds > 8) {
+    return Fail(error,
+                "finer_level_rounds = " + std::to_string(finer_level_rounds) +
+                    " must be in [1, 8]");
+  }
   if (compensation_bands < 1) {
     return Fail(error,
                 "compensation_bands = " + std::to_string(compensation_bands) +
@@ -193,6 +198,7 @@ ElevationSolverOptions PreviousSolverDefaults() {
   options.photometric_model = false;
   options.speckle_smoothing_px = 0.0;
   options.sweep.cost = SweepCost::kL1;
+  options.finer_level_rounds = 1;
   return options;
 }
 
@@ -332,27 +338,33 @@ void ChooseUnknowns(const ElevationSolverOptions& options,
 
 // Stage 3: the Ceres refinement. With compensation, a second round refits
 // the gains at the first round's elevations (the sweep's are biased by the
-// very brightness change being compensated) and refines again; so does the
-// photometric model when this level starts from the sweep.
+// very brightness change being compensated) and refines again. The
+// photometric model runs in rounds that share the level's iterations: two
+// when this level starts from the sweep, finer_level_rounds when it starts
+// from a coarser level's map, the model refitted before each round after
+// the first.
+int RefinementRounds(const ElevationSolverOptions& options, bool from_sweep) {
+  if (options.photometric_compensation) return 2;
+  if (!options.photometric_model) return 1;
+  return from_sweep ? 2 : options.finer_level_rounds;
+}
+
 void Refine(const ElevationSolverOptions& options,
             const ElevationProblemData& data, bool from_sweep,
             ElevationObjective* objective, std::vector<GainField>* gain_fields,
             SolveSummary* summary) {
   ceres::Solver::Options solver_options = CeresSolverOptions(options);
   const double refine_start = Now();
-  const int rounds = options.photometric_compensation ||
-                             (options.photometric_model && from_sweep)
-                         ? 2
-                         : 1;
-  // The photometric model's two rounds share the level's iterations (the
-  // error settles long before the cost), so the refit costs no extra Ceres
-  // iterations.
-  const bool split = rounds == 2 && !options.photometric_compensation;
-  const int second = options.max_iterations / 2;
+  const int rounds = RefinementRounds(options, from_sweep);
+  // The photometric model's rounds share the level's iterations (the error
+  // settles long before the cost), so a refit costs no extra Ceres
+  // iterations; the first rounds take the remainder.
+  const bool split = rounds > 1 && !options.photometric_compensation;
   for (int round = 0; round < rounds; ++round) {
     if (split) {
       solver_options.max_num_iterations =
-          round == 0 ? options.max_iterations - second : second;
+          options.max_iterations / rounds +
+          (round < options.max_iterations % rounds ? 1 : 0);
       if (round > 0 && solver_options.max_num_iterations == 0) break;
     }
     if (round > 0 && options.photometric_compensation) {

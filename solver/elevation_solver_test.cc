@@ -99,6 +99,14 @@ TEST(ElevationSolverTest, BadOptionsAndDataNameTheField) {
   options.sweep.num_hypotheses = 1;
   EXPECT_FALSE(SolveElevation(options, data, &solution, &summary, &error));
   EXPECT_NE(error.find("sweep.num_hypotheses"), std::string::npos) << error;
+  for (int rounds : {0, 9}) {
+    options = ElevationSolverOptions();
+    options.finer_level_rounds = rounds;
+    EXPECT_FALSE(SolveElevation(options, data, &solution, &summary, &error));
+    EXPECT_NE(error.find("finer_level_rounds = " + std::to_string(rounds)),
+              std::string::npos)
+        << error;
+  }
   options = ElevationSolverOptions();
   EXPECT_FALSE(
       LinearSolverFromString("dense_qr", &options.linear_solver, &error));
@@ -266,6 +274,33 @@ TEST(ElevationSolverTest, PyramidStartsFromTheCoarseSolution) {
   int count;
   EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004);
   EXPECT_GT(count, 0.9 * solution.num_mask_pixels);
+}
+
+// The finer level's refits share its iterations: more rounds than
+// iterations end early, one round is the single refinement, and each
+// reaches the plane.
+TEST(ElevationSolverTest, FinerLevelRoundsShareTheLevelsIterations) {
+  const SonarModel sonar(SmallSonar());
+  ElevationProblemData data;
+  Image truth;
+  test_util::MakePlaneTriplet(sonar, Roll(8.0), &data, &truth);
+  for (int rounds : {1, 2, 8}) {
+    ElevationSolverOptions options;
+    options.pyramid_levels = 2;
+    options.max_iterations = rounds == 8 ? 5 : 20;
+    options.finer_level_rounds = rounds;
+    ElevationSolution solution;
+    SolveSummary summary;
+    std::string error;
+    ASSERT_TRUE(SolveElevation(options, data, &solution, &summary, &error))
+        << error;
+    int count;
+    EXPECT_LT(Mae(solution.elevation_rad, truth, &count), 0.004) << rounds;
+    // Ceres counts each round's start as an iteration.
+    EXPECT_LE(summary.iterations,
+              options.max_iterations + std::min(rounds, options.max_iterations))
+        << rounds;
+  }
 }
 
 TEST(ElevationSolverTest, PhotometricModelNeedsTheWarpCache) {

@@ -112,6 +112,7 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
         o.gain_field.beam_min_explained_share);
   visit("", "speckle_smoothing_px", o.speckle_smoothing_px);
   visit("", "speckle_min_relative_noise", o.speckle_min_relative_noise);
+  visit("", "finer_level_rounds", o.finer_level_rounds);
   visit("", "pyramid_levels", o.pyramid_levels);
   visit("", "use_sweep", o.use_sweep);
   visit("sweep", "num_hypotheses", o.sweep.num_hypotheses);
@@ -182,7 +183,8 @@ bool Recorded(const nlohmann::json& recorded, const std::string& group,
 // default. The beam-pattern term came with its key (9225072) and is on
 // since d545475; reweighted steps came on with theirs (ff3a537), and so did
 // the speckle smoothing (75a3fdb, its self-check too). The sweep cost was
-// recorded since its option came (0b291e2): absent, it was the L1.
+// recorded since its option came (0b291e2): absent, it was the L1; so were
+// the finer levels' rounds: absent, one.
 void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
                                 ElevationSolverOptions* options) {
   if (!Recorded(recorded, "gain_field", "beam_pattern")) {
@@ -196,6 +198,9 @@ void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
   }
   if (!Recorded(recorded, "sweep", "cost")) {
     options->sweep.cost = SweepCost::kL1;  // the default until 2026-12-24
+  }
+  if (!Recorded(recorded, "", "finer_level_rounds")) {
+    options->finer_level_rounds = 1;
   }
 }
 

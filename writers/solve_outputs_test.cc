@@ -113,6 +113,7 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   solved.sweep.cost = SweepCost::kL1;  // not the default
   solved.photometric_model = false;
   solved.motion_prior_weight = 2.5;
+  solved.finer_level_rounds = 3;
   // The self-check's thresholds (diagnose --solution's verdict), the
   // sweep's ZNCC window and the motion alignment: in the label fingerprint
   // but were not in the report, so --solution judged with the defaults.
@@ -151,6 +152,8 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   EXPECT_EQ(j["options"]["sweep"]["cost"], "l1");
   EXPECT_FALSE(read.photometric_model);
   EXPECT_EQ(read.motion_prior_weight, 2.5);
+  EXPECT_EQ(read.finer_level_rounds, 3);
+  EXPECT_EQ(j["options"]["finer_level_rounds"].get<int>(), 3);
   EXPECT_EQ(read.fit.max_flat_share, 0.5);
   EXPECT_EQ(read.fit.max_scale_ratio, 4.0);
   EXPECT_EQ(read.fit.window_radius, 1);
@@ -187,6 +190,8 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
        "key 'options.sweep.cost': expected a string"},
       {"{\"options\": {\"sweep\": {\"cost\": \"census\"}}}",
        "key 'options': sweep_cost = 'census' must be 'l1' or 'zncc'"},
+      {"{\"options\": {\"finer_level_rounds\": 0}}",
+       "key 'options': finer_level_rounds = 0 must be in [1, 8]"},
   };
   for (const auto& [json, expected] : bad) {
     ASSERT_TRUE(WriteFileAtomically(path, json, &error));
@@ -260,7 +265,8 @@ TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
   ElevationSolverOptions read;
   ASSERT_TRUE(read.gain_field.beam_pattern && read.reweighted_steps &&
               read.speckle_smoothing_px > 0.0 &&
-              read.sweep.cost == SweepCost::kZncc);
+              read.sweep.cost == SweepCost::kZncc &&
+              read.finer_level_rounds == 2);
   bool found = false;
   ASSERT_TRUE(ReadSolveReportOptions(path, &read, &found, &error)) << error;
   EXPECT_TRUE(found);
@@ -269,6 +275,7 @@ TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
   EXPECT_FALSE(read.reweighted_steps);
   EXPECT_EQ(read.speckle_smoothing_px, 0.0);
   EXPECT_EQ(read.sweep.cost, SweepCost::kL1);
+  EXPECT_EQ(read.finer_level_rounds, 1);
 }
 
 }  // namespace
