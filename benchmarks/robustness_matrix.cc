@@ -5,7 +5,9 @@
 // solver before issue 14: no photometric model, the L1 sweep), `l1` and
 // `zncc` (the default with that sweep cost), `beam` and `nobeam` (the
 // default with the vertical beam-pattern term on or off,
-// GainFieldOptions::beam_pattern), with their median solve times.
+// GainFieldOptions::beam_pattern), `one_round` (the default without the
+// finer levels' refits, finer_level_rounds = 1), with their median solve
+// times.
 //
 //   build/benchmarks/robustness_matrix              # 5 triplets per case
 //   build/benchmarks/robustness_matrix --triplets 2 --cases clean,all
@@ -121,6 +123,8 @@ bool SettingOptions(const std::string& name, ElevationSolverOptions* options) {
     options->sweep.cost = SweepCost::kL1;
   } else if (name == "zncc") {
     options->sweep.cost = SweepCost::kZncc;
+  } else if (name == "one_round") {
+    options->finer_level_rounds = 1;
   } else if (name == "beam" || name == "nobeam") {
     options->gain_field.beam_pattern = name == "beam";
   } else {
@@ -228,12 +232,16 @@ std::string Header(const std::vector<std::string>& settings) {
   return names + rule + "\n";
 }
 
-// The first setting's MAE of each triplet, in the sequence's order: what
-// the median hides (one triplet in a basin moves it little).
+// Each setting's MAE of each triplet, in the sequence's order: what the
+// median hides (one triplet in a basin moves it little).
 std::string PerTriplet(const CaseResult& r) {
-  std::string line = "  per triplet [rad]:";
-  for (double mae : r.mae_rad.front()) line += " " + Fixed(mae, 4);
-  return line + "\n";
+  std::string lines;
+  for (const std::vector<double>& setting : r.mae_rad) {
+    lines += "  per triplet [rad]:";
+    for (double mae : setting) lines += " " + Fixed(mae, 4);
+    lines += "\n";
+  }
+  return lines;
 }
 
 std::string Row(const std::string& motion, const std::string& name,
