@@ -65,6 +65,10 @@ DEFINE_string(beam_pattern, "",
               "The photometric model's vertical beam-pattern term, 'on' or "
               "'off' (empty = the chosen solver options' default), to "
               "compare.");
+DEFINE_int32(finer_level_rounds, 0,
+             "The refinement's rounds at the finer pyramid level "
+             "(ElevationSolverOptions::finer_level_rounds; 0 = the chosen "
+             "solver options' default), to compare.");
 DEFINE_string(recipes, FLS3D_SOURCE_DIR "/datasets/recipes",
               "Folder of the motion recipes.");
 
@@ -179,6 +183,10 @@ bool RunMotion(const PaperRow& paper, const std::string& folder,
     }
     options.gain_field.beam_pattern = FLAGS_beam_pattern == "on";
   }
+  if (FLAGS_finer_level_rounds != 0) {
+    options.finer_level_rounds = FLAGS_finer_level_rounds;
+  }
+  if (!options.Check(error)) return false;
   const std::string predictions = JoinPath(folder, "predictions");
   if (!MakeDirectories(predictions, error)) return false;
   for (const Triplet& triplet : sequence.triplets) {
