@@ -3,8 +3,9 @@
 // combined, and the median MAE of two solver settings side by side in one
 // run (--settings): `default` (ElevationSolverOptions()), `previous` (the
 // solver before issue 14: no photometric model, the L1 sweep), `l1` and
-// `zncc` (the default with that sweep cost), `beam` and `nobeam` (the
-// default with the vertical beam-pattern term on or off,
+// `zncc` (the default with that sweep cost), `library` (the library's
+// defaults, whatever the candidate flags give `default`), `beam` and `nobeam`
+// (the default with the vertical beam-pattern term on or off,
 // GainFieldOptions::beam_pattern), `one_round` (the default without the
 // finer levels' refits, finer_level_rounds = 1), with their median solve
 // times.
@@ -71,6 +72,12 @@ DEFINE_int32(gain_range_nodes, 0,
 DEFINE_int32(max_iterations, -1,
              "The default setting's iterations per level (< 0 = the "
              "library's).");
+DEFINE_double(beam_regressor_smoothing_px, -1.0,
+              "The default setting's GainFieldOptions::"
+              "beam_regressor_smoothing_px (< 0 = the library's).");
+DEFINE_int32(finer_level_rounds, 0,
+             "The default setting's refinement rounds at the finer level "
+             "(0 = the library's).");
 
 namespace fls3d {
 namespace {
@@ -117,6 +124,16 @@ bool SettingOptions(const std::string& name, ElevationSolverOptions* options) {
     if (FLAGS_max_iterations >= 0) {
       options->max_iterations = FLAGS_max_iterations;
     }
+    if (FLAGS_finer_level_rounds > 0) {
+      options->finer_level_rounds = FLAGS_finer_level_rounds;
+    }
+    if (FLAGS_beam_regressor_smoothing_px >= 0.0) {
+      options->gain_field.beam_regressor_smoothing_px =
+          FLAGS_beam_regressor_smoothing_px;
+    }
+  } else if (name == "library") {
+    // ElevationSolverOptions() as they are: the default setting's
+    // candidate flags left out.
   } else if (name == "previous") {
     *options = PreviousSolverDefaults();
   } else if (name == "l1") {

@@ -110,7 +110,8 @@ std::string LabelOptionsText(const LabelFrameOptions& options) {
     << FormatDouble(g.prior_samples) << "," << FormatDouble(g.min_intensity)
     << "," << FormatDouble(g.outlier_scales) << "," << g.robust_passes
     << " beam=" << g.beam_pattern << "," << FormatDouble(g.beam_prior_sd) << ","
-    << FormatDouble(g.beam_min_explained_share)
+    << FormatDouble(g.beam_min_explained_share) << ","
+    << FormatDouble(g.beam_regressor_smoothing_px)
     << " speckle=" << FormatDouble(s.speckle_smoothing_px) << ","
     << FormatDouble(s.speckle_min_relative_noise)
     << " finer_level_rounds=" << s.finer_level_rounds

@@ -199,6 +199,7 @@ ElevationSolverOptions PreviousSolverDefaults() {
   options.speckle_smoothing_px = 0.0;
   options.sweep.cost = SweepCost::kL1;
   options.finer_level_rounds = 1;
+  options.gain_field.beam_regressor_smoothing_px = 0.0;
   return options;
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "solver/image.h"
+#include "solver/speckle_filter.h"
 #include "util/check_error.h"
 
 namespace fls3d {
@@ -41,6 +43,12 @@ bool GainFieldOptions::Check(std::string* error) const {
     return Fail(error,
                 "beam_min_explained_share = " + Num(beam_min_explained_share) +
                     " must be in [0, 1)");
+  }
+  if (!(beam_regressor_smoothing_px >= 0.0 &&
+        beam_regressor_smoothing_px <= 64.0)) {
+    return Fail(error, "beam_regressor_smoothing_px = " +
+                           Num(beam_regressor_smoothing_px) +
+                           " must be in [0, 64]");
   }
   if (robust_passes < 1) {
     return Fail(error, "robust_passes = " + std::to_string(robust_passes) +
@@ -96,6 +104,42 @@ double BeamExplainedShare(const Eigen::MatrixXd& a, const Eigen::VectorXd& x,
           a.bottomRightCorner(g, g).ldlt().solve(a.bottomLeftCorner(g, 2));
   const Eigen::Vector2d c = x.head<2>();
   return c.dot(s * c) / (scale * scale * std::max(1, count));
+}
+
+// `samples` with their elevations smoothed over the target grid, source by
+// source: a normalized Gaussian of σ = sigma_px (the sums of the
+// elevations and of the sample counts smoothed alike, so that pixels no
+// source sample covers carry no weight).
+std::vector<BeamSample> SmoothedRegressors(
+    double sigma_px, int rows, int cols, int num_sources,
+    const std::vector<BeamSample>& samples) {
+  std::vector<BeamSample> smoothed = samples;
+  auto pixel = [rows, cols](const BeamSample& b) {
+    const int i = std::clamp(static_cast<int>(std::lround(b.row)), 0, rows - 1);
+    const int j = std::clamp(static_cast<int>(std::lround(b.col)), 0, cols - 1);
+    return static_cast<size_t>(i) * cols + j;
+  };
+  for (int s = 0; s < num_sources; ++s) {
+    Image count(rows, cols, 0.0f), target(rows, cols, 0.0f),
+        source(rows, cols, 0.0f);
+    for (const BeamSample& b : samples) {
+      if (b.source != s) continue;
+      const size_t p = pixel(b);
+      count.data()[p] += 1.0f;
+      target.data()[p] += b.target_elevation_rad;
+      source.data()[p] += b.source_elevation_rad;
+    }
+    GaussianSmooth(sigma_px, &count);
+    GaussianSmooth(sigma_px, &target);
+    GaussianSmooth(sigma_px, &source);
+    for (BeamSample& b : smoothed) {
+      if (b.source != s) continue;
+      const size_t p = pixel(b);
+      b.target_elevation_rad = target.data()[p] / count.data()[p];
+      b.source_elevation_rad = source.data()[p] / count.data()[p];
+    }
+  }
+  return smoothed;
 }
 
 }  // namespace
@@ -187,7 +231,13 @@ void GainField::Fit(const std::vector<GainSample>& samples) {
 BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            double half_aperture_rad, int rows, int cols,
                            int num_sources,
-                           const std::vector<BeamSample>& samples) {
+                           const std::vector<BeamSample>& given) {
+  const std::vector<BeamSample> smoothed =
+      options.beam_regressor_smoothing_px > 0.0 && rows > 0 && cols > 0
+          ? SmoothedRegressors(options.beam_regressor_smoothing_px, rows, cols,
+                               num_sources, given)
+          : std::vector<BeamSample>();
+  const std::vector<BeamSample>& samples = smoothed.empty() ? given : smoothed;
   BeamPattern beam;
   beam.half_aperture_rad = half_aperture_rad;
   const GainField basis(options, rows, cols);

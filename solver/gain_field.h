@@ -45,6 +45,13 @@ struct GainFieldOptions {
   // Fine-level fits under speckle alone explain 0.01-1.7% (and their small
   // beam costs t_z accuracy), every beam or bgs fit there 8.8% or more.
   double beam_min_explained_share = 0.05;
+  // The beam fit's regressors (each sample's target and source elevation)
+  // taken from the elevations smoothed over the target grid by a
+  // normalized Gaussian of this σ [px] per source (0 = as they are): the
+  // map's pixel noise in a regressor attenuates the fitted beam
+  // (regression dilution), and a too weak beam is made up for by a too
+  // large elevation scale. >= 0.
+  double beam_regressor_smoothing_px = 0.0;
 
   bool Check(std::string* error) const;
 };
@@ -123,7 +130,10 @@ struct BeamSample {
 // residual variance left by the gain fields alone (c'S c / (σ² n), S the
 // information on c with the gains profiled out). The gains found here are
 // discarded: the caller refits the fields (GainField::Fit) on the
-// beam-corrected x.
+// beam-corrected x. With options.beam_regressor_smoothing_px > 0 the
+// regressors Δu and Δ(u²) come from the samples' elevations smoothed over
+// the rows x cols grid, per source (a sample's row and col round to its
+// pixel).
 BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            double half_aperture_rad, int rows, int cols,
                            int num_sources,

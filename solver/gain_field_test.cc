@@ -172,6 +172,52 @@ TEST(GainFieldTest, BeamFitIsAConcaveLobeThatExplainsEnough) {
       FitBeamPattern(options, h, 100, 50, 2, make(0.0, -0.1, 0.3)).identity());
 }
 
+// Regression dilution: the map's pixel noise in the elevations the beam
+// is regressed on shrinks the fitted c2 towards 0 (here to about a quarter);
+// the regressors smoothed over the grid (the true elevations are smooth)
+// give it back.
+TEST(GainFieldTest, SmoothedRegressorsUndoTheNoisyMapsAttenuation) {
+  const double h = 0.12;
+  const int rows = 120, cols = 60;
+  BeamPattern truth;
+  truth.half_aperture_rad = h;
+  truth.c2 = -2.0;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> texture(0.1, 0.9);
+  std::normal_distribution<double> map_noise(0.0, 0.5 * h), speckle(0.0, 0.05);
+  std::vector<BeamSample> samples;
+  for (int source = 0; source < 2; ++source) {
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        // A smooth seabed across the aperture; the source sees it 0.02 rad
+        // higher or lower (a heave), the map off by independent noise.
+        const double phi_t = h * (2.0 * i / (rows - 1) - 1.0) * 0.9;
+        const double phi_s = phi_t + (source == 0 ? 0.02 : -0.02);
+        const double x = texture(random);
+        const double y =
+            truth.Ratio(phi_t, phi_s) * x * std::exp(speckle(random));
+        const double e = map_noise(random);
+        samples.push_back({source, static_cast<float>(i), static_cast<float>(j),
+                           static_cast<float>(y), static_cast<float>(x),
+                           static_cast<float>(phi_t + e),
+                           static_cast<float>(phi_s + e)});
+      }
+    }
+  }
+  GainFieldOptions options;
+  options.beam_regressor_smoothing_px = 0.0;
+  const BeamPattern raw = FitBeamPattern(options, h, rows, cols, 2, samples);
+  EXPECT_GT(raw.c2, -1.6) << "not attenuated: " << raw.c2;
+  options.beam_regressor_smoothing_px = 4.0;
+  const BeamPattern smooth = FitBeamPattern(options, h, rows, cols, 2, samples);
+  EXPECT_NEAR(smooth.c2, truth.c2, 0.2) << "raw " << raw.c2;
+  options.beam_regressor_smoothing_px = -1.0;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("beam_regressor_smoothing_px = -1"), std::string::npos)
+      << error;
+}
+
 TEST(GainFieldTest, CheckNamesTheField) {
   GainFieldOptions options;
   std::string error;

@@ -110,6 +110,8 @@ void VisitRecordedOptions(Options& o, Visit&& visit) {
   visit("gain_field", "beam_prior_sd", o.gain_field.beam_prior_sd);
   visit("gain_field", "beam_min_explained_share",
         o.gain_field.beam_min_explained_share);
+  visit("gain_field", "beam_regressor_smoothing_px",
+        o.gain_field.beam_regressor_smoothing_px);
   visit("", "speckle_smoothing_px", o.speckle_smoothing_px);
   visit("", "speckle_min_relative_noise", o.speckle_min_relative_noise);
   visit("", "finer_level_rounds", o.finer_level_rounds);
@@ -184,7 +186,8 @@ bool Recorded(const nlohmann::json& recorded, const std::string& group,
 // since d545475; reweighted steps came on with theirs (ff3a537), and so did
 // the speckle smoothing (75a3fdb, its self-check too). The sweep cost was
 // recorded since its option came (0b291e2): absent, it was the L1; so were
-// the finer levels' rounds: absent, one.
+// the finer levels' rounds: absent, one; and the beam fit's regressor
+// smoothing: absent, none.
 void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
                                 ElevationSolverOptions* options) {
   if (!Recorded(recorded, "gain_field", "beam_pattern")) {
@@ -201,6 +204,9 @@ void ApplySolverBeforeLaterKeys(const nlohmann::json& recorded,
   }
   if (!Recorded(recorded, "", "finer_level_rounds")) {
     options->finer_level_rounds = 1;
+  }
+  if (!Recorded(recorded, "gain_field", "beam_regressor_smoothing_px")) {
+    options->gain_field.beam_regressor_smoothing_px = 0.0;
   }
 }
 

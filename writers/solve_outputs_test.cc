@@ -114,6 +114,7 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   solved.photometric_model = false;
   solved.motion_prior_weight = 2.5;
   solved.finer_level_rounds = 3;
+  solved.gain_field.beam_regressor_smoothing_px = 6.0;
   // The self-check's thresholds (diagnose --solution's verdict), the
   // sweep's ZNCC window and the motion alignment: in the label fingerprint
   // but were not in the report, so --solution judged with the defaults.
@@ -153,6 +154,7 @@ TEST_F(SolveOutputsTest, TheReportRecordsTheOptionsAndReadsThemBack) {
   EXPECT_FALSE(read.photometric_model);
   EXPECT_EQ(read.motion_prior_weight, 2.5);
   EXPECT_EQ(read.finer_level_rounds, 3);
+  EXPECT_EQ(read.gain_field.beam_regressor_smoothing_px, 6.0);
   EXPECT_EQ(j["options"]["finer_level_rounds"].get<int>(), 3);
   EXPECT_EQ(read.fit.max_flat_share, 0.5);
   EXPECT_EQ(read.fit.max_scale_ratio, 4.0);
