@@ -23,21 +23,45 @@ std::vector<double> HalfKernel(double sigma_px) {
 }
 
 // One separable pass: along rows (a column's pixels) or along columns.
+// Each output pixel sums its taps in the order k = -radius..radius, as a
+// plain loop over k would; the loops run over whole lines of pixels per
+// tap so that they vectorize (σ = 8 px has 49 taps).
 void SmoothAxis(const std::vector<double>& kernel, bool along_rows,
                 Image* image) {
   const Image input = *image;
   const int rows = input.rows(), cols = input.cols();
   const int radius = static_cast<int>(kernel.size()) - 1;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      double sum = 0.0;
+  std::vector<double> sum(cols);
+  if (along_rows) {
+    for (int r = 0; r < rows; ++r) {
+      std::fill(sum.begin(), sum.end(), 0.0);
       for (int k = -radius; k <= radius; ++k) {
-        const int rr = along_rows ? std::clamp(r + k, 0, rows - 1) : r;
-        const int cc = along_rows ? c : std::clamp(c + k, 0, cols - 1);
-        sum += kernel[std::abs(k)] * input(rr, cc);
+        const double weight = kernel[std::abs(k)];
+        const float* line =
+            input.data() +
+            static_cast<size_t>(std::clamp(r + k, 0, rows - 1)) * cols;
+        for (int c = 0; c < cols; ++c) sum[c] += weight * line[c];
       }
-      (*image)(r, c) = static_cast<float>(sum);
+      float* out = image->data() + static_cast<size_t>(r) * cols;
+      for (int c = 0; c < cols; ++c) out[c] = static_cast<float>(sum[c]);
     }
+    return;
+  }
+  // Along columns: each row padded by its edge values.
+  std::vector<double> padded(cols + 2 * radius);
+  for (int r = 0; r < rows; ++r) {
+    const float* line = input.data() + static_cast<size_t>(r) * cols;
+    for (int c = -radius; c < cols + radius; ++c) {
+      padded[c + radius] = line[std::clamp(c, 0, cols - 1)];
+    }
+    std::fill(sum.begin(), sum.end(), 0.0);
+    for (int k = -radius; k <= radius; ++k) {
+      const double weight = kernel[std::abs(k)];
+      const double* tap = padded.data() + radius + k;
+      for (int c = 0; c < cols; ++c) sum[c] += weight * tap[c];
+    }
+    float* out = image->data() + static_cast<size_t>(r) * cols;
+    for (int c = 0; c < cols; ++c) out[c] = static_cast<float>(sum[c]);
   }
 }
 
