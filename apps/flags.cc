@@ -44,11 +44,11 @@ DEFINE_double(speckle_smoothing_px, 1.0,
 DEFINE_double(speckle_min_relative_noise, 0.1,
               "The target's relative noise (log-intensity steps along "
               "range) from which speckle_smoothing_px applies.");
-DEFINE_int32(finer_level_rounds, 2,
+DEFINE_int32(finer_level_rounds, 1,
              "Refinement rounds at a pyramid level that starts from a "
              "coarser level's map, sharing its iterations; the photometric "
-             "model is refitted before each round after the first (1 = the "
-             "solver before 2026-12-24).");
+             "model is refitted before each round after the first (1 = one "
+             "refinement per finer level).");
 DEFINE_int32(max_iterations, 5, "Ceres iterations at most, per pyramid level.");
 DEFINE_bool(reweighted_steps, true,
             "Steps on the robust L1 terms from their reweighted model (off: "

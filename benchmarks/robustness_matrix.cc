@@ -6,9 +6,10 @@
 // `zncc` (the default with that sweep cost), `library` (the library's
 // defaults, whatever the candidate flags give `default`), `beam` and `nobeam`
 // (the default with the vertical beam-pattern term on or off,
-// GainFieldOptions::beam_pattern), `one_round` (the default without the
-// finer levels' refits, finer_level_rounds = 1), with their median solve
-// times.
+// GainFieldOptions::beam_pattern), `two_rounds` (the default with a refit
+// at the finer level, finer_level_rounds = 2), `no_instruments` (the beam
+// fitted by least squares, beam_regressor_smoothing_px = 0: the default
+// before 2026-12-24), with their median solve times.
 //
 //   build/benchmarks/robustness_matrix              # 5 triplets per case
 //   build/benchmarks/robustness_matrix --triplets 2 --cases clean,all
@@ -140,8 +141,10 @@ bool SettingOptions(const std::string& name, ElevationSolverOptions* options) {
     options->sweep.cost = SweepCost::kL1;
   } else if (name == "zncc") {
     options->sweep.cost = SweepCost::kZncc;
-  } else if (name == "one_round") {
-    options->finer_level_rounds = 1;
+  } else if (name == "two_rounds") {
+    options->finer_level_rounds = 2;
+  } else if (name == "no_instruments") {
+    options->gain_field.beam_regressor_smoothing_px = 0.0;
   } else if (name == "beam" || name == "nobeam") {
     options->gain_field.beam_pattern = name == "beam";
   } else {

@@ -98,13 +98,14 @@ struct ElevationSolverOptions {
   // Rounds of the refinement at a level that starts from a coarser level's
   // map (>= 1, <= 8): they share the level's max_iterations, and the
   // photometric model is refitted at the elevations so far before each
-  // round after the first. The beam term's brightness change depends on
-  // c2 times the elevation's scale squared, so a beam fitted at noisy
-  // start elevations (speckle) is too weak and the map's scale grows to
-  // make up for it; each refit moves both back (t_z with beam + gain +
-  // speckle: per-triplet median MAE ratio 0.88 for 2 rounds against 1,
-  // docs/photometric_model.md "Refits at the finer level").
-  int finer_level_rounds = 2;
+  // round after the first. Each refit at less noisy elevations moves a
+  // least-squares beam towards the truth (t_z with beam + gain + speckle:
+  // per-triplet median MAE ratio 0.88 for 2 rounds against 1); the beam's
+  // instruments (GainFieldOptions::beam_regressor_smoothing_px) do that
+  // without the refits, and with them a second round gains nothing, so one
+  // round by default (docs/photometric_model.md "Refits at the finer
+  // level").
+  int finer_level_rounds = 1;
   GainFieldOptions gain_field;
   PhotometricFitOptions fit;  // the self-check's thresholds
   // Speckle smoothing (solver/speckle_filter.h): when the target's relative

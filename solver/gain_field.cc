@@ -79,16 +79,27 @@ void Interval(double x, int size, int nodes, int* lower, double* t) {
   *t = u - *lower;
 }
 
-// The least-squares solution of A x = b with x(1) = c2 held <= 0: on the
-// bound the rest is solved with c2 = 0.
-Eigen::VectorXd SolveWithConcaveBeam(Eigen::MatrixXd a, Eigen::VectorXd b) {
-  Eigen::VectorXd x = a.ldlt().solve(b);
+// The least correlation of each beam regressor with its instrument for the
+// instrumental-variables estimate; below it the instruments are weak and
+// the beam is fitted by least squares.
+constexpr double kMinInstrumentCorrelation = 0.5;
+
+// The solution of the normal equations A x = b with x(1) = c2 held <= 0:
+// on the bound the rest is solved with c2 = 0. A is symmetric for least
+// squares, not for instrumental variables (then an LU).
+Eigen::VectorXd SolveWithConcaveBeam(Eigen::MatrixXd a, Eigen::VectorXd b,
+                                     bool symmetric) {
+  auto solve = [symmetric](const Eigen::MatrixXd& m, const Eigen::VectorXd& v) {
+    return symmetric ? Eigen::VectorXd(m.ldlt().solve(v))
+                     : Eigen::VectorXd(m.partialPivLu().solve(v));
+  };
+  Eigen::VectorXd x = solve(a, b);
   if (!(x(1) > 0.0)) return x;
   a.row(1).setZero();
   a.col(1).setZero();
   a(1, 1) = 1.0;
   b(1) = 0.0;
-  return a.ldlt().solve(b);
+  return solve(a, b);
 }
 
 // The share of the residual variance (scale σ over `count` samples) that
@@ -231,13 +242,14 @@ void GainField::Fit(const std::vector<GainSample>& samples) {
 BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            double half_aperture_rad, int rows, int cols,
                            int num_sources,
-                           const std::vector<BeamSample>& given) {
+                           const std::vector<BeamSample>& samples) {
+  // The instruments: the samples with smoothed elevations, or none.
+  const bool instrumented =
+      options.beam_regressor_smoothing_px > 0.0 && rows > 0 && cols > 0;
   const std::vector<BeamSample> smoothed =
-      options.beam_regressor_smoothing_px > 0.0 && rows > 0 && cols > 0
-          ? SmoothedRegressors(options.beam_regressor_smoothing_px, rows, cols,
-                               num_sources, given)
-          : std::vector<BeamSample>();
-  const std::vector<BeamSample>& samples = smoothed.empty() ? given : smoothed;
+      instrumented ? SmoothedRegressors(options.beam_regressor_smoothing_px,
+                                        rows, cols, num_sources, samples)
+                   : std::vector<BeamSample>();
   BeamPattern beam;
   beam.half_aperture_rad = half_aperture_rad;
   const GainField basis(options, rows, cols);
@@ -270,12 +282,14 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     for (int m = 0; m < 6; ++m) v += r.d[m] * x(r.index[m]);
     return v;
   };
-  // Usable samples (inside the signal in both views) and their log ratios.
-  std::vector<Row> rows_of;
+  // Usable samples (inside the signal in both views), their instruments
+  // (the regressors themselves without smoothing) and their log ratios.
+  std::vector<Row> rows_of, instruments_of;
   std::vector<double> z;
   rows_of.reserve(samples.size());
   z.reserve(samples.size());
-  for (const BeamSample& s : samples) {
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const BeamSample& s = samples[k];
     if (!(s.source >= 0 && s.source < num_sources &&
           s.target >= options.min_intensity &&
           s.warped >= options.min_intensity)) {
@@ -284,13 +298,41 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     Row r;
     regressors(s, &r);
     rows_of.push_back(r);
+    if (instrumented) {
+      regressors(smoothed[k], &r);
+      instruments_of.push_back(r);
+    }
     z.push_back(std::log(double(s.target) / s.warped));
   }
   if (rows_of.size() < 3) return beam;
+  // Weak instruments (elevations with little structure beyond the noise)
+  // make the estimate unstable: then least squares.
+  auto correlation = [&](int m) {
+    double sx = 0, sq = 0, sxx = 0, sqq = 0, sxq = 0;
+    for (size_t k = 0; k < rows_of.size(); ++k) {
+      const double a = rows_of[k].d[m], q = instruments_of[k].d[m];
+      sx += a;
+      sq += q;
+      sxx += a * a;
+      sqq += q * q;
+      sxq += a * q;
+    }
+    const double count = static_cast<double>(rows_of.size());
+    const double vx = sxx - sx * sx / count, vq = sqq - sq * sq / count;
+    return vx > 0.0 && vq > 0.0 ? (sxq - sx * sq / count) / std::sqrt(vx * vq)
+                                : 0.0;
+  };
+  const bool use_instruments =
+      instrumented &&
+      std::min(correlation(0), correlation(1)) >= kMinInstrumentCorrelation;
+  const std::vector<Row>& instrument =
+      use_instruments ? instruments_of : rows_of;
   std::vector<uint8_t> inlier(rows_of.size(), 1);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<double> residual(rows_of.size());
-  Eigen::MatrixXd a;  // the last pass's normal matrix, without beam prior
+  // The last pass's normal matrix X'X, without beam prior (the nested-model
+  // test's information), and the estimator's Z'X (Z the instruments).
+  Eigen::MatrixXd a, za;
   for (int pass = 0; pass < options.robust_passes; ++pass) {
     // The residuals' robust scale at the last pass's estimate (zero at the
     // first), and from the second pass the outliers against it.
@@ -307,14 +349,19 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
       }
     }
     a = Eigen::MatrixXd::Zero(n, n);
+    za = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
     for (size_t k = 0; k < rows_of.size(); ++k) {
       if (!inlier[k]) continue;
       const Row& r = rows_of[k];
+      const Row& q = instrument[k];
       for (int i = 0; i < 6; ++i) {
-        b(r.index[i]) += r.d[i] * z[k];
+        b(q.index[i]) += q.d[i] * z[k];
         for (int j = 0; j < 6; ++j) {
           a(r.index[i], r.index[j]) += r.d[i] * r.d[j];
+          if (use_instruments) {
+            za(q.index[i], r.index[j]) += q.d[i] * r.d[j];
+          }
         }
       }
     }
@@ -324,9 +371,13 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
         scale * scale / (options.beam_prior_sd * options.beam_prior_sd);
     for (int m = 2; m < n; ++m) a(m, m) += options.prior_samples + 1e-9;
     Eigen::MatrixXd with_prior = a;
+    if (use_instruments) {
+      for (int m = 2; m < n; ++m) za(m, m) += options.prior_samples + 1e-9;
+      with_prior = za;
+    }
     with_prior(0, 0) += prior;
     with_prior(1, 1) += prior;
-    x = SolveWithConcaveBeam(std::move(with_prior), b);
+    x = SolveWithConcaveBeam(std::move(with_prior), b, !use_instruments);
     if (!x.allFinite()) return beam;
   }
   // The nested-model test, at the final pass's inliers and scale.

@@ -45,13 +45,19 @@ struct GainFieldOptions {
   // Fine-level fits under speckle alone explain 0.01-1.7% (and their small
   // beam costs t_z accuracy), every beam or bgs fit there 8.8% or more.
   double beam_min_explained_share = 0.05;
-  // The beam fit's regressors (each sample's target and source elevation)
-  // taken from the elevations smoothed over the target grid by a
-  // normalized Gaussian of this σ [px] per source (0 = as they are): the
-  // map's pixel noise in a regressor attenuates the fitted beam
-  // (regression dilution), and a too weak beam is made up for by a too
-  // large elevation scale. >= 0.
-  double beam_regressor_smoothing_px = 0.0;
+  // The beam fit's instruments: with σ > 0 [px] the beam is estimated by
+  // instrumental variables, the regressors instrumented by the same
+  // computed from the elevations smoothed over the target grid by a
+  // normalized Gaussian of σ per source (0 = least squares on the
+  // regressors as they are). The map's pixel errors are errors in the
+  // regressors, and the solve chose them to explain those very pixels'
+  // speckle, so a least-squares beam comes out too weak, and a too weak
+  // beam is made up for by a too large elevation scale (t_z with beam and
+  // speckle). The smoothed elevations average those errors out; as
+  // instruments, not regressors, they do not bias the beam where the
+  // smoothing removes true structure. Where the instruments are weak
+  // (correlation below 0.5 with a regressor), least squares. In [0, 64].
+  double beam_regressor_smoothing_px = 8.0;
 
   bool Check(std::string* error) const;
 };
@@ -131,9 +137,9 @@ struct BeamSample {
 // information on c with the gains profiled out). The gains found here are
 // discarded: the caller refits the fields (GainField::Fit) on the
 // beam-corrected x. With options.beam_regressor_smoothing_px > 0 the
-// regressors Δu and Δ(u²) come from the samples' elevations smoothed over
-// the rows x cols grid, per source (a sample's row and col round to its
-// pixel).
+// estimate is by instrumental variables: Δu and Δ(u²) instrumented by the
+// same computed from the samples' elevations smoothed over the rows x
+// cols grid, per source (a sample's row and col round to its pixel).
 BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            double half_aperture_rad, int rows, int cols,
                            int num_sources,

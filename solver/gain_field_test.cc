@@ -124,6 +124,16 @@ TEST(GainFieldTest, BeamPatternFitRecoversTheCoefficients) {
   EXPECT_NEAR(prior.c1, 0.0, 1e-6);
   EXPECT_NEAR(prior.c2, 0.0, 1e-6);
   EXPECT_TRUE(FitBeamPattern(options, h, 100, 50, 2, {}).identity());
+  // Elevations drawn per sample have no spatial structure, so their
+  // smoothed instruments are weak: least squares, as without them.
+  ASSERT_GT(options.beam_regressor_smoothing_px, 0.0);
+  GainFieldOptions plain = options;
+  plain.beam_regressor_smoothing_px = 0.0;
+  const std::vector<BeamSample> same = make(truth);
+  const BeamPattern instrumented = FitBeamPattern(options, h, 100, 50, 2, same);
+  const BeamPattern least_squares = FitBeamPattern(plain, h, 100, 50, 2, same);
+  EXPECT_EQ(instrumented.c1, least_squares.c1);
+  EXPECT_EQ(instrumented.c2, least_squares.c2);
 }
 
 // log b is held concave (a main lobe): samples of an anti-lobe (c2 > 0,
@@ -173,10 +183,14 @@ TEST(GainFieldTest, BeamFitIsAConcaveLobeThatExplainsEnough) {
 }
 
 // Regression dilution: the map's pixel noise in the elevations the beam
-// is regressed on shrinks the fitted c2 towards 0 (here to about a quarter);
-// the regressors smoothed over the grid (the true elevations are smooth)
-// give it back.
-TEST(GainFieldTest, SmoothedRegressorsUndoTheNoisyMapsAttenuation) {
+// is regressed on shrinks a least-squares c2 towards 0 (here to about a
+// quarter); instrumented by the elevations smoothed over the grid it is
+// back. And where the true elevations have structure finer than the
+// smoothing (a ridge every 8 columns) and the map is exact, the
+// instruments do not bias it (the smoothed elevations used as regressors
+// would, by about +13% here: their variance shrinks more than their
+// covariance with the true ones).
+TEST(GainFieldTest, SmoothedInstrumentsUndoTheNoisyMapsAttenuation) {
   const double h = 0.12;
   const int rows = 120, cols = 60;
   BeamPattern truth;
@@ -185,32 +199,40 @@ TEST(GainFieldTest, SmoothedRegressorsUndoTheNoisyMapsAttenuation) {
   std::mt19937 random(11);
   std::uniform_real_distribution<double> texture(0.1, 0.9);
   std::normal_distribution<double> map_noise(0.0, 0.5 * h), speckle(0.0, 0.05);
-  std::vector<BeamSample> samples;
-  for (int source = 0; source < 2; ++source) {
-    for (int i = 0; i < rows; ++i) {
-      for (int j = 0; j < cols; ++j) {
-        // A smooth seabed across the aperture; the source sees it 0.02 rad
-        // higher or lower (a heave), the map off by independent noise.
-        const double phi_t = h * (2.0 * i / (rows - 1) - 1.0) * 0.9;
-        const double phi_s = phi_t + (source == 0 ? 0.02 : -0.02);
-        const double x = texture(random);
-        const double y =
-            truth.Ratio(phi_t, phi_s) * x * std::exp(speckle(random));
-        const double e = map_noise(random);
-        samples.push_back({source, static_cast<float>(i), static_cast<float>(j),
-                           static_cast<float>(y), static_cast<float>(x),
-                           static_cast<float>(phi_t + e),
-                           static_cast<float>(phi_s + e)});
+  auto make = [&](double noise_scale, double ramp, double ridge_rad) {
+    std::vector<BeamSample> samples;
+    for (int source = 0; source < 2; ++source) {
+      for (int i = 0; i < rows; ++i) {
+        for (int j = 0; j < cols; ++j) {
+          // A seabed across the aperture; the source sees it 0.02 rad
+          // higher or lower (a heave), the map off by independent noise.
+          const double phi_t = h * (2.0 * i / (rows - 1) - 1.0) * ramp +
+                               (j % 8 < 4 ? ridge_rad : -ridge_rad);
+          const double phi_s = phi_t + (source == 0 ? 0.02 : -0.02);
+          const double x = texture(random);
+          const double y =
+              truth.Ratio(phi_t, phi_s) * x * std::exp(speckle(random));
+          const double e = noise_scale * map_noise(random);
+          samples.push_back(
+              {source, static_cast<float>(i), static_cast<float>(j),
+               static_cast<float>(y), static_cast<float>(x),
+               static_cast<float>(phi_t + e), static_cast<float>(phi_s + e)});
+        }
       }
     }
-  }
+    return samples;
+  };
   GainFieldOptions options;
   options.beam_regressor_smoothing_px = 0.0;
-  const BeamPattern raw = FitBeamPattern(options, h, rows, cols, 2, samples);
+  const std::vector<BeamSample> noisy = make(1.0, 0.8, 0.0);
+  const BeamPattern raw = FitBeamPattern(options, h, rows, cols, 2, noisy);
   EXPECT_GT(raw.c2, -1.6) << "not attenuated: " << raw.c2;
   options.beam_regressor_smoothing_px = 4.0;
-  const BeamPattern smooth = FitBeamPattern(options, h, rows, cols, 2, samples);
+  const BeamPattern smooth = FitBeamPattern(options, h, rows, cols, 2, noisy);
   EXPECT_NEAR(smooth.c2, truth.c2, 0.2) << "raw " << raw.c2;
+  const BeamPattern ridged =
+      FitBeamPattern(options, h, rows, cols, 2, make(0.0, 0.3, 0.5 * h));
+  EXPECT_NEAR(ridged.c2, truth.c2, 0.1);
   options.beam_regressor_smoothing_px = -1.0;
   std::string error;
   EXPECT_FALSE(options.Check(&error));

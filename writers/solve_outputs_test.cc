@@ -268,7 +268,7 @@ TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
   ASSERT_TRUE(read.gain_field.beam_pattern && read.reweighted_steps &&
               read.speckle_smoothing_px > 0.0 &&
               read.sweep.cost == SweepCost::kZncc &&
-              read.finer_level_rounds == 2);
+              read.gain_field.beam_regressor_smoothing_px > 0.0);
   bool found = false;
   ASSERT_TRUE(ReadSolveReportOptions(path, &read, &found, &error)) << error;
   EXPECT_TRUE(found);
@@ -278,6 +278,7 @@ TEST_F(SolveOutputsTest, AKeyAnOlderReportLacksIsTheSolverBeforeIt) {
   EXPECT_EQ(read.speckle_smoothing_px, 0.0);
   EXPECT_EQ(read.sweep.cost, SweepCost::kL1);
   EXPECT_EQ(read.finer_level_rounds, 1);
+  EXPECT_EQ(read.gain_field.beam_regressor_smoothing_px, 0.0);
 }
 
 }  // namespace
