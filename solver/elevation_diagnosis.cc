@@ -429,7 +429,8 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
   if (solver_options.photometric_model) {
     std::vector<GainField> gain_fields;
     FitGainFields(solver_options.gain_field, data, objective->warps(),
-                  &objective->cache(), &gain_fields);
+                  &objective->cache(), &gain_fields,
+                  solver_options.num_threads);
   }
   // The cache at the point, with the gains just fitted.
   objective->cache().Update();
@@ -558,7 +559,7 @@ std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
   if (coarse_options.photometric_model) {
     std::vector<GainField> gain_fields;
     FitGainFields(coarse_options.gain_field, coarse.data, objective.warps(),
-                  &objective.cache(), &gain_fields);
+                  &objective.cache(), &gain_fields, coarse_options.num_threads);
   }
   // The start and every step are clamped to the bounds already.
   for (int k = 0; k < iterations; ++k) {

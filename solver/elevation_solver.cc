@@ -373,7 +373,7 @@ void Refine(const ElevationSolverOptions& options,
     }
     if (round > 0 && options.photometric_model) {
       FitGainFields(options.gain_field, data, objective->warps(),
-                    &objective->cache(), gain_fields);
+                    &objective->cache(), gain_fields, options.num_threads);
     }
     ceres::Solver::Summary ceres_summary;
     ceres::Solve(solver_options, &objective->problem(), &ceres_summary);
@@ -458,7 +458,7 @@ bool SolveLevel(const ElevationSolverOptions& options,
   std::vector<GainField> gain_fields;
   if (options.photometric_model) {
     FitGainFields(options.gain_field, data, objective.warps(),
-                  &objective.cache(), &gain_fields);
+                  &objective.cache(), &gain_fields, options.num_threads);
   }
   if (options.refine_motion) {
     PrepareMotionRefinement(options, !coarse.motion.empty(), &objective);

@@ -8,6 +8,7 @@
 #include "solver/image.h"
 #include "solver/speckle_filter.h"
 #include "util/check_error.h"
+#include "util/thread_pool.h"
 
 namespace fls3d {
 
@@ -123,32 +124,32 @@ double BeamExplainedShare(const Eigen::MatrixXd& a, const Eigen::VectorXd& x,
 // source sample covers carry no weight).
 std::vector<BeamSample> SmoothedRegressors(
     double sigma_px, int rows, int cols, int num_sources,
-    const std::vector<BeamSample>& samples) {
+    const std::vector<BeamSample>& samples, int num_threads) {
   std::vector<BeamSample> smoothed = samples;
   auto pixel = [rows, cols](const BeamSample& b) {
     const int i = std::clamp(static_cast<int>(std::lround(b.row)), 0, rows - 1);
     const int j = std::clamp(static_cast<int>(std::lround(b.col)), 0, cols - 1);
     return static_cast<size_t>(i) * cols + j;
   };
-  for (int s = 0; s < num_sources; ++s) {
-    Image count(rows, cols, 0.0f), target(rows, cols, 0.0f),
-        source(rows, cols, 0.0f);
-    for (const BeamSample& b : samples) {
-      if (b.source != s) continue;
-      const size_t p = pixel(b);
-      count.data()[p] += 1.0f;
-      target.data()[p] += b.target_elevation_rad;
-      source.data()[p] += b.source_elevation_rad;
-    }
-    GaussianSmooth(sigma_px, &count);
-    GaussianSmooth(sigma_px, &target);
-    GaussianSmooth(sigma_px, &source);
-    for (BeamSample& b : smoothed) {
-      if (b.source != s) continue;
-      const size_t p = pixel(b);
-      b.target_elevation_rad = target.data()[p] / count.data()[p];
-      b.source_elevation_rad = source.data()[p] / count.data()[p];
-    }
+  // Per source: the sample count, target and source elevation images,
+  // summed per pixel, then smoothed (one image per task).
+  std::vector<Image> images(3 * static_cast<size_t>(num_sources),
+                            Image(rows, cols, 0.0f));
+  for (const BeamSample& b : samples) {
+    if (b.source < 0 || b.source >= num_sources) continue;
+    const size_t p = pixel(b);
+    images[3 * b.source].data()[p] += 1.0f;
+    images[3 * b.source + 1].data()[p] += b.target_elevation_rad;
+    images[3 * b.source + 2].data()[p] += b.source_elevation_rad;
+  }
+  ParallelFor(static_cast<int>(images.size()), num_threads,
+              [&](int k) { GaussianSmooth(sigma_px, &images[k]); });
+  for (BeamSample& b : smoothed) {
+    if (b.source < 0 || b.source >= num_sources) continue;
+    const size_t p = pixel(b);
+    const float count = images[3 * b.source].data()[p];
+    b.target_elevation_rad = images[3 * b.source + 1].data()[p] / count;
+    b.source_elevation_rad = images[3 * b.source + 2].data()[p] / count;
   }
   return smoothed;
 }
@@ -242,14 +243,16 @@ void GainField::Fit(const std::vector<GainSample>& samples) {
 BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            double half_aperture_rad, int rows, int cols,
                            int num_sources,
-                           const std::vector<BeamSample>& samples) {
+                           const std::vector<BeamSample>& samples,
+                           int num_threads) {
   // The instruments: the samples with smoothed elevations, or none.
   const bool instrumented =
       options.beam_regressor_smoothing_px > 0.0 && rows > 0 && cols > 0;
   const std::vector<BeamSample> smoothed =
-      instrumented ? SmoothedRegressors(options.beam_regressor_smoothing_px,
-                                        rows, cols, num_sources, samples)
-                   : std::vector<BeamSample>();
+      instrumented
+          ? SmoothedRegressors(options.beam_regressor_smoothing_px, rows, cols,
+                               num_sources, samples, num_threads)
+          : std::vector<BeamSample>();
   BeamPattern beam;
   beam.half_aperture_rad = half_aperture_rad;
   const GainField basis(options, rows, cols);

@@ -140,10 +140,13 @@ struct BeamSample {
 // estimate is by instrumental variables: Δu and Δ(u²) instrumented by the
 // same computed from the samples' elevations smoothed over the rows x
 // cols grid, per source (a sample's row and col round to its pixel).
+// The instruments' smoothings run on at most `num_threads` threads (the
+// result does not depend on them).
 BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            double half_aperture_rad, int rows, int cols,
                            int num_sources,
-                           const std::vector<BeamSample>& samples);
+                           const std::vector<BeamSample>& samples,
+                           int num_threads = 1);
 
 }  // namespace fls3d
 

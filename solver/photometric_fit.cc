@@ -26,7 +26,8 @@ struct ModelSample {
 void FitModel(const GainFieldOptions& options, int rows, int cols,
               int num_sources, double half_aperture_rad,
               const std::vector<ModelSample>& samples, bool with_beam,
-              std::vector<GainField>* fields, BeamPattern* beam) {
+              int num_threads, std::vector<GainField>* fields,
+              BeamPattern* beam) {
   fields->assign(num_sources, GainField(options, rows, cols));
   *beam = BeamPattern();
   beam->half_aperture_rad = half_aperture_rad;
@@ -38,7 +39,7 @@ void FitModel(const GainFieldOptions& options, int rows, int cols,
                               m.target_elevation_rad, m.source_elevation_rad});
     }
     *beam = FitBeamPattern(options, half_aperture_rad, rows, cols, num_sources,
-                           beam_samples);
+                           beam_samples, num_threads);
   }
   std::vector<std::vector<GainSample>> gain_samples(num_sources);
   for (const ModelSample& m : samples) {
@@ -49,7 +50,8 @@ void FitModel(const GainFieldOptions& options, int rows, int cols,
     gain_samples[m.source].push_back(
         {m.row, m.col, m.target, static_cast<float>(b * m.raw)});
   }
-  for (int s = 0; s < num_sources; ++s) (*fields)[s].Fit(gain_samples[s]);
+  ParallelFor(num_sources, num_threads,
+              [&](int s) { (*fields)[s].Fit(gain_samples[s]); });
 }
 
 }  // namespace
@@ -57,7 +59,7 @@ void FitModel(const GainFieldOptions& options, int rows, int cols,
 void FitGainFields(const GainFieldOptions& options,
                    const ElevationProblemData& data,
                    const std::vector<InverseWarp>& warps, WarpCache* cache,
-                   std::vector<GainField>* fields) {
+                   std::vector<GainField>* fields, int num_threads) {
   const int rows = data.sonar->rows(), cols = data.sonar->cols();
   const int num_sources = cache->num_sources();
   // The motion refinement's warp path has no beam term (warp_cache.h).
@@ -91,7 +93,7 @@ void FitGainFields(const GainFieldOptions& options,
   }
   BeamPattern beam;
   FitModel(options, rows, cols, num_sources, data.sonar->max_elevation_rad(),
-           samples, with_beam, fields, &beam);
+           samples, with_beam, num_threads, fields, &beam);
   std::vector<double> slot_gain(
       static_cast<size_t>(cache->num_pixels()) * num_sources, 1.0);
   for (int s = 0; s < num_sources; ++s) {
@@ -222,7 +224,8 @@ void PixelCosts(const ElevationProblemData& data, const WarpedSamples& warped,
 // samples there, source by source in row-major order as the solver does.
 void RefitModel(const GainFieldOptions& gains, const ElevationProblemData& data,
                 const WarpedSamples& warped, const Image& elevation_rad,
-                std::vector<GainField>* fields, BeamPattern* beam) {
+                int num_threads, std::vector<GainField>* fields,
+                BeamPattern* beam) {
   const SonarModel& sonar = *data.sonar;
   const int rows = sonar.rows(), cols = sonar.cols();
   std::vector<ModelSample> samples;
@@ -241,8 +244,8 @@ void RefitModel(const GainFieldOptions& gains, const ElevationProblemData& data,
     }
   }
   FitModel(gains, rows, cols, static_cast<int>(warped.intensity.size()),
-           sonar.max_elevation_rad(), samples, gains.beam_pattern, fields,
-           beam);
+           sonar.max_elevation_rad(), samples, gains.beam_pattern, num_threads,
+           fields, beam);
 }
 
 // How many pixels with a finite cost have a (2R+1)² window cost no lower
@@ -285,7 +288,8 @@ PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
   std::vector<GainField> fields;
   BeamPattern beam;
   if (gains != nullptr) {
-    RefitModel(*gains, data, at_solution, elevation_rad, &fields, &beam);
+    RefitModel(*gains, data, at_solution, elevation_rad, num_threads, &fields,
+               &beam);
   }
   PhotometricFit fit;
   std::vector<double> cost, flat_cost, residuals;

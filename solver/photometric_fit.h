@@ -18,11 +18,12 @@ namespace fls3d {
 
 // Fits one gain field per source to the cache's pixels at their current
 // elevations (the pixels the source sees) and sets the cache's slot gains.
-// `warps` are the cache's, one per source.
+// `warps` are the cache's, one per source. The fit runs on at most
+// `num_threads` threads; its result does not depend on them.
 void FitGainFields(const GainFieldOptions& options,
                    const ElevationProblemData& data,
                    const std::vector<InverseWarp>& warps, WarpCache* cache,
-                   std::vector<GainField>* fields);
+                   std::vector<GainField>* fields, int num_threads = 1);
 
 struct PhotometricFitOptions {
   // Poor fit: the robust residual scale above this many times the images'
