@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -118,14 +119,14 @@ double BeamExplainedShare(const Eigen::MatrixXd& a, const Eigen::VectorXd& x,
   return c.dot(s * c) / (scale * scale * std::max(1, count));
 }
 
-// `samples` with their elevations smoothed over the target grid, source by
-// source: a normalized Gaussian of σ = sigma_px (the sums of the
-// elevations and of the sample counts smoothed alike, so that pixels no
-// source sample covers carry no weight).
-std::vector<BeamSample> SmoothedRegressors(
+// Each sample's target and source elevation smoothed over the target
+// grid, source by source: a normalized Gaussian of σ = sigma_px (the sums
+// of the elevations and of the sample counts smoothed alike, so that
+// pixels no source sample covers carry no weight). {0, 0} for a sample of
+// no source.
+std::vector<std::array<float, 2>> SmoothedElevations(
     double sigma_px, int rows, int cols, int num_sources,
     const std::vector<BeamSample>& samples, int num_threads) {
-  std::vector<BeamSample> smoothed = samples;
   auto pixel = [rows, cols](const BeamSample& b) {
     const int i = std::clamp(static_cast<int>(std::lround(b.row)), 0, rows - 1);
     const int j = std::clamp(static_cast<int>(std::lround(b.col)), 0, cols - 1);
@@ -144,12 +145,14 @@ std::vector<BeamSample> SmoothedRegressors(
   }
   ParallelFor(static_cast<int>(images.size()), num_threads,
               [&](int k) { GaussianSmooth(sigma_px, &images[k]); });
-  for (BeamSample& b : smoothed) {
+  std::vector<std::array<float, 2>> smoothed(samples.size(), {0.0f, 0.0f});
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const BeamSample& b = samples[k];
     if (b.source < 0 || b.source >= num_sources) continue;
     const size_t p = pixel(b);
     const float count = images[3 * b.source].data()[p];
-    b.target_elevation_rad = images[3 * b.source + 1].data()[p] / count;
-    b.source_elevation_rad = images[3 * b.source + 2].data()[p] / count;
+    smoothed[k] = {images[3 * b.source + 1].data()[p] / count,
+                   images[3 * b.source + 2].data()[p] / count};
   }
   return smoothed;
 }
@@ -245,14 +248,14 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
                            int num_sources,
                            const std::vector<BeamSample>& samples,
                            int num_threads) {
-  // The instruments: the samples with smoothed elevations, or none.
+  // The instruments' elevations: the samples' smoothed, or none.
   const bool instrumented =
       options.beam_regressor_smoothing_px > 0.0 && rows > 0 && cols > 0;
-  const std::vector<BeamSample> smoothed =
+  const std::vector<std::array<float, 2>> smoothed =
       instrumented
-          ? SmoothedRegressors(options.beam_regressor_smoothing_px, rows, cols,
+          ? SmoothedElevations(options.beam_regressor_smoothing_px, rows, cols,
                                num_sources, samples, num_threads)
-          : std::vector<BeamSample>();
+          : std::vector<std::array<float, 2>>();
   BeamPattern beam;
   beam.half_aperture_rad = half_aperture_rad;
   const GainField basis(options, rows, cols);
@@ -265,11 +268,15 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     double d[6];
     int index[6];
   };
+  // Δu and Δ(u²) of a target and a source elevation.
+  auto beam_terms = [h](float target_rad, float source_rad, double d[2]) {
+    const double ut = target_rad / h;
+    const double us = source_rad / h;
+    d[0] = ut - us;
+    d[1] = ut * ut - us * us;
+  };
   auto regressors = [&](const BeamSample& s, Row* r) {
-    const double ut = s.target_elevation_rad / h;
-    const double us = s.source_elevation_rad / h;
-    r->d[0] = ut - us;
-    r->d[1] = ut * ut - us * us;
+    beam_terms(s.target_elevation_rad, s.source_elevation_rad, r->d);
     r->index[0] = 0;
     r->index[1] = 1;
     int node[4];
@@ -285,9 +292,14 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     for (int m = 0; m < 6; ++m) v += r.d[m] * x(r.index[m]);
     return v;
   };
-  // Usable samples (inside the signal in both views), their instruments
-  // (the regressors themselves without smoothing) and their log ratios.
-  std::vector<Row> rows_of, instruments_of;
+  // Usable samples (inside the signal in both views), with instruments the
+  // instruments of their beam terms (the gains' regressors are their own),
+  // and their log ratios.
+  struct BeamTerms {
+    double d[2];
+  };
+  std::vector<Row> rows_of;
+  std::vector<BeamTerms> instruments_of;
   std::vector<double> z;
   rows_of.reserve(samples.size());
   z.reserve(samples.size());
@@ -302,8 +314,9 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     regressors(s, &r);
     rows_of.push_back(r);
     if (instrumented) {
-      regressors(smoothed[k], &r);
-      instruments_of.push_back(r);
+      BeamTerms q;
+      beam_terms(smoothed[k][0], smoothed[k][1], q.d);
+      instruments_of.push_back(q);
     }
     z.push_back(std::log(double(s.target) / s.warped));
   }
@@ -328,8 +341,6 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
   const bool use_instruments =
       instrumented &&
       std::min(correlation(0), correlation(1)) >= kMinInstrumentCorrelation;
-  const std::vector<Row>& instrument =
-      use_instruments ? instruments_of : rows_of;
   std::vector<uint8_t> inlier(rows_of.size(), 1);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<double> residual(rows_of.size());
@@ -357,14 +368,13 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     for (size_t k = 0; k < rows_of.size(); ++k) {
       if (!inlier[k]) continue;
       const Row& r = rows_of[k];
-      const Row& q = instrument[k];
       for (int i = 0; i < 6; ++i) {
-        b(q.index[i]) += q.d[i] * z[k];
+        const double q =
+            use_instruments && i < 2 ? instruments_of[k].d[i] : r.d[i];
+        b(r.index[i]) += q * z[k];
         for (int j = 0; j < 6; ++j) {
           a(r.index[i], r.index[j]) += r.d[i] * r.d[j];
-          if (use_instruments) {
-            za(q.index[i], r.index[j]) += q.d[i] * r.d[j];
-          }
+          if (use_instruments) za(r.index[i], r.index[j]) += q * r.d[j];
         }
       }
     }
