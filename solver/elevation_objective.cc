@@ -171,6 +171,7 @@ void ElevationObjective::AddPixelDataBlock(int v) {
   weights.photometric = options_.lambda_r * (1.0 - options_.beta) / k;
   weights.photometric_scale = options_.photometric_l1_scale;
   weights.reweighted = Reweighted();
+  weights.linearize_exact = &linearize_exact_;
   Window window_of{};
   int window = -1;
   if (SsimOn() && CompleteWindow(row, col, &window_of)) {
@@ -211,7 +212,8 @@ void ElevationObjective::AddSmoothnessEdges(int v) {
     if (u < 0) continue;
     smoothness_blocks_.push_back(problem_->AddResidualBlock(
         SmoothnessEdgeCost::Create(EdgeWeight(v, u), options_.lambda_s,
-                                   options_.smoothness_l1_scale, Reweighted()),
+                                   options_.smoothness_l1_scale, Reweighted(),
+                                   &linearize_exact_),
         nullptr, &phi_[v], &phi_[u]));
   }
 }

@@ -93,6 +93,12 @@ class ElevationObjective {
   }
   const ElevationProblemData& data() const { return data_; }
 
+  // While `exact` is true the reweighted blocks (options.reweighted_steps)
+  // evaluate the robust L1 terms in their exact form, in the same residual
+  // layout and at the same cost (robust_l1.h): the Jacobian a Laplace
+  // approximation or a residual variance needs. Off again for the steps.
+  void LinearizeExactly(bool exact) { linearize_exact_ = exact; }
+
   // Fits the photometric compensation's gains at the current elevations
   // (elevation_solver.h; needs use_warp_cache).
   void FitCompensation();
@@ -119,10 +125,9 @@ class ElevationObjective {
 
   bool SsimOn() const;
   // The robust L1 terms in the reweighted form (robust_l1.h): the solver's
-  // steps, not with refine_motion (its posterior linearizes the blocks).
-  bool Reweighted() const {
-    return options_.reweighted_steps && !options_.refine_motion;
-  }
+  // steps. LinearizeExactly switches them to the exact form for the
+  // motions' posterior and prior weight.
+  bool Reweighted() const { return options_.reweighted_steps; }
   bool UsesPerPixelBlocks() const;
   bool CompleteWindow(int row, int col, Window* window) const;
   // A ScaledLoss(SoftLOneLoss(scale), weight / scale), owned here: the cost
@@ -158,6 +163,7 @@ class ElevationObjective {
   std::vector<ceres::ResidualBlockId> photometric_blocks_, ssim_blocks_,
       smoothness_blocks_, data_blocks_;
   std::vector<uint8_t> data_row_observed_;
+  bool linearize_exact_ = false;  // LinearizeExactly; the blocks read it
   std::vector<const PixelDataCost*> data_costs_;
   // Motion refinement (elevation_objective_motion.cc).
   void AddMotionBlocks(const std::vector<Rigid3d>& motion_start);

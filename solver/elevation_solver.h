@@ -145,8 +145,9 @@ struct ElevationSolverOptions {
   double function_tolerance = 1e-3;
   // Steps on the robust L1 terms from their reweighted (majorizing) model,
   // robust_l1.h: the same cost, about twice the convergence rate. Off: the
-  // Gauss-Newton model of the folded residual, which overshoots. Not with
-  // refine_motion, whose posterior linearizes the blocks.
+  // Gauss-Newton model of the folded residual, which overshoots. With
+  // refine_motion too: its posterior and prior weight linearize the exact
+  // form (ElevationObjective::LinearizeExactly).
   bool reweighted_steps = true;
   int num_threads = 2;  // >= 1
   // Optional Ceres context (its thread pool) shared across solves, e.g. one

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "solver/motion_block.h"
@@ -23,7 +24,7 @@ MotionDataCost::MotionDataCost(const WarpCache* cache, int pixel,
       target_intensity_(target_intensity),
       window_target_(window_target),
       weights_(weights) {
-  set_num_residuals(2 * cache_->num_sources());
+  set_num_residuals(2 * cache_->num_sources() + (weights.reweighted ? 1 : 0));
   mutable_parameter_block_sizes()->push_back(1);
   for (size_t k = 0; k < seen_.size(); ++k) {
     mutable_parameter_block_sizes()->push_back(7);
@@ -57,6 +58,9 @@ bool MotionDataCost::Evaluate(double const* const* parameters,
       motion[row * 7 + c] = sum;
     }
   };
+  const bool exact =
+      weights_.linearize_exact != nullptr && *weights_.linearize_exact;
+  double constant_squares = 0.0;
   for (size_t si = 0; si < seen_.size(); ++si) {
     const int s = seen_[si];
     if (weights_.photometric > 0.0) {
@@ -65,9 +69,14 @@ bool MotionDataCost::Evaluate(double const* const* parameters,
       e.v[0] = -cache_->derivative(slot);
       const double* d = cache_->motion_derivative(slot);
       for (int k = 0; k < 6; ++k) e.v[1 + k] = -d[k];
+      double constant = 0.0;
       store(2 * s, static_cast<int>(si),
-            RobustL1Residual(e, weights_.photometric,
-                             weights_.photometric_scale));
+            weights_.reweighted
+                ? RobustL1Rows(e, weights_.photometric,
+                               weights_.photometric_scale, exact, &constant)
+                : RobustL1Residual(e, weights_.photometric,
+                                   weights_.photometric_scale));
+      constant_squares += constant * constant;
     }
     if (window_ >= 0 && weights_.ssim > 0.0) {
       const int first = cache_->WindowSlot(window_, s, 0);
@@ -83,6 +92,7 @@ bool MotionDataCost::Evaluate(double const* const* parameters,
             SsimCost::Residual(window_target_.data(), warped, weights_.ssim));
     }
   }
+  if (weights_.reweighted) residuals[n - 1] = std::sqrt(constant_squares);
   return true;
 }
 
@@ -91,6 +101,7 @@ void MotionDataCost::TermCosts(double* photometric, double* ssim) const {
   Evaluate(nullptr, r.data(), nullptr);
   *photometric = 0.0;
   *ssim = 0.0;
+  if (weights_.reweighted) *photometric += 0.5 * r.back() * r.back();
   for (const int s : seen_) {
     *photometric += 0.5 * r[2 * s] * r[2 * s];
     if (window_ >= 0 && weights_.ssim > 0.0) {

@@ -7,7 +7,8 @@
 // its second-order motion term out).
 //
 // Parameter blocks: φ (1), then one motion block (7) per seen source, in the
-// order of `seen`.
+// order of `seen`. Residuals as PixelDataCost's, the reweighted form's
+// constant row included.
 #ifndef FLS3D_SOLVER_MOTION_DATA_COST_H_
 #define FLS3D_SOLVER_MOTION_DATA_COST_H_
 

@@ -37,10 +37,11 @@ bool JointJacobian(ElevationObjective* objective,
   double cost = 0.0;
   std::vector<double> residuals;
   ceres::CRSMatrix jacobian;
-  if (!objective->problem().Evaluate(evaluate, &cost, &residuals, nullptr,
-                                     &jacobian)) {
-    return false;
-  }
+  objective->LinearizeExactly(true);
+  const bool evaluated = objective->problem().Evaluate(
+      evaluate, &cost, &residuals, nullptr, &jacobian);
+  objective->LinearizeExactly(false);
+  if (!evaluated) return false;
   const std::vector<uint8_t>& observed = objective->data_row_observed();
   const int data_rows = static_cast<int>(observed.size());
   // J in (φ, ξ): the rotation's tangent δ is ω / 2, so dr/dω = (dr/dδ) / 2.

@@ -19,10 +19,11 @@ double DataResidualVariance(ElevationObjective* objective) {
   evaluate.residual_blocks = objective->data_blocks();
   double cost = 0.0;
   std::vector<double> residuals;
-  if (!objective->problem().Evaluate(evaluate, &cost, &residuals, nullptr,
-                                     nullptr)) {
-    return 0.0;
-  }
+  objective->LinearizeExactly(true);
+  const bool evaluated = objective->problem().Evaluate(
+      evaluate, &cost, &residuals, nullptr, nullptr);
+  objective->LinearizeExactly(false);
+  if (!evaluated) return 0.0;
   const std::vector<uint8_t>& observed = objective->data_row_observed();
   const size_t rows = std::min(observed.size(), residuals.size());
   double sum_squares = 0.0;

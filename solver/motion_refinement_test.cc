@@ -102,7 +102,38 @@ class RefreshingCost : public ceres::CostFunction {
   WarpCache* cache_;
 };
 
-TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
+// Cost ½‖r‖² and gradient Jᵀr (in φ and the ambient motion coordinates) of
+// a residual block at the problem's current values.
+double BlockCostAndGradient(const ceres::Problem& problem,
+                            ceres::ResidualBlockId id,
+                            std::vector<double>* gradient) {
+  const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(id);
+  std::vector<double*> blocks;
+  problem.GetParameterBlocksForResidualBlock(id, &blocks);
+  const int n = cost->num_residuals();
+  std::vector<double> r(n);
+  std::vector<std::vector<double>> j;
+  std::vector<double*> jacobians;
+  for (int size : cost->parameter_block_sizes()) {
+    j.emplace_back(static_cast<size_t>(n) * size);
+    jacobians.push_back(j.back().data());
+  }
+  EXPECT_TRUE(cost->Evaluate(blocks.data(), r.data(), jacobians.data()));
+  gradient->clear();
+  for (size_t b = 0; b < j.size(); ++b) {
+    const int size = cost->parameter_block_sizes()[b];
+    for (int c = 0; c < size; ++c) {
+      double sum = 0.0;
+      for (int row = 0; row < n; ++row) sum += r[row] * j[b][row * size + c];
+      gradient->push_back(sum);
+    }
+  }
+  double half_squares = 0.0;
+  for (double v : r) half_squares += 0.5 * v * v;
+  return half_squares;
+}
+
+void CheckMotionDataGradients(bool reweighted_steps) {
   SonarGeometry geometry = SmallSonar();
   geometry.num_range_bins = 64;
   geometry.num_beams = 16;
@@ -114,6 +145,7 @@ TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
   test_util::MakePlaneTriplet(sonar, twist, &data, &truth);
   ElevationSolverOptions options;
   options.refine_motion = true;
+  options.reweighted_steps = reweighted_steps;
   options.num_threads = 1;
   UnknownIndex index(data.target.rows(), data.target.cols());
   std::vector<double> phi;
@@ -140,6 +172,21 @@ TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
     std::vector<double*> blocks;
     problem.GetParameterBlocksForResidualBlock(id, &blocks);
     if (blocks.size() < 3) continue;  // seen by both sources
+    // The reweighted rows' derivative is a model, not f₁'s (robust_l1.h):
+    // they must give the exact block's cost and gradient, and linearized
+    // exactly its derivatives, which the checker probes.
+    std::vector<double> gradient_steps, gradient_exact;
+    const double cost_steps =
+        BlockCostAndGradient(problem, id, &gradient_steps);
+    objective.LinearizeExactly(true);
+    const double cost_exact =
+        BlockCostAndGradient(problem, id, &gradient_exact);
+    EXPECT_NEAR(cost_steps, cost_exact, 1e-12 * (1.0 + cost_exact));
+    for (size_t k = 0; k < gradient_exact.size(); ++k) {
+      EXPECT_NEAR(gradient_steps[k], gradient_exact[k],
+                  1e-9 * (1.0 + std::abs(gradient_exact[k])))
+          << "block " << b << ", coordinate " << k;
+    }
     const RefreshingCost cost(problem.GetCostFunctionForResidualBlock(id),
                               blocks, &objective.cache());
     std::vector<const ceres::Manifold*> manifolds(blocks.size(), &manifold);
@@ -155,11 +202,20 @@ TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
     ceres::GradientChecker::ProbeResults results;
     EXPECT_TRUE(checker.Probe(parameters.data(), 2e-4, &results))
         << "block " << b << ": " << results.error_log;
+    objective.LinearizeExactly(false);
     ++checked;
     if (results.residuals[1] != 0.0) ++with_ssim;
   }
   EXPECT_GE(checked, 5);
   EXPECT_GE(with_ssim, 3);
+}
+
+TEST(MotionDataCostTest, GradientsInElevationAndMotionMatch) {
+  CheckMotionDataGradients(/*reweighted_steps=*/false);
+}
+
+TEST(MotionDataCostTest, ReweightedRowsKeepTheGradientAndLinearizeExactly) {
+  CheckMotionDataGradients(/*reweighted_steps=*/true);
 }
 
 // Solves a ±6° roll triplet whose source motions carry per-axis errors.
@@ -195,9 +251,6 @@ PerturbedSolve SolvePerturbed(const MotionVector& error, bool refine,
   }
   ElevationSolverOptions options;
   options.refine_motion = refine;
-  // refine_motion steps on the exact model (ElevationObjective::Reweighted):
-  // the plain solve compared with it does too.
-  options.reweighted_steps = false;
   options.motion_prior_rotation_rad *= prior_scale;
   options.motion_prior_translation_m *= prior_scale;
   ElevationSolution solution;

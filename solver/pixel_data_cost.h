@@ -32,6 +32,10 @@ class PixelDataCost : public ceres::CostFunction {
     // The photometric L1 in the reweighted form of robust_l1.h (for the
     // solver's steps): one more residual, last, holds the constant parts.
     bool reweighted = false;
+    // With `reweighted`, when set and true: the exact form's rows in the
+    // same layout (RobustL1Rows; the constant row 0), for a linearization
+    // (the motion posterior). Not owned; nullptr = never.
+    const bool* linearize_exact = nullptr;
   };
 
   // `pixel`: index into the cache's pixel list; `seen`: the sources seeing

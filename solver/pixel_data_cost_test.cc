@@ -189,6 +189,25 @@ TEST_F(PixelDataCostTest, ReweightedBlockHasTheSameCostAndGradient) {
     split.TermCosts(&photometric_split, &ssim_split);
     EXPECT_NEAR(photometric_split, photometric_exact, 1e-12);
     EXPECT_DOUBLE_EQ(ssim_split, ssim_exact);
+
+    // Linearized exactly, the reweighted layout holds the exact block's rows
+    // and derivatives, and a zero constant row.
+    bool linearize_exact = true;
+    weights.linearize_exact = &linearize_exact;
+    const PixelDataCost switched(&cache, 4, {0, 1}, target_[4], 0, target_,
+                                 weights);
+    std::vector<double> re(exact.num_residuals()), je(re.size());
+    std::vector<double> rs(switched.num_residuals()), js(rs.size());
+    double* jacobian_exact[] = {je.data()};
+    double* jacobian_switched[] = {js.data()};
+    ASSERT_TRUE(exact.Evaluate(one, re.data(), jacobian_exact));
+    ASSERT_TRUE(switched.Evaluate(one, rs.data(), jacobian_switched));
+    for (size_t k = 0; k < re.size(); ++k) {
+      EXPECT_DOUBLE_EQ(rs[k], re[k]) << k;
+      EXPECT_DOUBLE_EQ(js[k], je[k]) << k;
+    }
+    EXPECT_EQ(rs.back(), 0.0);
+    EXPECT_EQ(js.back(), 0.0);
   }
 }
 

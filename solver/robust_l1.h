@@ -25,7 +25,9 @@
 // gradient: the same cost and stationary points, a majorizing model. It is
 // a model for the steps only: the derivative Ceres sees is not f₁'s, so it
 // is no Jacobian for a Laplace approximation (the diagnosis keeps the exact
-// form).
+// form). RobustL1Rows gives either form in the reweighted layout, so that a
+// problem built for the steps can still be linearized exactly (the exact f
+// and a zero constant: the same cost, f² = f₁² + f₀²).
 #ifndef FLS3D_SOLVER_ROBUST_L1_H_
 #define FLS3D_SOLVER_ROBUST_L1_H_
 
@@ -53,6 +55,18 @@ T RobustL1Split(const T& r, double weight, double scale, double* constant) {
   const double q = sqrt(1.0 + value * value / (scale * scale));
   *constant = (q - 1.0) * sqrt(scale * weight / q);
   return r * sqrt(weight / (scale * q));
+}
+
+// The rows of a reweighted-layout residual: f₁ and f₀, or with `exact` the
+// exact f (RobustL1Residual) and f₀ = 0.
+template <typename T>
+T RobustL1Rows(const T& r, double weight, double scale, bool exact,
+               double* constant) {
+  if (exact) {
+    *constant = 0.0;
+    return RobustL1Residual(r, weight, scale);
+  }
+  return RobustL1Split(r, weight, scale, constant);
 }
 
 // ½ ρ(r²): the cost RobustL1Residual represents.

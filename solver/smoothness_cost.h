@@ -59,9 +59,11 @@ struct SmoothnessEdgeCost {
   }
 
   // `reweighted`: the reweighted form of robust_l1.h for the solver's steps
-  // (two residuals), else the exact one.
+  // (two residuals), else the exact one. `linearize_exact` (reweighted only,
+  // not owned): while true, the exact form in the same two rows.
   static ceres::CostFunction* Create(double edge_weight, double lambda_s,
-                                     double scale, bool reweighted = false);
+                                     double scale, bool reweighted = false,
+                                     const bool* linearize_exact = nullptr);
 
   double edge_weight;  // EdgeWeight(...) / aperture [1/rad]
   double lambda_s;     // λ_s
@@ -69,31 +71,33 @@ struct SmoothnessEdgeCost {
 };
 
 // The same edge in the reweighted form (RobustL1Split): residuals
-// [f₁, f₀], the same cost.
+// [f₁, f₀], the same cost; [f, 0] while *linearize_exact (RobustL1Rows).
 struct SmoothnessEdgeSplitCost {
-  explicit SmoothnessEdgeSplitCost(const SmoothnessEdgeCost& edge)
-      : edge(edge) {}
+  SmoothnessEdgeSplitCost(const SmoothnessEdgeCost& edge,
+                          const bool* linearize_exact)
+      : edge(edge), linearize_exact(linearize_exact) {}
 
   template <typename T>
   bool operator()(const T* a, const T* b, T* residual) const {
     double constant;
-    residual[0] = RobustL1Split(T(edge.edge_weight) * (a[0] - b[0]),
-                                edge.lambda_s, edge.scale, &constant);
+    residual[0] = RobustL1Rows(
+        T(edge.edge_weight) * (a[0] - b[0]), edge.lambda_s, edge.scale,
+        linearize_exact != nullptr && *linearize_exact, &constant);
     residual[1] = T(constant);
     return true;
   }
 
   SmoothnessEdgeCost edge;
+  const bool* linearize_exact;
 };
 
-inline ceres::CostFunction* SmoothnessEdgeCost::Create(double edge_weight,
-                                                       double lambda_s,
-                                                       double scale,
-                                                       bool reweighted) {
+inline ceres::CostFunction* SmoothnessEdgeCost::Create(
+    double edge_weight, double lambda_s, double scale, bool reweighted,
+    const bool* linearize_exact) {
   const SmoothnessEdgeCost edge(edge_weight, lambda_s, scale);
   if (reweighted) {
     return new ceres::AutoDiffCostFunction<SmoothnessEdgeSplitCost, 2, 1, 1>(
-        new SmoothnessEdgeSplitCost(edge));
+        new SmoothnessEdgeSplitCost(edge, linearize_exact));
   }
   return new ceres::AutoDiffCostFunction<SmoothnessEdgeCost, 1, 1, 1>(
       new SmoothnessEdgeCost(edge));
