@@ -62,8 +62,9 @@ int RunLabel(int /*argc*/, char** /*argv*/) {
     return ReportError(kName, error);
   }
   std::cout << "labelled " << summary.num_labelled << " frames ("
-            << summary.num_degenerate << " degenerate), " << summary.num_failed
-            << " failed, " << summary.num_resumed
+            << summary.num_degenerate << " degenerate, "
+            << summary.num_unexplained << " unexplained), "
+            << summary.num_failed << " failed, " << summary.num_resumed
             << " finished by an earlier run; manifest " << FLAGS_output
             << "/manifest.csv" << std::endl;
   if (summary.num_changed > 0) {

@@ -35,8 +35,22 @@ std::string LabelReportJson(const LabelRecord& record,
   return j.dump(2) + "\n";
 }
 
+// What the frame ends as: an unusable solve, a motion that does not determine
+// the elevation, images the photometric model does not explain (the σ the
+// diagnosis then holds is the bounds' prior), or ok.
+LabelStatus LabelStatusOf(const SolveSummary& summary,
+                          const ElevationDiagnosis& diagnosis) {
+  if (!summary.usable) return kLabelNotConverged;
+  if (diagnosis.degenerate) return kLabelDegenerate;
+  if (diagnosis.verdict == FrameVerdict::kUnexplained) {
+    return kLabelUnexplained;
+  }
+  return kLabelOk;
+}
+
 // Training mask: solved ∧ confident ∧ converged, empty unless the frame's
-// status is ok (a degenerate frame or an unusable solve trains nothing).
+// status is ok (a degenerate or unexplained frame, or an unusable solve,
+// trains nothing).
 Mask TrainingMask(const LabelFrameOptions& options, const SonarModel& sonar,
                   const ElevationSolution& solution,
                   const ElevationDiagnosis& diagnosis, LabelRecord* record) {
@@ -160,9 +174,7 @@ void LabelFrame(const LabelFrameOptions& options, const Sequence& sequence,
   ApplyPhotometricFit(summary.fit, solution.elevation_rad,
                       sonar.max_elevation_rad(), &diagnosis);
 
-  record->status = !summary.usable        ? kLabelNotConverged
-                   : diagnosis.degenerate ? kLabelDegenerate
-                                          : kLabelOk;
+  record->status = LabelStatusOf(summary, diagnosis);
   const Mask training =
       TrainingMask(options, sonar, solution, diagnosis, record);
   if (!WriteLabels(options, solver_options, output, data, solution, summary,

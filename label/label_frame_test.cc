@@ -119,6 +119,46 @@ TEST_F(LabelFrameTest, ADegenerateFrameIsLabelledWithAnEmptyTrainingMask) {
   EXPECT_EQ(done.status, kLabelDegenerate);
 }
 
+// Sources overlaid with a strong noise the target does not have (uniform
+// ±0.5, clamped to [0, 1]): the motion still determines the elevation, but
+// the solve's self-check finds the images unexplained (residuals about 5x
+// the noise floor), the diagnosis calls the frame unexplained with the
+// bounds' prior as σ, and the manifest says so instead of `ok` with an
+// empty training mask.
+TEST_F(LabelFrameTest, AnUnexplainedFrameSaysSoWithAnEmptyTrainingMask) {
+  const Triplet& triplet = sequence_.triplets[0];
+  uint32_t state = 12345;  // a fixed linear congruential sequence
+  for (const std::string& name : {triplet.prev, triplet.next}) {
+    const std::string path = sequence_.ImagePath(name);
+    Image image;
+    std::string error;
+    ASSERT_TRUE(ReadPngImage(path, 128, 32, &image, &error)) << error;
+    for (size_t p = 0; p < image.size(); ++p) {
+      state = state * 1103515245u + 12345u;
+      image.data()[p] +=
+          static_cast<float>(((state >> 8) & 0xffff) / 65535.0 - 0.5);
+    }
+    ASSERT_TRUE(WritePngImage(path, image, 16, &error)) << error;
+  }
+  LabelRecord record;
+  LabelFrame(LabelFrameOptions(), sequence_, *sonar_, 0, triplet,
+             context_.get(), out_, &record);
+  ASSERT_EQ(record.status, kLabelUnexplained) << record.error;
+  EXPECT_EQ(record.num_training_pixels, 0);
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadText(Path("out/" + record.report)));
+  EXPECT_TRUE(report["fit"]["poor"].get<bool>());
+  EXPECT_EQ(report["label"]["status"], "unexplained");
+  const nlohmann::json diagnosis =
+      nlohmann::json::parse(ReadText(Path("out/c0_000000.diagnosis.json")));
+  EXPECT_EQ(diagnosis["verdict"], "unexplained");
+  LabelRecord done;
+  std::string error;
+  ASSERT_TRUE(ReadCompletionRecord(out_, "c0_000000", &done, &error)) << error;
+  EXPECT_TRUE(IsFinished(out_, done));
+  EXPECT_EQ(done.status, kLabelUnexplained);
+}
+
 TEST_F(LabelFrameTest, OptionsNameTheBadField) {
   LabelFrameOptions options;
   std::string error;

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -55,6 +56,8 @@ const char* LabelStatusName(LabelStatus status) {
       return "ok";
     case LabelStatus::kDegenerate:
       return "degenerate";
+    case LabelStatus::kUnexplained:
+      return "unexplained";
     case LabelStatus::kNotConverged:
       return "not_converged";
     case LabelStatus::kFailed:
@@ -63,15 +66,28 @@ const char* LabelStatusName(LabelStatus status) {
   return "failed";  // not reached: every enumerator is handled above
 }
 
+constexpr LabelStatus kAllLabelStatuses[] = {kLabelOk, kLabelDegenerate,
+                                             kLabelUnexplained,
+                                             kLabelNotConverged, kLabelFailed};
+
 bool ParseLabelStatus(const std::string& name, LabelStatus* status) {
-  for (LabelStatus s :
-       {kLabelOk, kLabelDegenerate, kLabelNotConverged, kLabelFailed}) {
+  for (LabelStatus s : kAllLabelStatuses) {
     if (name == LabelStatusName(s)) {
       *status = s;
       return true;
     }
   }
   return false;
+}
+
+std::string LabelStatusList() {
+  std::string list;
+  const size_t n = std::size(kAllLabelStatuses);
+  for (size_t k = 0; k < n; ++k) {
+    if (k > 0) list += k + 1 == n ? " or " : ", ";
+    list += LabelStatusName(kAllLabelStatuses[k]);
+  }
+  return list;
 }
 
 const std::vector<std::string>& LabelManifestColumns() {
@@ -140,8 +156,7 @@ bool ParseLabelManifest(const std::string& text, const std::string& path,
     record.frame = field(1);
     if (!ParseLabelStatus(field(2), &record.status)) {
       return Fail(error, where + ": column 'status': '" + Excerpt(field(2)) +
-                             "' is not ok, degenerate, not_converged or "
-                             "failed");
+                             "' is not " + LabelStatusList());
     }
     record.image = field(3);
     record.elevation = field(4);

@@ -22,12 +22,22 @@ namespace fls3d {
 //   ok            labels written; the training mask holds its usable pixels
 //   degenerate    labels written, but the triplet's motion does not determine
 //                 the elevation (diagnostics): the training mask is empty
+//   unexplained   labels written, but the solve's photometric self-check
+//                 says the images are not explained (verdict unexplained,
+//                 σ at the bounds' prior): the training mask is empty
 //   not_converged labels written, but the solver's result is not usable
 //                 (non-finite or failed refinement): empty training mask
 //   failed        no labels (unreadable input, failed write): see `error`
-enum class LabelStatus { kOk, kDegenerate, kNotConverged, kFailed };
+enum class LabelStatus {
+  kOk,
+  kDegenerate,
+  kUnexplained,
+  kNotConverged,
+  kFailed
+};
 constexpr LabelStatus kLabelOk = LabelStatus::kOk;
 constexpr LabelStatus kLabelDegenerate = LabelStatus::kDegenerate;
+constexpr LabelStatus kLabelUnexplained = LabelStatus::kUnexplained;
 constexpr LabelStatus kLabelNotConverged = LabelStatus::kNotConverged;
 constexpr LabelStatus kLabelFailed = LabelStatus::kFailed;
 
@@ -35,6 +45,8 @@ constexpr LabelStatus kLabelFailed = LabelStatus::kFailed;
 const char* LabelStatusName(LabelStatus status);
 // The status named `name`; false (and `*status` untouched) for any other text.
 bool ParseLabelStatus(const std::string& name, LabelStatus* status);
+// "ok, degenerate, ... or failed": every name, for an error message.
+std::string LabelStatusList();
 
 struct LabelRecord {
   int index = -1;     // the triplet's position in the sequence's triplets

@@ -148,8 +148,7 @@ bool ReadCompletionRecord(const std::string& folder, const std::string& name,
     const std::string status = j.at("status").get<std::string>();
     if (!ParseLabelStatus(status, &r.status)) {
       return Fail(error, path + ": field 'status': '" + Excerpt(status) +
-                             "' is not ok, degenerate, not_converged or "
-                             "failed");
+                             "' is not " + LabelStatusList());
     }
     r.image = j.at("image").get<std::string>();
     r.elevation = j.at("elevation").get<std::string>();
@@ -180,10 +179,7 @@ bool ReadCompletionRecord(const std::string& folder, const std::string& name,
 }
 
 bool IsFinished(const std::string& folder, const LabelRecord& record) {
-  if (record.status != kLabelOk && record.status != kLabelDegenerate &&
-      record.status != kLabelNotConverged) {
-    return false;
-  }
+  if (record.status == kLabelFailed) return false;
   std::error_code ec;
   for (const std::string* path :
        {&record.elevation, &record.sigma, &record.mask, &record.mask_npy,

@@ -12,7 +12,7 @@
 // Completion: NAME.done (a JSON copy of the frame's manifest row) is written
 // atomically only after every other file of the frame is in place (each one
 // written atomically and fsync'd, then the folder fsync'd). A frame counts
-// as finished when its record exists, says ok, degenerate or not_converged,
+// as finished when its record exists, says anything but failed,
 // and names files that all exist; anything else is redone, overwriting the
 // leftovers. A "failed" record is kept for the manifest and retried on the
 // next run.
@@ -79,7 +79,7 @@ struct LabelRunInfo {
   int shard_index = 0;
   int shard_count = 1;
   int num_frames = 0;    // triplets in this shard
-  int num_finished = 0;  // ok + degenerate + not_converged
+  int num_finished = 0;  // any status but failed
   int num_failed = 0;
   // The options every listed frame was labelled with (label_fingerprint.h's
   // LabelOptionsText): shards labelled with others must not be merged.

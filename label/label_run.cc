@@ -312,6 +312,7 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
     if (!plan.listed[k] || !plan.wanted[k]) continue;
     summary->num_failed += plan.records[k].status == kLabelFailed;
     summary->num_degenerate += plan.records[k].status == kLabelDegenerate;
+    summary->num_unexplained += plan.records[k].status == kLabelUnexplained;
   }
   summary->num_labelled =
       plan.total - summary->num_resumed - summary->num_failed;

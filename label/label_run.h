@@ -49,6 +49,7 @@ struct LabelRunSummary {
   int num_labelled = 0;  // labelled by this run (any status but failed)
   int num_failed = 0;
   int num_degenerate = 0;
+  int num_unexplained = 0;
   double seconds = 0.0;
   std::vector<LabelRecord> records;  // the manifest rows, in triplet order
 };

@@ -17,8 +17,9 @@ class LabelDataset:
     torch.from_numpy in a collate function or a transform.
 
     statuses: the manifest statuses to keep; the default keeps frames with a
-    usable label ("ok"). Pass ("ok", "degenerate", "not_converged") for
-    every frame that has label files (their masks are empty).
+    usable label ("ok"). Pass ("ok", "degenerate", "unexplained",
+    "not_converged") for every frame that has label files (the others'
+    masks are empty).
     """
 
     def __init__(self, manifest_csv, statuses=("ok",)):
