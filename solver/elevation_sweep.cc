@@ -89,6 +89,19 @@ void FindSeenPixels(const ElevationSweepOptions& options,
 
 namespace {
 
+// The hypotheses φ_k = -bound + k step, k < K, with their cosines and sines
+// for the warps.
+std::vector<ElevationCosSin> HypothesisElevations(
+    const ElevationSweepOptions& options, const SonarModel& sonar) {
+  const double bound = sonar.max_elevation_rad();
+  const double step = 2.0 * bound / (options.num_hypotheses - 1);
+  std::vector<ElevationCosSin> elevations;
+  for (int k = 0; k < options.num_hypotheses; ++k) {
+    elevations.emplace_back(-bound + k * step);
+  }
+  return elevations;
+}
+
 // Per mask pixel p and hypothesis k, cost[p * K + k]: the mean over the
 // sources of source_cost(s, i, j, k, &c), where it returns true (the source
 // sees the hypothesis); a hypothesis no source sees costs 1, the largest of
@@ -133,8 +146,8 @@ std::vector<float> L1HypothesisCosts(const ElevationSweepOptions& options,
                                      const ElevationProblemData& data,
                                      std::vector<int>* num_valid_hypotheses) {
   const SonarModel& sonar = *data.sonar;
-  const double bound = sonar.max_elevation_rad();
-  const double step = 2.0 * bound / (options.num_hypotheses - 1);
+  const std::vector<ElevationCosSin> elevations =
+      HypothesisElevations(options, sonar);
   std::vector<InverseWarp> warps;
   for (const ElevationSource& s : data.sources) {
     warps.emplace_back(sonar, s.source_from_target);
@@ -143,8 +156,8 @@ std::vector<float> L1HypothesisCosts(const ElevationSweepOptions& options,
       options, data,
       [&](size_t s, int i, int j, int k, double* cost) {
         double intensity;
-        if (!warps[s].WarpAndSample(data.sources[s].image, i, j,
-                                    -bound + k * step, &intensity)) {
+        if (!warps[s].WarpAndSample(data.sources[s].image, i, j, elevations[k],
+                                    &intensity)) {
           return false;
         }
         *cost = std::abs(data.target(i, j) - intensity);
@@ -161,8 +174,8 @@ std::vector<float> WarpedSamples(const ElevationSweepOptions& options,
   const SonarModel& sonar = *data.sonar;
   const int rows = sonar.rows(), cols = sonar.cols();
   const int k_count = options.num_hypotheses;
-  const double bound = sonar.max_elevation_rad();
-  const double step = 2.0 * bound / (k_count - 1);
+  const std::vector<ElevationCosSin> elevations =
+      HypothesisElevations(options, sonar);
   const InverseWarp warp(sonar, source.source_from_target);
   std::vector<float> samples(static_cast<size_t>(rows) * cols * k_count,
                              std::numeric_limits<float>::quiet_NaN());
@@ -172,8 +185,7 @@ std::vector<float> WarpedSamples(const ElevationSweepOptions& options,
       if (!data.mask[p]) continue;
       for (int k = 0; k < k_count; ++k) {
         double intensity;
-        if (warp.WarpAndSample(source.image, i, j, -bound + k * step,
-                               &intensity)) {
+        if (warp.WarpAndSample(source.image, i, j, elevations[k], &intensity)) {
           samples[p * k_count + k] = static_cast<float>(intensity);
         }
       }
@@ -182,41 +194,98 @@ std::vector<float> WarpedSamples(const ElevationSweepOptions& options,
   return samples;
 }
 
-// The ZNCC of the patch of radius r around (i, j) at hypothesis k: target
-// mask pixels against their samples. False when the centre is not seen or
-// fewer than min_count patch pixels are; a patch without contrast (in
-// either image) correlates 0, so that it neither wins nor loses.
-bool PatchZncc(const ElevationProblemData& data,
-               const std::vector<float>& samples, int i, int j, int k,
-               int k_count, int r, int min_count, double* zncc) {
-  const int rows = data.target.rows(), cols = data.target.cols();
-  const size_t centre = (static_cast<size_t>(i) * cols + j) * k_count + k;
-  if (std::isnan(samples[centre])) return false;
-  double n = 0, st = 0, sw = 0, stt = 0, sww = 0, stw = 0;
-  for (int ii = std::max(i - r, 0); ii <= std::min(i + r, rows - 1); ++ii) {
-    for (int jj = std::max(j - r, 0); jj <= std::min(j + r, cols - 1); ++jj) {
-      const size_t q = static_cast<size_t>(ii) * cols + jj;
-      const float w = samples[q * k_count + k];
-      if (!data.mask[q] || std::isnan(w)) continue;
-      const double t = data.target(ii, jj);
-      n += 1;
-      st += t, sw += w, stt += t * t, sww += w * w, stw += t * w;
-    }
+// The six sums of a ZNCC patch (n, Σt, Σw, Σt², Σw², Σtw), or of a column
+// of it, over its target mask pixels whose sample is seen, at one hypothesis.
+struct PatchSums {
+  double n = 0, t = 0, w = 0, tt = 0, ww = 0, tw = 0;
+
+  // A mask pixel's target intensity and its sample, NaN where not seen. Σw²
+  // adds the float product w * w, as the sums have always been formed.
+  void AddPixel(double target, float sample) {
+    if (std::isnan(sample)) return;
+    n += 1;
+    t += target, w += sample, tt += target * target;
+    ww += sample * sample, tw += target * sample;
   }
-  if (n < min_count) return false;
-  const double var_t = stt - st * st / n, var_w = sww - sw * sw / n;
+  void Add(const PatchSums& o) {
+    n += o.n;
+    t += o.t, w += o.w, tt += o.tt, ww += o.ww, tw += o.tw;
+  }
+};
+
+// The ZNCC of a patch from its sums; a patch without contrast (in either
+// image) correlates 0, so that it neither wins nor loses.
+double Zncc(const PatchSums& s) {
+  const double var_t = s.tt - s.t * s.t / s.n, var_w = s.ww - s.w * s.w / s.n;
   // Below an intensity spread of 1e-4 per pixel a patch has no contrast.
   constexpr double kMinVariancePerPixel = 1e-8;
-  if (var_t <= kMinVariancePerPixel * n || var_w <= kMinVariancePerPixel * n) {
-    *zncc = 0.0;
-  } else {
-    *zncc = (stw - st * sw / n) / std::sqrt(var_t * var_w);
+  if (var_t <= kMinVariancePerPixel * s.n ||
+      var_w <= kMinVariancePerPixel * s.n) {
+    return 0.0;
   }
-  return true;
+  return (s.tw - s.t * s.w / s.n) / std::sqrt(var_t * var_w);
 }
 
-// The cost (1 - ZNCC) / 2 in [0, 1] per source and hypothesis, where the
-// source's patch counts.
+// The first pass of the separable patch sums, for the patches centred on row
+// i: per column j and hypothesis k, sums[j * K + k] over the rows i - r to
+// i + r (clipped at the border).
+std::vector<PatchSums> ColumnSums(const ElevationProblemData& data,
+                                  const std::vector<float>& samples, int i,
+                                  int k_count, int r) {
+  const int rows = data.target.rows(), cols = data.target.cols();
+  std::vector<PatchSums> sums(static_cast<size_t>(cols) * k_count);
+  for (int j = 0; j < cols; ++j) {
+    PatchSums* column = &sums[static_cast<size_t>(j) * k_count];
+    for (int ii = std::max(i - r, 0); ii <= std::min(i + r, rows - 1); ++ii) {
+      const size_t q = static_cast<size_t>(ii) * cols + j;
+      if (!data.mask[q]) continue;
+      const double t = data.target(ii, j);
+      const float* w = &samples[q * k_count];
+      for (int k = 0; k < k_count; ++k) column[k].AddPixel(t, w[k]);
+    }
+  }
+  return sums;
+}
+
+// Per mask pixel p and hypothesis k, costs[p * K + k]: (1 - ZNCC) / 2 in
+// [0, 1] of the patch of radius r around p, target mask pixels against their
+// samples; NaN where the centre is not seen or fewer than min_count patch
+// pixels are. Summing each patch afresh at every pixel and hypothesis was a
+// tenth of a solve: the sums are separable, columns then rows, and k is
+// innermost so that each pass reads the samples in order.
+std::vector<double> PatchZnccCosts(const ElevationSweepOptions& options,
+                                   const ElevationProblemData& data,
+                                   const std::vector<float>& samples,
+                                   int min_count) {
+  const int cols = data.target.cols();
+  const int k_count = options.num_hypotheses;
+  const int r = options.zncc_radius;
+  std::vector<double> costs(samples.size(),
+                            std::numeric_limits<double>::quiet_NaN());
+  ParallelFor(data.target.rows(), options.num_threads, [&](int i) {
+    const std::vector<PatchSums> columns =
+        ColumnSums(data, samples, i, k_count, r);
+    std::vector<PatchSums> patch(k_count);
+    for (int j = 0; j < cols; ++j) {
+      const size_t p = static_cast<size_t>(i) * cols + j;
+      if (!data.mask[p]) continue;
+      std::fill(patch.begin(), patch.end(), PatchSums());
+      for (int jj = std::max(j - r, 0); jj <= std::min(j + r, cols - 1); ++jj) {
+        const PatchSums* column = &columns[static_cast<size_t>(jj) * k_count];
+        for (int k = 0; k < k_count; ++k) patch[k].Add(column[k]);
+      }
+      for (int k = 0; k < k_count; ++k) {
+        const size_t centre = p * k_count + k;
+        if (std::isnan(samples[centre]) || patch[k].n < min_count) continue;
+        costs[centre] = 0.5 * (1.0 - Zncc(patch[k]));
+      }
+    }
+  });
+  return costs;
+}
+
+// The cost (1 - ZNCC) / 2 per source and hypothesis, where the source's
+// patch counts.
 std::vector<float> ZnccHypothesisCosts(const ElevationSweepOptions& options,
                                        const ElevationProblemData& data,
                                        std::vector<int>* num_valid_hypotheses) {
@@ -225,20 +294,17 @@ std::vector<float> ZnccHypothesisCosts(const ElevationSweepOptions& options,
   const int min_count =
       std::max(2, static_cast<int>(std::ceil(options.zncc_min_share *
                                              (2 * r + 1) * (2 * r + 1))));
-  std::vector<std::vector<float>> samples;
+  std::vector<std::vector<double>> costs;
   for (const ElevationSource& s : data.sources) {
-    samples.push_back(WarpedSamples(options, data, s));
+    costs.push_back(PatchZnccCosts(options, data,
+                                   WarpedSamples(options, data, s), min_count));
   }
   return MeanHypothesisCosts(
       options, data,
       [&](size_t s, int i, int j, int k, double* cost) {
-        double zncc;
-        if (!PatchZncc(data, samples[s], i, j, k, k_count, r, min_count,
-                       &zncc)) {
-          return false;
-        }
-        *cost = 0.5 * (1.0 - zncc);
-        return true;
+        const size_t p = static_cast<size_t>(i) * data.target.cols() + j;
+        *cost = costs[s][p * k_count + k];
+        return !std::isnan(*cost);
       },
       num_valid_hypotheses);
 }

@@ -7,6 +7,7 @@
 #define FLS3D_SOLVER_INVERSE_WARP_H_
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,15 @@ struct WarpedPixel {
   // inside the range window and azimuth fan, and within the elevation
   // aperture (the source sonar ensonifies it).
   bool inside;
+};
+
+// An elevation given by its cosine and sine: callers that warp many pixels
+// at the same few elevations (the sweep's hypotheses) tabulate them once.
+struct ElevationCosSin {
+  explicit ElevationCosSin(double elevation_rad)
+      : cos(std::cos(elevation_rad)), sin(std::sin(elevation_rad)) {}
+  double cos;
+  double sin;
 };
 
 class InverseWarp {
@@ -88,6 +98,21 @@ class InverseWarp {
     return inside;
   }
 
+  // WarpAndSample (without `warped`) at a tabulated elevation: the same
+  // result (to the libm's sincos against its cos and sin: none with glibc)
+  // without the elevation's sine and cosine, which were a fifth of the
+  // sweep's warps (57 hypotheses per pixel).
+  bool WarpAndSample(const Image& source, double row_t, double col_t,
+                     const ElevationCosSin& elevation,
+                     double* intensity) const {
+    double row_s, col_s;
+    const bool inside = SourceCoordinates(
+        SourcePoint(row_t, col_t, elevation.cos, elevation.sin), &row_s,
+        &col_s);
+    *intensity = SampleBilinear(source, row_s, col_s);
+    return inside;
+  }
+
  private:
   // Lines 2-3: the target pixel's point at this elevation (Eq. 3), in the
   // source frame. Beam centres (integer columns, every caller's hot path)
@@ -96,6 +121,14 @@ class InverseWarp {
   template <typename T>
   Eigen::Matrix<T, 3, 1> SourcePoint(double row_t, double col_t,
                                      const T& elevation_rad) const {
+    using std::cos;
+    using std::sin;
+    return SourcePoint(row_t, col_t, cos(elevation_rad), sin(elevation_rad));
+  }
+  template <typename T>
+  Eigen::Matrix<T, 3, 1> SourcePoint(double row_t, double col_t,
+                                     const T& cos_elevation,
+                                     const T& sin_elevation) const {
     const double range_t = sonar_->RangeOfRow(row_t);
     double cos_azimuth, sin_azimuth;
     const int col = static_cast<int>(col_t);
@@ -107,8 +140,8 @@ class InverseWarp {
       cos_azimuth = std::cos(azimuth_t);
       sin_azimuth = std::sin(azimuth_t);
     }
-    const Eigen::Matrix<T, 3, 1> p =
-        PointFromPolar(range_t, cos_azimuth, sin_azimuth, elevation_rad);
+    const Eigen::Matrix<T, 3, 1> p = PointFromPolar(
+        range_t, cos_azimuth, sin_azimuth, cos_elevation, sin_elevation);
     Eigen::Matrix<T, 3, 1> q;
     for (int i = 0; i < 3; ++i) {
       q[i] = rotation_(i, 0) * p[0] + rotation_(i, 1) * p[1] +

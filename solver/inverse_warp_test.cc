@@ -163,6 +163,11 @@ TEST(InverseWarpTest, FastPathsAgreeWithTheFullWarp) {
         EXPECT_EQ(warp.WarpAndSample(source, row, col, phi, &fast),
                   full.inside);
         EXPECT_NEAR(fast, SampleBilinear(source, full.row, full.col), 1e-12);
+        double tabulated;
+        EXPECT_EQ(warp.WarpAndSample(source, row, col, ElevationCosSin(phi),
+                                     &tabulated),
+                  full.inside);
+        EXPECT_DOUBLE_EQ(tabulated, fast);
         Jet fast_jet, full_jet;
         WarpedPixel<Jet> full_warped;
         warp.WarpAndSample(source, row, col, Jet(phi, 0), &fast_jet);

@@ -149,18 +149,28 @@ class SonarModel {
   std::vector<double> beam_cos_, beam_sin_;
 };
 
-// Eq. 3 with the azimuth given by its cosine and sine (a beam centre's,
-// SonarModel::beam_cos/beam_sin): the warp's hot path.
+// Eq. 3 with the azimuth and the elevation given by their cosines and sines
+// (a beam centre's, SonarModel::beam_cos/beam_sin; a tabulated elevation's).
+template <typename T, typename S>
+Eigen::Matrix<T, 3, 1> PointFromPolar(const S& range_m, const S& cos_azimuth,
+                                      const S& sin_azimuth,
+                                      const T& cos_elevation,
+                                      const T& sin_elevation) {
+  const T horizontal = range_m * cos_elevation;
+  return Eigen::Matrix<T, 3, 1>(horizontal * cos_azimuth,
+                                horizontal * sin_azimuth,
+                                range_m * sin_elevation);
+}
+
+// Eq. 3 with the azimuth given by its cosine and sine: the warp's hot path.
 template <typename T, typename S>
 Eigen::Matrix<T, 3, 1> PointFromPolar(const S& range_m, const S& cos_azimuth,
                                       const S& sin_azimuth,
                                       const T& elevation_rad) {
   using std::cos;
   using std::sin;
-  const T horizontal = range_m * cos(elevation_rad);
-  return Eigen::Matrix<T, 3, 1>(horizontal * cos_azimuth,
-                                horizontal * sin_azimuth,
-                                range_m * sin(elevation_rad));
+  return PointFromPolar<T, S>(range_m, cos_azimuth, sin_azimuth,
+                              cos(elevation_rad), sin(elevation_rad));
 }
 
 // Eq. 3: spherical (r, θ, φ) -> Cartesian point in the sonar frame.
