@@ -13,6 +13,7 @@
 #include "distill/torch_warp.h"
 #include "io/atomic_file.h"
 #include "util/check_error.h"
+#include "util/fnv1a.h"
 #include "util/progress.h"
 #include "util/timer.h"
 
@@ -40,9 +41,11 @@ std::string Fingerprint(const DistillOptions& o, const LabelSet& set) {
   for (const DistillFrame& f : set.frames) {
     s << " " << f.label_folder << "/" << f.name;
   }
-  std::ostringstream hex;
-  hex << std::hex << std::hash<std::string>()(s.str());
-  return hex.str();
+  // FNV-1a, not std::hash: the fingerprint is written into the checkpoint's
+  // state and must read the same on another platform or build.
+  Fnv1a hash;
+  hash.Add(s.str());
+  return hash.Hex();
 }
 
 torch::Tensor Stack(const LabelSet& set, const std::vector<int>& frames,

@@ -8,36 +8,12 @@
 #include "io/atomic_file.h"
 #include "io/csv_table.h"
 #include "util/check_error.h"
+#include "util/fnv1a.h"
 
 namespace fls3d {
 namespace {
 
 using csv::FormatDouble;
-
-// 64-bit FNV-1a.
-class Fnv1a {
- public:
-  void Add(const std::string& bytes) {
-    for (unsigned char c : bytes) {
-      hash_ ^= c;
-      hash_ *= 0x100000001b3ULL;
-    }
-  }
-  // A tag and the length first, so that fields cannot run into each other.
-  void AddField(const std::string& tag, const std::string& bytes) {
-    Add(tag + ":" + std::to_string(bytes.size()) + ":");
-    Add(bytes);
-  }
-  std::string Hex() const {
-    char text[17];
-    std::snprintf(text, sizeof(text), "%016llx",
-                  static_cast<unsigned long long>(hash_));
-    return text;
-  }
-
- private:
-  uint64_t hash_ = 0xcbf29ce484222325ULL;
-};
 
 std::string PoseText(const FramePose& frame) {
   const Rigid3d& pose = frame.world_from_sonar;
