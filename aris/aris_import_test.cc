@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "aris/tum_poses.h"
@@ -14,11 +15,24 @@ namespace {
 const std::string kSamplePath =
     std::string(FLS3D_TEST_DATA_DIR) + "/aris/sample.aris";
 
-std::string TempFolder() {
-  std::string pattern = ::testing::TempDir() + "/aris_import_XXXXXX";
-  EXPECT_NE(::mkdtemp(&pattern[0]), nullptr);
-  return pattern;
-}
+// A fresh folder under the test's temporary directory, removed with it (the
+// tests left one behind per run).
+class TempFolder {
+ public:
+  TempFolder() : path_(::testing::TempDir() + "/aris_import_XXXXXX") {
+    EXPECT_NE(::mkdtemp(&path_[0]), nullptr);
+  }
+  ~TempFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
@@ -141,7 +155,8 @@ TEST(ArisImport, BadOptionsAreErrorsNamingTheFlag) {
 }
 
 TEST(ArisImport, PosesAreMatchedByNearestTime) {
-  const std::string folder = TempFolder();
+  const TempFolder temp;
+  const std::string& folder = temp.path();
   ArisImportPlan plan;
   std::string error;
   ASSERT_TRUE(PlanArisImport(kSamplePath, ArisImportOptions(), &plan, &error))
@@ -172,7 +187,8 @@ TEST(ArisImport, PosesAreMatchedByNearestTime) {
 }
 
 TEST(TumPoses, ParsesAndRejectsBadLines) {
-  const std::string folder = TempFolder();
+  const TempFolder temp;
+  const std::string& folder = temp.path();
   std::vector<TimedPose> poses;
   std::string error;
   const std::string good = folder + "/good.tum";
