@@ -11,7 +11,7 @@ namespace {
 py::tuple Solve(const FloatArray& target, const py::sequence& sources,
                 const py::sequence& source_from_target, const SonarModel& sonar,
                 const py::object& mask, const py::object& motion_prior_sigma,
-                const py::kwargs& kwargs) {
+                const py::object& truth, const py::kwargs& kwargs) {
   const OptionTable<ElevationSolverOptions>& table = SolverOptionTable();
   ElevationSolverOptions options = DefaultSolverOptions();
   std::vector<std::string> unused = KeywordNames(kwargs);
@@ -20,6 +20,10 @@ py::tuple Solve(const FloatArray& target, const py::sequence& sources,
   CheckSolverOptions(&options);
   const ElevationProblemData data = ProblemFromArrays(
       target, sources, source_from_target, sonar, mask, motion_prior_sigma);
+  Image truth_rad;
+  if (!truth.is_none()) {
+    truth_rad = ImageFromArray(truth.cast<FloatArray>(), sonar, "truth");
+  }
   ElevationSolution solution;
   SolveSummary summary;
   std::string error;
@@ -29,9 +33,14 @@ py::tuple Solve(const FloatArray& target, const py::sequence& sources,
     ok = SolveElevation(options, data, &solution, &summary, &error);
   }
   if (!ok) throw py::value_error(error);
-  // The same fields as `fls3d solve`'s NAME.report.json.
-  const py::dict report =
-      DictFromJson(SolveReportJson("", summary, solution, nullptr));
+  // The same fields as `fls3d solve`'s NAME.report.json: the options solved
+  // with, and with a truth its comparison.
+  ElevationErrorStats stats;
+  if (!truth.is_none()) {
+    stats = CompareElevation(solution.elevation_rad, truth_rad);
+  }
+  const py::dict report = DictFromJson(SolveReportJson(
+      "", summary, solution, truth.is_none() ? nullptr : &stats, &options));
   report.attr("pop")("frame");
   return py::make_tuple(ArrayFromImage(std::move(solution.elevation_rad)),
                         report);
@@ -44,6 +53,7 @@ void BindSolve(py::module_& m) {
         py::arg("source_from_target"), py::arg("sonar"), py::kw_only(),
         py::arg("mask") = py::none(),
         py::arg("motion_prior_sigma") = py::none(),
+        py::arg("truth") = py::none(),
         R"doc(Solves one frame's elevation map (the paper's Eq. 15-17).
 
 target: float32 H x W intensities in [0, 1]; sources: a list of such
@@ -53,7 +63,10 @@ mask: H x W, non-zero = solve here (default: target > 0.01, as a sequence
 without masks); motion_prior_sigma: per source refine_motion's prior
 sigma, 6 values (wx, wy, wz [rad], tx, ty, tz [m]; zeros = the options'),
 as triplet()'s "motion_prior_sigma" holds frames.csv's (default: the
-options' for every source). Options are the flags of `fls3d solve` as
+options' for every source); truth: float32 H x W true elevations [rad],
+NaN where unknown, as triplet()'s "truth_elevation_rad" (the report then
+holds "ground_truth", as the command's does with a sequence's truth).
+Options are the flags of `fls3d solve` as
 keywords (see solve_options()); a bad value raises ValueError with the
 CLI's message.
 Returns (elevation_rad float32 H x W with NaN where unsolved, report dict

@@ -28,8 +28,19 @@ def test_solve_equals_the_command(sample, triplet, cli_solution):
     assert np.max(np.abs(elevation[solved] - cli_elevation[solved])) <= 1e-6
     cli_report = json.loads(
         (out / f"{triplet['target_name']}.report.json").read_text())
-    for key in ("usable", "iterations", "num_parameters", "pixels"):
+    for key in ("usable", "iterations", "num_parameters", "pixels",
+                "options"):
         assert report[key] == cli_report[key], key
+    # The command compares with the sequence's truth; the call with a truth
+    # given does the same, and without one has no comparison.
+    assert "ground_truth" not in report
+    _, with_truth = solve(triplet, sample.sonar, threads=2,
+                          truth=triplet["truth_elevation_rad"])
+    assert set(with_truth) | {"frame"} == set(cli_report)
+    assert with_truth["ground_truth"]["mae_rad"] == pytest.approx(
+        cli_report["ground_truth"]["mae_rad"], abs=1e-6)
+    with pytest.raises(ValueError, match=r"truth: shape \(4, 4\)"):
+        solve(triplet, sample.sonar, truth=np.zeros((4, 4), np.float32))
     assert report["final_cost"] == pytest.approx(cli_report["final_cost"],
                                                  rel=1e-9)
 
