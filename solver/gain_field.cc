@@ -5,10 +5,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "solver/image.h"
 #include "solver/speckle_filter.h"
 #include "util/check_error.h"
+#include "util/statistics.h"
 #include "util/thread_pool.h"
 
 namespace fls3d {
@@ -208,10 +210,8 @@ void GainField::Fit(const std::vector<GainSample>& samples) {
         residual.push_back(std::abs(s.target - Gain(s.row, s.col) * s.warped));
       }
       if (residual.empty()) break;
-      std::nth_element(residual.begin(), residual.begin() + residual.size() / 2,
-                       residual.end());
       const double limit =
-          options_.outlier_scales * 1.4826 * residual[residual.size() / 2];
+          options_.outlier_scales * ZeroCentredScale(std::move(residual));
       for (size_t k = 0; k < samples.size(); ++k) {
         const GainSample& s = samples[k];
         inlier[k] = s.target >= options_.min_intensity &&
@@ -353,10 +353,7 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     for (size_t k = 0; k < rows_of.size(); ++k) {
       residual[k] = std::abs(z[k] - predict(rows_of[k], x));
     }
-    std::vector<double> sorted = residual;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2,
-                     sorted.end());
-    const double scale = std::max(1e-6, 1.4826 * sorted[sorted.size() / 2]);
+    const double scale = std::max(1e-6, ZeroCentredScale(residual));
     if (pass > 0) {
       for (size_t k = 0; k < rows_of.size(); ++k) {
         inlier[k] = residual[k] <= options.outlier_scales * scale;
@@ -399,9 +396,9 @@ BeamPattern FitBeamPattern(const GainFieldOptions& options,
     if (inlier[k]) kept.push_back(std::abs(z[k] - predict(rows_of[k], x)));
   }
   if (kept.empty()) return beam;
-  std::nth_element(kept.begin(), kept.begin() + kept.size() / 2, kept.end());
-  const double scale = std::max(1e-6, 1.4826 * kept[kept.size() / 2]);
-  if (!(BeamExplainedShare(a, x, scale, static_cast<int>(kept.size())) >=
+  const int num_kept = static_cast<int>(kept.size());
+  const double scale = std::max(1e-6, ZeroCentredScale(std::move(kept)));
+  if (!(BeamExplainedShare(a, x, scale, num_kept) >=
         options.beam_min_explained_share)) {
     return beam;
   }

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "util/check_error.h"
+#include "util/statistics.h"
 #include "util/thread_pool.h"
 
 namespace fls3d {
@@ -124,13 +125,6 @@ bool PhotometricFitOptions::Check(std::string* error) const {
 }
 
 namespace {
-
-double RobustScale(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  for (double& x : v) x = std::abs(x);
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return 1.4826 * v[v.size() / 2];
-}
 
 // Sum of the finite values of `cost` over the (2R+1)² window at (i, j).
 double WindowSum(const std::vector<double>& cost, int rows, int cols, int i,
@@ -297,7 +291,7 @@ PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
              &cost, &residuals);
   PixelCosts(data, at_flat, fields, beam, elevation_rad, true, num_threads,
              &flat_cost, nullptr);
-  fit.residual_scale = RobustScale(residuals);
+  fit.residual_scale = ZeroCentredScale(residuals);
   std::vector<double> steps;
   for (int i = 0; i + 1 < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
@@ -307,7 +301,7 @@ PhotometricFit AssessPhotometricFit(const PhotometricFitOptions& options,
       }
     }
   }
-  fit.noise_floor = RobustScale(steps) / std::sqrt(2.0);
+  fit.noise_floor = ZeroCentredScale(steps) / std::sqrt(2.0);
   fit.scale_ratio =
       fit.noise_floor > 0.0
           ? fit.residual_scale / (std::sqrt(2.0) * fit.noise_floor)

@@ -5,28 +5,13 @@
 #include <limits>
 
 #include "solver/inverse_warp.h"
+#include "util/statistics.h"
 
 namespace fls3d {
 namespace {
 
-// The MAD's factor for a Gaussian: σ = 1.4826 × median |e − median e|.
-constexpr double kMadToSigma = 1.4826;
 // Standardized residuals are clipped here before correlating them.
 constexpr double kClip = 3.0;
-
-double MedianInPlace(std::vector<double>* values) {
-  if (values->empty()) return 0.0;
-  const size_t mid = values->size() / 2;
-  std::nth_element(values->begin(), values->begin() + mid, values->end());
-  return (*values)[mid];
-}
-
-// Robust σ of one source's residuals; 0 when it sees nothing.
-double RobustScale(std::vector<double> residuals) {  // a copy: reordered
-  const double centre = MedianInPlace(&residuals);
-  for (double& e : residuals) e = std::abs(e - centre);
-  return kMadToSigma * MedianInPlace(&residuals);
-}
 
 // 1 / (4 f(0)²) of the residuals in units of scale², f their density at
 // the centre, from the share within ±scale / 2 (π / 2 for a Gaussian; 1
@@ -34,7 +19,7 @@ double RobustScale(std::vector<double> residuals) {  // a copy: reordered
 double L1VarianceFactor(const std::vector<double>& residuals, double scale) {
   if (residuals.empty() || !(scale > 0.0)) return 1.0;
   std::vector<double> sorted = residuals;
-  const double centre = MedianInPlace(&sorted);
+  const double centre = UpperMedian(&sorted);
   int inside = 0;
   for (double e : residuals) inside += std::abs(e - centre) < 0.5 * scale;
   const double density = std::max(inside, 1) / double(residuals.size());
@@ -145,7 +130,7 @@ void MeasureResidualNoise(const ElevationProblemData& data,
       seen.push_back(r);
     }
     noise->num_seen[s] = static_cast<int>(seen.size());
-    noise->scale[s] = RobustScale(seen);
+    noise->scale[s] = MadScale(seen);
     noise->l1_variance_factor[s] = L1VarianceFactor(seen, noise->scale[s]);
   }
   for (int s = 0; s < num_sources; ++s) {

@@ -82,7 +82,7 @@ double RelativeNoise(const Image& image, const Mask& mask,
   if (steps.empty()) return 0.0;
   const double centre = Median(&steps);
   for (double& step : steps) step = std::abs(step - centre);
-  return 1.4826 * Median(&steps) / std::sqrt(2.0);
+  return kMadToSigma * Median(&steps) / std::sqrt(2.0);
 }
 
 void GaussianSmooth(double sigma_px, Image* image) {

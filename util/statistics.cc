@@ -17,6 +17,24 @@ double Median(std::vector<double>* values) {
   return 0.5 * (lower + *middle);
 }
 
+double UpperMedian(std::vector<double>* values) {
+  if (values->empty()) return 0.0;
+  const auto middle = values->begin() + values->size() / 2;
+  std::nth_element(values->begin(), middle, values->end());
+  return *middle;
+}
+
+double ZeroCentredScale(std::vector<double> residuals) {
+  for (double& e : residuals) e = std::abs(e);
+  return kMadToSigma * UpperMedian(&residuals);
+}
+
+double MadScale(std::vector<double> values) {
+  const double centre = UpperMedian(&values);
+  for (double& e : values) e = std::abs(e - centre);
+  return kMadToSigma * UpperMedian(&values);
+}
+
 double MedianWithoutNaN(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(),
                               [](double v) { return std::isnan(v); }),
