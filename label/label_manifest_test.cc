@@ -132,13 +132,16 @@ TEST_F(LabelManifestTest, RebasesPathsOntoAnotherFolder) {
 }
 
 TEST(LabelStatusTest, NamesRoundTripAndOtherTextIsRefused) {
-  for (LabelStatus s :
-       {kLabelOk, kLabelDegenerate, kLabelNotConverged, kLabelFailed}) {
+  for (LabelStatus s : {kLabelOk, kLabelDegenerate, kLabelUnexplained,
+                        kLabelNotConverged, kLabelFailed}) {
     LabelStatus back = s == kLabelOk ? kLabelFailed : kLabelOk;
     ASSERT_TRUE(ParseLabelStatus(LabelStatusName(s), &back));
     EXPECT_EQ(back, s);
   }
   EXPECT_STREQ(LabelStatusName(kLabelNotConverged), "not_converged");
+  EXPECT_STREQ(LabelStatusName(kLabelUnexplained), "unexplained");
+  EXPECT_EQ(LabelStatusList(),
+            "ok, degenerate, unexplained, not_converged or failed");
   LabelStatus untouched = kLabelDegenerate;
   EXPECT_FALSE(ParseLabelStatus("OK", &untouched));
   EXPECT_FALSE(ParseLabelStatus("", &untouched));

@@ -210,8 +210,9 @@ void GainField::Fit(const std::vector<GainSample>& samples) {
         residual.push_back(std::abs(s.target - Gain(s.row, s.col) * s.warped));
       }
       if (residual.empty()) break;
+      // (outlier_scales × kMadToSigma) × median, the product as it always was.
       const double limit =
-          options_.outlier_scales * ZeroCentredScale(std::move(residual));
+          options_.outlier_scales * kMadToSigma * UpperMedian(&residual);
       for (size_t k = 0; k < samples.size(); ++k) {
         const GainSample& s = samples[k];
         inlier[k] = s.target >= options_.min_intensity &&
