@@ -311,6 +311,10 @@ bool RunLabelling(const LabelRunOptions& options, const std::string& dataset,
   for (size_t k = 0; k < plan.records.size(); ++k) {
     if (!plan.listed[k] || !plan.wanted[k]) continue;
     summary->num_failed += plan.records[k].status == kLabelFailed;
+  }
+  // Of the frames this run labelled (the summary line's "labelled N
+  // frames (D degenerate, U unexplained)"), not of those resumed.
+  for (int k : plan.todo) {
     summary->num_degenerate += plan.records[k].status == kLabelDegenerate;
     summary->num_unexplained += plan.records[k].status == kLabelUnexplained;
   }

@@ -48,6 +48,7 @@ struct LabelRunSummary {
   int num_changed = 0;
   int num_labelled = 0;  // labelled by this run (any status but failed)
   int num_failed = 0;
+  // Of the frames labelled by this run:
   int num_degenerate = 0;
   int num_unexplained = 0;
   double seconds = 0.0;

@@ -83,6 +83,7 @@ TEST_F(LabelRunTest, ResumingRedoesOnlyWhatIsNotFinished) {
   const LabelRunSummary summary = Run(out, 2);
   EXPECT_EQ(summary.num_resumed, 1);
   EXPECT_EQ(summary.num_labelled, 3);
+  EXPECT_EQ(summary.num_degenerate, 2);  // c0_000001 and c1_000001 (t_x)
   EXPECT_EQ(fs::last_write_time(out + "/c0_000000.elevation.npy"), first);
   EXPECT_TRUE(fs::exists(out + "/c1_000000.mask.png"));
   EXPECT_FALSE(fs::exists(out + "/.c0_000001.elevation.npy.tmp.99999.0"));
@@ -91,8 +92,12 @@ TEST_F(LabelRunTest, ResumingRedoesOnlyWhatIsNotFinished) {
   ASSERT_TRUE(ReadLabelManifest(out + "/manifest.csv", &rows, &error));
   ASSERT_EQ(rows.size(), 4u);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(rows[i].index, i);
-  // A third run has nothing left to do.
-  EXPECT_EQ(Run(out, 2).num_resumed, 4);
+  // A third run has nothing left to do, and labels no degenerate frame
+  // (the summary line counts this run's frames, not the resumed).
+  const LabelRunSummary third = Run(out, 2);
+  EXPECT_EQ(third.num_resumed, 4);
+  EXPECT_EQ(third.num_labelled, 0);
+  EXPECT_EQ(third.num_degenerate, 0);
   // Relabelling one frame keeps the others in the manifest.
   fs::remove(out + "/c0_000001.done");
   LabelRunOptions options;
