@@ -7,7 +7,6 @@
 
 #include "solver/motion_block.h"
 #include "solver/motion_warp.h"
-#include "solver/robust_l1.h"
 #include "solver/ssim_cost.h"
 
 namespace fls3d {
@@ -58,8 +57,6 @@ bool MotionDataCost::Evaluate(double const* const* parameters,
       motion[row * 7 + c] = sum;
     }
   };
-  const bool exact =
-      weights_.linearize_exact != nullptr && *weights_.linearize_exact;
   double constant_squares = 0.0;
   for (size_t si = 0; si < seen_.size(); ++si) {
     const int s = seen_[si];
@@ -69,13 +66,9 @@ bool MotionDataCost::Evaluate(double const* const* parameters,
       e.v[0] = -cache_->derivative(slot);
       const double* d = cache_->motion_derivative(slot);
       for (int k = 0; k < 6; ++k) e.v[1 + k] = -d[k];
-      double constant = 0.0;
+      double constant;
       store(2 * s, static_cast<int>(si),
-            weights_.reweighted
-                ? RobustL1Rows(e, weights_.photometric,
-                               weights_.photometric_scale, exact, &constant)
-                : RobustL1Residual(e, weights_.photometric,
-                                   weights_.photometric_scale));
+            weights_.PhotometricResidual(e, &constant));
       constant_squares += constant * constant;
     }
     if (window_ >= 0 && weights_.ssim > 0.0) {

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <utility>
 
-#include "solver/robust_l1.h"
 #include "solver/ssim_cost.h"
 
 namespace fls3d {
@@ -35,21 +34,14 @@ bool PixelDataCost::Evaluate(double const* const* /*parameters*/,
       jacobians != nullptr && jacobians[0] != nullptr ? jacobians[0] : nullptr;
   if (jacobian != nullptr) std::fill(jacobian, jacobian + n, 0.0);
   using Jet1 = ceres::Jet<double, 1>;
-  const bool exact =
-      weights_.linearize_exact != nullptr && *weights_.linearize_exact;
   double constant_squares = 0.0;
   for (const int s : seen_) {
     if (weights_.photometric > 0.0) {
       const int slot = cache_->Slot(pixel_, s);
       Jet1 e(target_intensity_ - cache_->intensity(slot), 0);
       e.v[0] = -cache_->derivative(slot);
-      double constant = 0.0;
-      const Jet1 f =
-          weights_.reweighted
-              ? RobustL1Rows(e, weights_.photometric,
-                             weights_.photometric_scale, exact, &constant)
-              : RobustL1Residual(e, weights_.photometric,
-                                 weights_.photometric_scale);
+      double constant;
+      const Jet1 f = weights_.PhotometricResidual(e, &constant);
       constant_squares += constant * constant;
       residuals[2 * s] = f.a;
       if (jacobian != nullptr) jacobian[2 * s] = f.v[0];

@@ -19,6 +19,7 @@
 #include <array>
 #include <vector>
 
+#include "solver/robust_l1.h"
 #include "solver/warp_cache.h"
 
 namespace fls3d {
@@ -36,6 +37,21 @@ class PixelDataCost : public ceres::CostFunction {
     // same layout (RobustL1Rows; the constant row 0), for a linearization
     // (the motion posterior). Not owned; nullptr = never.
     const bool* linearize_exact = nullptr;
+
+    // A photometric error e's residual in the form these weights choose
+    // (the exact one, or the reweighted f₁, linearized exactly while
+    // *linearize_exact); `constant` gets the reweighted form's f₀, else 0.
+    // PixelDataCost and MotionDataCost share it.
+    template <typename T>
+    T PhotometricResidual(const T& e, double* constant) const {
+      if (!reweighted) {
+        *constant = 0.0;
+        return RobustL1Residual(e, photometric, photometric_scale);
+      }
+      return RobustL1Rows(e, photometric, photometric_scale,
+                          linearize_exact != nullptr && *linearize_exact,
+                          constant);
+    }
   };
 
   // `pixel`: index into the cache's pixel list; `seen`: the sources seeing
