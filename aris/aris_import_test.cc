@@ -1,13 +1,11 @@
 #include "aris/aris_import.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "aris/tum_poses.h"
+#include "test_support/test_temp_dir.h"
 
 namespace fls3d {
 namespace {
@@ -15,28 +13,9 @@ namespace {
 const std::string kSamplePath =
     std::string(FLS3D_TEST_DATA_DIR) + "/aris/sample.aris";
 
-// A fresh folder under the test's temporary directory, removed with it (the
-// tests left one behind per run).
-class TempFolder {
- public:
-  TempFolder() : path_(::testing::TempDir() + "/aris_import_XXXXXX") {
-    EXPECT_NE(::mkdtemp(&path_[0]), nullptr);
-  }
-  ~TempFolder() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+// Tests that write files: in a temporary folder of their own, removed after.
+class ArisImportFiles : public TempDirTest {};
+class TumPoses : public TempDirTest {};
 
 TEST(ArisImport, FrameNamesAndRangeWindow) {
   EXPECT_EQ(ArisFrameName(0), "frame_000000");
@@ -154,9 +133,7 @@ TEST(ArisImport, BadOptionsAreErrorsNamingTheFlag) {
   EXPECT_NE(error.find("--elevation-aperture-deg"), std::string::npos) << error;
 }
 
-TEST(ArisImport, PosesAreMatchedByNearestTime) {
-  const TempFolder temp;
-  const std::string& folder = temp.path();
+TEST_F(ArisImportFiles, PosesAreMatchedByNearestTime) {
   ArisImportPlan plan;
   std::string error;
   ASSERT_TRUE(PlanArisImport(kSamplePath, ArisImportOptions(), &plan, &error))
@@ -169,8 +146,7 @@ TEST(ArisImport, PosesAreMatchedByNearestTime) {
                   plan.frames[k].frame_time_s() + 0.01, k);
     text += line;
   }
-  const std::string poses = folder + "/poses.tum";
-  WriteText(poses, text);
+  const std::string poses = WriteText("poses.tum", text);
   ArisImportOptions options;
   options.poses_path = poses;
   ASSERT_TRUE(PlanArisImport(kSamplePath, options, &plan, &error)) << error;
@@ -186,14 +162,11 @@ TEST(ArisImport, PosesAreMatchedByNearestTime) {
   EXPECT_NE(error.find(poses), std::string::npos) << error;
 }
 
-TEST(TumPoses, ParsesAndRejectsBadLines) {
-  const TempFolder temp;
-  const std::string& folder = temp.path();
+TEST_F(TumPoses, ParsesAndRejectsBadLines) {
   std::vector<TimedPose> poses;
   std::string error;
-  const std::string good = folder + "/good.tum";
-  WriteText(
-      good,
+  const std::string good = WriteText(
+      "good.tum",
       "# comment\n1.0 1 2 3 0 0 0 1\n\n2.5 0 0 0 0 0 0.7071068 0.7071068\n");
   ASSERT_TRUE(ReadTumPoses(good, &poses, &error)) << error;
   ASSERT_EQ(poses.size(), 2u);
@@ -204,20 +177,18 @@ TEST(TumPoses, ParsesAndRejectsBadLines) {
   EXPECT_EQ(NearestPose(poses, 0.5, 0.4), -1);
   EXPECT_EQ(NearestPose(poses, 9.0, 1.0), -1);
 
-  const std::string short_line = folder + "/short.tum";
-  WriteText(short_line, "1.0 1 2 3 0 0 0 1\n2.0 1 2 3 0 0 0\n");
+  const std::string short_line =
+      WriteText("short.tum", "1.0 1 2 3 0 0 0 1\n2.0 1 2 3 0 0 0\n");
   EXPECT_FALSE(ReadTumPoses(short_line, &poses, &error));
   EXPECT_NE(error.find("short.tum:2"), std::string::npos) << error;
-  const std::string norm = folder + "/norm.tum";
-  WriteText(norm, "1.0 1 2 3 0 0 0 2\n");
+  const std::string norm = WriteText("norm.tum", "1.0 1 2 3 0 0 0 2\n");
   EXPECT_FALSE(ReadTumPoses(norm, &poses, &error));
   EXPECT_NE(error.find("quaternion"), std::string::npos) << error;
-  const std::string order = folder + "/order.tum";
-  WriteText(order, "2.0 1 2 3 0 0 0 1\n1.0 1 2 3 0 0 0 1\n");
+  const std::string order =
+      WriteText("order.tum", "2.0 1 2 3 0 0 0 1\n1.0 1 2 3 0 0 0 1\n");
   EXPECT_FALSE(ReadTumPoses(order, &poses, &error));
   EXPECT_NE(error.find("order.tum:2"), std::string::npos) << error;
-  const std::string empty = folder + "/empty.tum";
-  WriteText(empty, "# nothing\n");
+  const std::string empty = WriteText("empty.tum", "# nothing\n");
   EXPECT_FALSE(ReadTumPoses(empty, &poses, &error));
   EXPECT_NE(error.find("no poses"), std::string::npos) << error;
 }
