@@ -37,6 +37,7 @@ if(BUILD_TESTING)
     SOURCES
       bilinear_sampler_test.cc
       elevation_diagnosis_test.cc
+      elevation_objective_test.cc
       residual_noise_test.cc
       elevation_pyramid_test.cc
       elevation_solver_test.cc

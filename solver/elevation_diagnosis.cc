@@ -1,6 +1,7 @@
 #include "solver/elevation_diagnosis.h"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
@@ -41,21 +42,19 @@ double Now() {
 // no smoothness term.
 bool SmoothnessAtZero(ElevationObjective* objective,
                       Eigen::SparseMatrix<double>* jacobian) {
-  ceres::Problem& problem = objective->problem();
   const double* base = objective->phi().data();
   std::vector<Eigen::Triplet<double>> entries;
   int rows = 0;
   // Buffers reused across the blocks (one per pixel).
-  std::vector<double*> blocks, jacobians;
+  std::vector<double*> jacobians;
   std::vector<const double*> parameters;
   std::vector<double> zero, residuals, values;
-  for (ceres::ResidualBlockId block : objective->smoothness_blocks()) {
-    const ceres::CostFunction* cost =
-        problem.GetCostFunctionForResidualBlock(block);
-    const ceres::LossFunction* loss =
-        problem.GetLossFunctionForResidualBlock(block);
-    problem.GetParameterBlocksForResidualBlock(block, &blocks);
-    const int k = static_cast<int>(blocks.size());
+  for (int t = 0; t < objective->num_smoothness_terms(); ++t) {
+    const ElevationObjective::Term term = objective->smoothness_term(t);
+    const ceres::CostFunction* cost = term.cost;
+    const ceres::LossFunction* loss = term.loss;
+    double* const* blocks = term.parameters;
+    const int k = term.num_parameters;
     const int m = cost->num_residuals();
     zero.assign(k, 0.0);
     parameters.resize(k);
@@ -384,37 +383,32 @@ void ApplyLoss(const ceres::LossFunction* loss, int num_blocks,
 // Jacobian in the elevations only (motion blocks stay fixed), one column
 // per parameter block, nullptr where the block is not an elevation.
 struct BlockLinearization {
-  std::vector<double*> blocks;
   std::vector<double> residuals;
   std::vector<double*> jacobians;  // into values; [block][residual]
   std::vector<int> unknowns;       // the elevation's index, or -1
   std::vector<double> values;
 };
 
-bool LinearizeBlock(const ceres::Problem& problem, ceres::ResidualBlockId block,
+bool LinearizeBlock(const ElevationObjective::Term& term,
                     const std::vector<double>& phi, BlockLinearization* out) {
-  const ceres::CostFunction* cost =
-      problem.GetCostFunctionForResidualBlock(block);
-  problem.GetParameterBlocksForResidualBlock(block, &out->blocks);
-  const int m = cost->num_residuals();
-  const int k = static_cast<int>(out->blocks.size());
+  const int m = term.cost->num_residuals();
+  const int k = term.num_parameters;
   out->residuals.resize(m);
   out->values.assign(static_cast<size_t>(m) * k, 0.0);
   out->jacobians.assign(k, nullptr);
   out->unknowns.assign(k, -1);
   for (int i = 0; i < k; ++i) {
-    const double* b = out->blocks[i];
+    const double* b = term.parameters[i];
     if (b >= phi.data() && b < phi.data() + phi.size()) {
       out->jacobians[i] = out->values.data() + static_cast<size_t>(i) * m;
       out->unknowns[i] = static_cast<int>(b - phi.data());
     }
   }
-  if (!cost->Evaluate(out->blocks.data(), out->residuals.data(),
-                      out->jacobians.data())) {
+  if (!term.cost->Evaluate(term.parameters, out->residuals.data(),
+                           out->jacobians.data())) {
     return false;
   }
-  ApplyLoss(problem.GetLossFunctionForResidualBlock(block), k, &out->residuals,
-            &out->jacobians);
+  ApplyLoss(term.loss, k, &out->residuals, &out->jacobians);
   return true;
 }
 
@@ -437,15 +431,15 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
   // Each block evaluated directly (as SmoothnessAtZero does): the cache is
   // current, and Problem::Evaluate would warp the frame again and build a
   // sparse Jacobian only to sum its squares.
-  const ceres::Problem& problem = objective->problem();
   const std::vector<double>& phi = objective->phi();
   const std::vector<uint8_t>& observed = objective->data_row_observed();
   linearization->information.assign(phi.size(), 0.0);
   BlockLinearization b;
   size_t row = 0;
-  for (ceres::ResidualBlockId block : objective->data_blocks()) {
-    if (!LinearizeBlock(problem, block, phi, &b)) return false;
-    const int k = static_cast<int>(b.blocks.size());
+  for (int t = 0; t < objective->num_data_terms(); ++t) {
+    const ElevationObjective::Term term = objective->data_term(t);
+    if (!LinearizeBlock(term, phi, &b)) return false;
+    const int k = term.num_parameters;
     for (size_t r = 0; r < b.residuals.size(); ++r, ++row) {
       for (int i = 0; i < k; ++i) {
         if (b.jacobians[i] == nullptr) continue;
@@ -464,33 +458,35 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
 }  // namespace
 
 bool GaussNewtonStep(double bound, ElevationObjective* objective) {
+  CHECK(objective->holding() == ElevationObjective::Holding::kTermsOnly);
   objective->cache().Update();
-  const ceres::Problem& problem = objective->problem();
   std::vector<double>& phi = objective->phi();
   const int n = static_cast<int>(phi.size());
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(n);
   std::vector<Eigen::Triplet<double>> entries;
   BlockLinearization b;
-  for (const std::vector<ceres::ResidualBlockId>* list :
-       {&objective->data_blocks(), &objective->smoothness_blocks()}) {
-    for (ceres::ResidualBlockId block : *list) {
-      if (!LinearizeBlock(problem, block, phi, &b)) return false;
-      const int k = static_cast<int>(b.blocks.size());
-      const int m = static_cast<int>(b.residuals.size());
-      for (int i = 0; i < k; ++i) {
-        if (b.jacobians[i] == nullptr) continue;
+  const int num_data = objective->num_data_terms();
+  const int num_terms = num_data + objective->num_smoothness_terms();
+  for (int t = 0; t < num_terms; ++t) {
+    const ElevationObjective::Term term =
+        t < num_data ? objective->data_term(t)
+                     : objective->smoothness_term(t - num_data);
+    if (!LinearizeBlock(term, phi, &b)) return false;
+    const int k = term.num_parameters;
+    const int m = static_cast<int>(b.residuals.size());
+    for (int i = 0; i < k; ++i) {
+      if (b.jacobians[i] == nullptr) continue;
+      for (int r = 0; r < m; ++r) {
+        gradient[b.unknowns[i]] += b.jacobians[i][r] * b.residuals[r];
+      }
+      for (int j = 0; j < k; ++j) {
+        if (b.jacobians[j] == nullptr) continue;
+        double product = 0.0;
         for (int r = 0; r < m; ++r) {
-          gradient[b.unknowns[i]] += b.jacobians[i][r] * b.residuals[r];
+          product += b.jacobians[i][r] * b.jacobians[j][r];
         }
-        for (int j = 0; j < k; ++j) {
-          if (b.jacobians[j] == nullptr) continue;
-          double product = 0.0;
-          for (int r = 0; r < m; ++r) {
-            product += b.jacobians[i][r] * b.jacobians[j][r];
-          }
-          if (product != 0.0) {
-            entries.emplace_back(b.unknowns[i], b.unknowns[j], product);
-          }
+        if (product != 0.0) {
+          entries.emplace_back(b.unknowns[i], b.unknowns[j], product);
         }
       }
     }
@@ -552,8 +548,10 @@ std::vector<double> ScaleDiscrepancy(const ElevationSolverOptions& options,
   if (coarse_phi.empty()) return discrepancy;
   ElevationSolverOptions coarse_options = options;
   coarse_options.refine_motion = false;
+  // Its steps are GaussNewtonStep's, so it needs no Ceres problem.
   ElevationObjective objective(coarse_options, coarse.data,
-                               std::move(coarse_index), std::move(coarse_phi));
+                               std::move(coarse_index), std::move(coarse_phi),
+                               {}, ElevationObjective::Holding::kTermsOnly);
   // The gains fitted at the level's start, as the solver does.
   if (coarse_options.photometric_compensation) objective.FitCompensation();
   if (coarse_options.photometric_model) {
@@ -649,8 +647,10 @@ bool DiagnoseElevation(const DiagnosisOptions& options,
   if (!options.posterior) objective_options.lambda_s = 0.0;
   // The Laplace approximation needs the cost's own curvature (robust_l1.h).
   objective_options.reweighted_steps = false;
+  // Every block is evaluated directly: no Ceres problem.
   ElevationObjective objective(objective_options, data, std::move(index),
-                               std::move(phi));
+                               std::move(phi), {},
+                               ElevationObjective::Holding::kTermsOnly);
   DataLinearization linearization;
   if (!LinearizeData(solver_options, data, &objective, &linearization)) {
     return Fail(error, "the cost could not be evaluated at the elevations");

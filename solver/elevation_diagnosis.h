@@ -187,7 +187,8 @@ DiagnosisOptions OptionsForFit(const DiagnosisOptions& options,
 // Jacobian at the new point for a next iteration: 40% of the scales'
 // discrepancy's instructions). The scales' discrepancy takes its coarse
 // steps with it. False, with the elevations unchanged, when a block cannot
-// be evaluated or the system does not factorize.
+// be evaluated or the system does not factorize. `objective` holds its
+// blocks as terms (ElevationObjective::Holding::kTermsOnly).
 bool GaussNewtonStep(double bound, ElevationObjective* objective);
 
 // E[(φ − φ̂)²] for φ ~ N(φ̂, v) truncated to [lo, hi], the bounds taken as

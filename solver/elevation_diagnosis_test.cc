@@ -518,7 +518,8 @@ TEST(ElevationDiagnosisTest, GaussNewtonStepIsCeresFirstIteration) {
   const ElevationSolverOptions options;
   ASSERT_TRUE(options.reweighted_steps);
   ElevationObjective by_ceres(options, data, index, start);
-  ElevationObjective by_step(options, data, index, start);
+  ElevationObjective by_step(options, data, index, start, {},
+                             ElevationObjective::Holding::kTermsOnly);
   ceres::Solver::Options ceres_options = CeresSolverOptions(options);
   ceres_options.max_num_iterations = 1;
   ceres::Solver::Summary summary;

@@ -38,14 +38,15 @@ ElevationObjective::ElevationObjective(const ElevationSolverOptions& options,
                                        const ElevationProblemData& data,
                                        UnknownIndex index,
                                        std::vector<double> start_rad,
-                                       const std::vector<Rigid3d>& motion_start)
+                                       const std::vector<Rigid3d>& motion_start,
+                                       Holding holding)
     : options_(options),
       data_(data),
       index_(std::move(index)),
       phi_(std::move(start_rad)) {
   CHECK_EQ(index_.num_unknowns(), static_cast<int>(phi_.size()));
   MakeWarpCache(motion_start);
-  MakeProblem();
+  MakeProblem(holding);
   if (options.refine_motion) AddMotionBlocks(motion_start);
   FindSeenSources();
   if (UsesPerPixelBlocks()) {
@@ -75,8 +76,14 @@ void ElevationObjective::MakeWarpCache(
       &warps_, &source_images_, std::move(cache_pixels), options_.num_threads);
 }
 
-// The problem and its bounded elevation blocks.
-void ElevationObjective::MakeProblem() {
+ceres::Problem& ElevationObjective::problem() {
+  CHECK(problem_ != nullptr) << "an objective of terms only has no problem";
+  return *problem_;
+}
+
+// The problem and its bounded elevation blocks (none with kTermsOnly).
+void ElevationObjective::MakeProblem(Holding holding) {
+  if (holding == Holding::kTermsOnly) return;
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -94,6 +101,21 @@ void ElevationObjective::MakeProblem() {
     problem_->SetParameterLowerBound(&v, 0, -bound);
     problem_->SetParameterUpperBound(&v, 0, bound);
   }
+}
+
+ceres::ResidualBlockId ElevationObjective::AddBlock(
+    ceres::CostFunction* cost, ceres::LossFunction* loss,
+    double* const* parameters, int num_parameters,
+    std::vector<TermRecord>* terms) {
+  if (problem_ != nullptr) {
+    return problem_->AddResidualBlock(cost, loss, parameters, num_parameters);
+  }
+  owned_costs_.emplace_back(cost);
+  terms->push_back(
+      {cost, loss, static_cast<int>(term_parameters_.size()), num_parameters});
+  term_parameters_.insert(term_parameters_.end(), parameters,
+                          parameters + num_parameters);
+  return nullptr;
 }
 
 // Which sources see each unknown at its start elevation.
@@ -192,7 +214,10 @@ void ElevationObjective::AddPixelDataBlock(int v) {
     cost = pixel_cost;
     blocks.push_back(&phi_[v]);
   }
-  data_blocks_.push_back(problem_->AddResidualBlock(cost, nullptr, blocks));
+  const ceres::ResidualBlockId id =
+      AddBlock(cost, nullptr, blocks.data(), static_cast<int>(blocks.size()),
+               &data_terms_);
+  if (id != nullptr) data_blocks_.push_back(id);
   // Rows [photometric_s, ssim_s] per source (pixel_data_cost.h).
   std::vector<uint8_t> observed(2 * warps_.size(), 0);
   for (int s : seen_by_[v]) {
@@ -210,11 +235,13 @@ void ElevationObjective::AddSmoothnessEdges(int v) {
   for (const auto& [row_step, col_step] : {std::pair<int, int>{1, 0}, {0, 1}}) {
     const int u = NextUnknown(v, row_step, col_step);
     if (u < 0) continue;
-    smoothness_blocks_.push_back(problem_->AddResidualBlock(
-        SmoothnessEdgeCost::Create(EdgeWeight(v, u), options_.lambda_s,
-                                   options_.smoothness_l1_scale, Reweighted(),
-                                   &linearize_exact_),
-        nullptr, &phi_[v], &phi_[u]));
+    double* const pair[2] = {&phi_[v], &phi_[u]};
+    const ceres::ResidualBlockId id =
+        AddBlock(SmoothnessEdgeCost::Create(EdgeWeight(v, u), options_.lambda_s,
+                                            options_.smoothness_l1_scale,
+                                            Reweighted(), &linearize_exact_),
+                 nullptr, pair, 2, &smoothness_terms_);
+    if (id != nullptr) smoothness_blocks_.push_back(id);
   }
 }
 
@@ -247,8 +274,10 @@ void ElevationObjective::AddPhotometricTerms(int v, ceres::LossFunction* loss) {
                   cache_.get(), cache_->Slot(v, s), data_.target(row, col)))
             : PhotometricCost::Create(&warps_[s], &data_.sources[s].image, row,
                                       col, data_.target(row, col));
-    photometric_blocks_.push_back(
-        problem_->AddResidualBlock(cost, loss, &phi_[v]));
+    double* const one[1] = {&phi_[v]};
+    const ceres::ResidualBlockId id =
+        AddBlock(cost, loss, one, 1, &photometric_terms_);
+    if (id != nullptr) photometric_blocks_.push_back(id);
   }
 }
 
@@ -276,9 +305,9 @@ void ElevationObjective::AddSsimTerms(int v) {
                   cache_.get(), slots, window.target, weight))
             : SsimCost::Create(&warps_[s], &data_.sources[s].image, rows, cols,
                                window.target, weight);
-    ssim_blocks_.push_back(problem_->AddResidualBlock(
-        cost, nullptr, params[0], params[1], params[2], params[3], params[4],
-        params[5], params[6], params[7], params[8]));
+    const ceres::ResidualBlockId id =
+        AddBlock(cost, nullptr, params.data(), 9, &ssim_terms_);
+    if (id != nullptr) ssim_blocks_.push_back(id);
   }
 }
 
@@ -288,8 +317,11 @@ void ElevationObjective::AddSmoothnessTerms(int v, ceres::LossFunction* loss) {
   for (const auto& [row_step, col_step] : {std::pair<int, int>{1, 0}, {0, 1}}) {
     const int u = NextUnknown(v, row_step, col_step);
     if (u < 0) continue;
-    smoothness_blocks_.push_back(problem_->AddResidualBlock(
-        SmoothnessCost::Create(EdgeWeight(v, u)), loss, &phi_[v], &phi_[u]));
+    double* const pair[2] = {&phi_[v], &phi_[u]};
+    const ceres::ResidualBlockId id =
+        AddBlock(SmoothnessCost::Create(EdgeWeight(v, u)), loss, pair, 2,
+                 &smoothness_terms_);
+    if (id != nullptr) smoothness_blocks_.push_back(id);
   }
 }
 
@@ -303,6 +335,13 @@ void ElevationObjective::Finish() {
       const int rows =
           problem_->GetCostFunctionForResidualBlock(block)->num_residuals();
       data_row_observed_.insert(data_row_observed_.end(), rows, 1);
+    }
+  }
+  for (const auto* terms : {&photometric_terms_, &ssim_terms_}) {
+    for (const TermRecord& term : *terms) {
+      data_terms_.push_back(term);
+      data_row_observed_.insert(data_row_observed_.end(),
+                                term.cost->num_residuals(), 1);
     }
   }
 }
@@ -342,9 +381,9 @@ void ElevationObjective::FitCompensation() {
 void ElevationObjective::TermCosts(double* photometric, double* ssim,
                                    double* smoothness) {
   cache_->Update();
-  *photometric = EvaluateCost(*problem_, photometric_blocks_);
+  *photometric = EvaluateCost(problem(), photometric_blocks_);
   // Remove the constant ε²/2 each SSIM block adds (ssim_cost.h).
-  *ssim = EvaluateCost(*problem_, ssim_blocks_) -
+  *ssim = EvaluateCost(problem(), ssim_blocks_) -
           0.5 * SsimCost::kEpsilon * SsimCost::kEpsilon * ssim_blocks_.size();
   for (const PixelDataCost* cost : data_costs_) {
     double p, s;
@@ -358,7 +397,7 @@ void ElevationObjective::TermCosts(double* photometric, double* ssim,
     *photometric += p;
     *ssim += s;
   }
-  *smoothness = EvaluateCost(*problem_, smoothness_blocks_);
+  *smoothness = EvaluateCost(problem(), smoothness_blocks_);
 }
 
 }  // namespace fls3d

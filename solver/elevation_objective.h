@@ -35,6 +35,21 @@ namespace fls3d {
 // express.
 class ElevationObjective {
  public:
+  // Where the residual blocks live. kCeresProblem: in a ceres::Problem, to
+  // solve. kTermsOnly: only in the objective's own terms (below), evaluated
+  // block by block; the diagnosis never runs Ceres, and adding 150k blocks
+  // to a Problem and destroying it again was about a fifth of its time.
+  enum class Holding { kCeresProblem, kTermsOnly };
+
+  // One residual block as built: its cost, its loss (nullptr: none) and its
+  // parameter blocks, valid while the objective lives.
+  struct Term {
+    const ceres::CostFunction* cost;
+    const ceres::LossFunction* loss;
+    double* const* parameters;
+    int num_parameters;
+  };
+
   // `index`: the unknowns (image pixels -> index into `phi`); `phi`: their
   // start values, within ±aperture/2. Which sources see a pixel is decided
   // at these values. `options` must pass Check() and `data` must outlive
@@ -45,11 +60,16 @@ class ElevationObjective {
   ElevationObjective(const ElevationSolverOptions& options,
                      const ElevationProblemData& data, UnknownIndex index,
                      std::vector<double> phi,
-                     const std::vector<Rigid3d>& motion_start = {});
+                     const std::vector<Rigid3d>& motion_start = {},
+                     Holding holding = Holding::kCeresProblem);
   ElevationObjective(const ElevationObjective&) = delete;
   ElevationObjective& operator=(const ElevationObjective&) = delete;
 
-  ceres::Problem& problem() { return *problem_; }
+  Holding holding() const {
+    return problem_ != nullptr ? Holding::kCeresProblem : Holding::kTermsOnly;
+  }
+  // kCeresProblem only.
+  ceres::Problem& problem();
   // The unknowns (the parameter blocks, one double each).
   std::vector<double>& phi() { return phi_; }
   const std::vector<double>& phi() const { return phi_; }
@@ -74,6 +94,14 @@ class ElevationObjective {
   const std::vector<ceres::ResidualBlockId>& smoothness_blocks() const {
     return smoothness_blocks_;
   }
+  // kTermsOnly: the same blocks as terms, in the same order (the block
+  // lists above are empty then; with kCeresProblem these are).
+  int num_data_terms() const { return static_cast<int>(data_terms_.size()); }
+  Term data_term(int i) const { return MakeTerm(data_terms_[i]); }
+  int num_smoothness_terms() const {
+    return static_cast<int>(smoothness_terms_.size());
+  }
+  Term smoothness_term(int i) const { return MakeTerm(smoothness_terms_[i]); }
 
   // refine_motion: the motion blocks (one per source, motion_block.h) and
   // their prior residual blocks (6 residuals each, unit-σ).
@@ -115,9 +143,27 @@ class ElevationObjective {
     std::array<double, 9> target;
   };
 
+  // A term's record: its parameter blocks are term_parameters_[first,
+  // first + count).
+  struct TermRecord {
+    const ceres::CostFunction* cost;
+    const ceres::LossFunction* loss;
+    int first, count;
+  };
+  Term MakeTerm(const TermRecord& record) const {
+    return {record.cost, record.loss, term_parameters_.data() + record.first,
+            record.count};
+  }
+
   // Construction stages, in order.
   void MakeWarpCache(const std::vector<Rigid3d>& motion_start);
-  void MakeProblem();
+  void MakeProblem(Holding holding);
+  // Adds a residual block to the problem (its id), or with kTermsOnly its
+  // term to `terms` and `cost` to owned_costs_ (nullptr).
+  ceres::ResidualBlockId AddBlock(ceres::CostFunction* cost,
+                                  ceres::LossFunction* loss,
+                                  double* const* parameters, int num_parameters,
+                                  std::vector<TermRecord>* terms);
   void FindSeenSources();
   void AddPerPixelBlocks();
   void AddPerTermBlocks();
@@ -154,7 +200,12 @@ class ElevationObjective {
   std::vector<const Image*> source_images_;
   std::unique_ptr<WarpCache> cache_;
   std::vector<std::unique_ptr<ceres::LossFunction>> losses_;
-  std::unique_ptr<ceres::Problem> problem_;
+  std::unique_ptr<ceres::Problem> problem_;  // null with kTermsOnly
+  // kTermsOnly's cost functions (a Problem owns them otherwise).
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned_costs_;
+  std::vector<double*> term_parameters_;
+  std::vector<TermRecord> photometric_terms_, ssim_terms_, smoothness_terms_,
+      data_terms_, motion_prior_terms_;
   // Per unknown, the sources that see it at its start elevation.
   std::vector<std::vector<int>> seen_by_;
   // Constant-elevation SSIM windows (the cache's EnableWindows): their

@@ -20,7 +20,9 @@ void ElevationObjective::AddMotionBlocks(
     motion_blocks_[s] = BlockFromRigid(
         motion_start.empty() ? source.source_from_target : motion_start[s]);
     double* block = motion_blocks_[s].data();
-    problem_->AddParameterBlock(block, 7, motion_manifold_.get());
+    if (problem_ != nullptr) {
+      problem_->AddParameterBlock(block, 7, motion_manifold_.get());
+    }
     MotionVector sigma = source.motion_prior_sigma;
     if (sigma.isZero()) {
       sigma.head<3>().setConstant(options_.motion_prior_rotation_rad);
@@ -35,11 +37,12 @@ void ElevationObjective::AddMotionBlocks(
     losses_.emplace_back(loss);
     motion_prior_losses_.push_back(loss);
     motion_prior_weights_.push_back(1.0);
-    motion_prior_blocks_.push_back(problem_->AddResidualBlock(
-        MotionPriorCost::Create(
-            source.source_from_target,
-            sigma / std::sqrt(options_.motion_prior_weight)),
-        loss, block));
+    const ceres::ResidualBlockId id =
+        AddBlock(MotionPriorCost::Create(
+                     source.source_from_target,
+                     sigma / std::sqrt(options_.motion_prior_weight)),
+                 loss, &block, 1, &motion_prior_terms_);
+    if (id != nullptr) motion_prior_blocks_.push_back(id);
     blocks.push_back(block);
   }
   cache_->EnableMotion(std::move(blocks));
