@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "solver/ceres_options.h"
 #include "solver/elevation_objective.h"
@@ -118,11 +119,13 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
                    solver_options.smoothness_l1_scale / (2.0 * t * t);
   const double bound = sonar.max_elevation_rad();
   const double regularization = 1e-6 * 12.0 / (4.0 * bound * bound);
+  // The objective's problem does not own cost functions.
+  std::vector<std::unique_ptr<ceres::CostFunction>> priors;
   for (size_t v = 0; v < phi.size(); ++v) {
-    objective.problem().AddResidualBlock(
-        new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
-            new PriorCost(std::sqrt((information[v] + regularization) / c))),
-        nullptr, &objective.phi()[v]);
+    priors.emplace_back(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
+        new PriorCost(std::sqrt((information[v] + regularization) / c))));
+    objective.problem().AddResidualBlock(priors.back().get(), nullptr,
+                                         &objective.phi()[v]);
   }
   for (double& v : objective.phi()) v = 0.0;
   ceres::Covariance::Options covariance_options;

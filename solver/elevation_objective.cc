@@ -85,6 +85,7 @@ ceres::Problem& ElevationObjective::problem() {
 void ElevationObjective::MakeProblem(Holding holding) {
   if (holding == Holding::kTermsOnly) return;
   ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   // Every block is built here from checked data; Ceres's per-block checks
@@ -107,10 +108,10 @@ ceres::ResidualBlockId ElevationObjective::AddBlock(
     ceres::CostFunction* cost, ceres::LossFunction* loss,
     double* const* parameters, int num_parameters,
     std::vector<TermRecord>* terms) {
+  costs_.emplace_back(cost);
   if (problem_ != nullptr) {
     return problem_->AddResidualBlock(cost, loss, parameters, num_parameters);
   }
-  owned_costs_.emplace_back(cost);
   terms->push_back(
       {cost, loss, static_cast<int>(term_parameters_.size()), num_parameters});
   term_parameters_.insert(term_parameters_.end(), parameters,

@@ -68,7 +68,8 @@ class ElevationObjective {
   Holding holding() const {
     return problem_ != nullptr ? Holding::kCeresProblem : Holding::kTermsOnly;
   }
-  // kCeresProblem only.
+  // kCeresProblem only. It does not own cost functions: a caller that adds
+  // a block keeps its cost.
   ceres::Problem& problem();
   // The unknowns (the parameter blocks, one double each).
   std::vector<double>& phi() { return phi_; }
@@ -158,8 +159,8 @@ class ElevationObjective {
   // Construction stages, in order.
   void MakeWarpCache(const std::vector<Rigid3d>& motion_start);
   void MakeProblem(Holding holding);
-  // Adds a residual block to the problem (its id), or with kTermsOnly its
-  // term to `terms` and `cost` to owned_costs_ (nullptr).
+  // Takes `cost` into costs_ and adds a residual block to the problem (its
+  // id), or with kTermsOnly its term to `terms` (nullptr).
   ceres::ResidualBlockId AddBlock(ceres::CostFunction* cost,
                                   ceres::LossFunction* loss,
                                   double* const* parameters, int num_parameters,
@@ -200,9 +201,11 @@ class ElevationObjective {
   std::vector<const Image*> source_images_;
   std::unique_ptr<WarpCache> cache_;
   std::vector<std::unique_ptr<ceres::LossFunction>> losses_;
+  // Every block's cost function, owned here rather than by the Problem:
+  // Ceres keeps the costs it owns in a reference-counted std::map, one
+  // node per block (1% of a labelled frame, built and torn down).
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
   std::unique_ptr<ceres::Problem> problem_;  // null with kTermsOnly
-  // kTermsOnly's cost functions (a Problem owns them otherwise).
-  std::vector<std::unique_ptr<ceres::CostFunction>> owned_costs_;
   std::vector<double*> term_parameters_;
   std::vector<TermRecord> photometric_terms_, ssim_terms_, smoothness_terms_,
       data_terms_, motion_prior_terms_;
