@@ -72,6 +72,13 @@ class PixelDataCost : public ceres::CostFunction {
   void TermCosts(double* photometric, double* ssim) const;
 
  private:
+  // Evaluate's rows with T = ceres::Jet<double, 1> (seeded with the cache's
+  // dĨ/dφ; `jacobian` gets the derivatives) or T = double (residuals only,
+  // `jacobian` null: Ceres's cost-only evaluation at each step's candidate,
+  // half of all calls). Both compute the same values in the same order.
+  template <typename T>
+  void EvaluateRows(double* residuals, double* jacobian) const;
+
   const WarpCache* cache_;
   int pixel_;
   std::vector<int> seen_;

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <vector>
 
 #include "solver/photometric_cost.h"
 #include "solver/robust_l1.h"
@@ -147,6 +149,45 @@ TEST_F(PixelDataCostTest, JacobianMatchesCentralDifferences) {
     const double numeric = (rp[k] - rm[k]) / (2 * h);
     EXPECT_NEAR(j[k], numeric, 1e-4 * std::abs(numeric) + 1e-6) << k;
     EXPECT_NE(j[k], 0.0) << k;
+  }
+}
+
+// Ceres asks for residuals alone at each step's candidate, and the block
+// computes them in doubles there: the same residuals as with the Jacobian
+// (to rounding: a Jet divides by multiplying with the reciprocal, which
+// SSIM's differences of moments amplify to ~1e-13), in both
+// layouts, with and without SSIM, away from the optimum.
+TEST_F(PixelDataCostTest, ResidualsAloneEqualThoseWithTheJacobian) {
+  std::vector<double> phi(9);
+  std::vector<WarpCache::Pixel> pixels;
+  for (int m = 0; m < 9; ++m) {
+    phi[m] = truth_(rows_[m], cols_[m]) + 0.004 * (m - 3);
+    pixels.push_back({rows_[m], cols_[m], &phi[m]});
+  }
+  WarpCache cache(&warps_, &images_, pixels, 1);
+  cache.EnableWindows({window_});
+  cache.Update();
+  for (const bool reweighted : {false, true}) {
+    for (const double ssim : {0.0, 0.6}) {
+      PixelDataCost::Weights weights = TestWeights();
+      weights.reweighted = reweighted;
+      weights.ssim = ssim;
+      const PixelDataCost cost(&cache, 4, {0, 1}, target_[4], 0, target_,
+                               weights);
+      const int n = cost.num_residuals();
+      std::vector<double> with(n), alone(n), jacobian(n);
+      double* jacobians[] = {jacobian.data()};
+      const double* one[] = {&phi[4]};
+      ASSERT_TRUE(cost.Evaluate(one, with.data(), jacobians));
+      ASSERT_TRUE(cost.Evaluate(one, alone.data(), nullptr));
+      int nonzero = 0;
+      for (int k = 0; k < n; ++k) {
+        EXPECT_NEAR(alone[k], with[k], 1e-12 * std::abs(with[k]))
+            << "reweighted " << reweighted << " ssim " << ssim << " row " << k;
+        nonzero += with[k] != 0.0;
+      }
+      EXPECT_GE(nonzero, ssim > 0.0 ? 3 : 2);
+    }
   }
 }
 
