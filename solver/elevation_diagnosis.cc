@@ -36,12 +36,12 @@ double Now() {
 }
 
 // The Jacobian of the smoothness rows at φ = 0 (every difference zero),
-// each block's cost function evaluated directly (Problem::Evaluate would
-// also refresh the warp cache, a full warp of the frame, for nothing) with
-// its loss's ρ'(0) applied as Ceres's corrector does; no rows when there is
-// no smoothness term.
+// each term's cost function evaluated at zero (the warp cache is not
+// needed) with its loss's ρ'(0) applied as Ceres's corrector does; no rows
+// when there is no smoothness term. `objective` holds terms only.
 bool SmoothnessAtZero(ElevationObjective* objective,
                       Eigen::SparseMatrix<double>* jacobian) {
+  CHECK(objective->holding() == ElevationObjective::Holding::kTermsOnly);
   const double* base = objective->phi().data();
   std::vector<Eigen::Triplet<double>> entries;
   int rows = 0;
@@ -419,6 +419,7 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
                    const ElevationProblemData& data,
                    ElevationObjective* objective,
                    DataLinearization* linearization) {
+  CHECK(objective->holding() == ElevationObjective::Holding::kTermsOnly);
   if (solver_options.photometric_compensation) objective->FitCompensation();
   if (solver_options.photometric_model) {
     std::vector<GainField> gain_fields;
@@ -428,9 +429,8 @@ bool LinearizeData(const ElevationSolverOptions& solver_options,
   }
   // The cache at the point, with the gains just fitted.
   objective->cache().Update();
-  // Each block evaluated directly (as SmoothnessAtZero does): the cache is
-  // current, and Problem::Evaluate would warp the frame again and build a
-  // sparse Jacobian only to sum its squares.
+  // Each term evaluated directly (as SmoothnessAtZero does): the cache is
+  // current, and only the squares of the Jacobian's columns are needed.
   const std::vector<double>& phi = objective->phi();
   const std::vector<uint8_t>& observed = objective->data_row_observed();
   linearization->information.assign(phi.size(), 0.0);

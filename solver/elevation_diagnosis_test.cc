@@ -82,6 +82,9 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
   UnknownIndex index;
   std::vector<double> phi;
   test_util::UnknownsAtTruth(data, truth, &index, &phi);
+  // The per-pixel priors added below (the problem does not own costs;
+  // declared first, they outlive it).
+  std::vector<std::unique_ptr<ceres::CostFunction>> priors;
   ElevationObjective objective(solver_options, data, index, phi);
   // The diagnosis linearizes the solver's objective, photometric model
   // included (its gain fields fitted at the point).
@@ -119,8 +122,6 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
                    solver_options.smoothness_l1_scale / (2.0 * t * t);
   const double bound = sonar.max_elevation_rad();
   const double regularization = 1e-6 * 12.0 / (4.0 * bound * bound);
-  // The objective's problem does not own cost functions.
-  std::vector<std::unique_ptr<ceres::CostFunction>> priors;
   for (size_t v = 0; v < phi.size(); ++v) {
     priors.emplace_back(new ceres::AutoDiffCostFunction<PriorCost, 1, 1>(
         new PriorCost(std::sqrt((information[v] + regularization) / c))));

@@ -104,19 +104,23 @@ void ElevationObjective::MakeProblem(Holding holding) {
   }
 }
 
-ceres::ResidualBlockId ElevationObjective::AddBlock(
-    ceres::CostFunction* cost, ceres::LossFunction* loss,
-    double* const* parameters, int num_parameters,
-    std::vector<TermRecord>* terms) {
-  costs_.emplace_back(cost);
+void ElevationObjective::AddBlock(std::unique_ptr<ceres::CostFunction> cost,
+                                  ceres::LossFunction* loss,
+                                  double* const* parameters, int num_parameters,
+                                  std::vector<ceres::ResidualBlockId>* blocks,
+                                  std::vector<TermRecord>* terms) {
+  costs_.push_back(std::move(cost));
+  ceres::CostFunction* added = costs_.back().get();
   if (problem_ != nullptr) {
-    return problem_->AddResidualBlock(cost, loss, parameters, num_parameters);
+    blocks->push_back(
+        problem_->AddResidualBlock(added, loss, parameters, num_parameters));
+    return;
   }
+  if (terms == nullptr) return;
   terms->push_back(
-      {cost, loss, static_cast<int>(term_parameters_.size()), num_parameters});
+      {added, loss, static_cast<int>(term_parameters_.size()), num_parameters});
   term_parameters_.insert(term_parameters_.end(), parameters,
                           parameters + num_parameters);
-  return nullptr;
 }
 
 // Which sources see each unknown at its start elevation.
@@ -215,10 +219,8 @@ void ElevationObjective::AddPixelDataBlock(int v) {
     cost = pixel_cost;
     blocks.push_back(&phi_[v]);
   }
-  const ceres::ResidualBlockId id =
-      AddBlock(cost, nullptr, blocks.data(), static_cast<int>(blocks.size()),
-               &data_terms_);
-  if (id != nullptr) data_blocks_.push_back(id);
+  AddBlock(std::unique_ptr<ceres::CostFunction>(cost), nullptr, blocks.data(),
+           static_cast<int>(blocks.size()), &data_blocks_, &data_terms_);
   // Rows [photometric_s, ssim_s] per source (pixel_data_cost.h).
   std::vector<uint8_t> observed(2 * warps_.size(), 0);
   for (int s : seen_by_[v]) {
@@ -237,12 +239,11 @@ void ElevationObjective::AddSmoothnessEdges(int v) {
     const int u = NextUnknown(v, row_step, col_step);
     if (u < 0) continue;
     double* const pair[2] = {&phi_[v], &phi_[u]};
-    const ceres::ResidualBlockId id =
-        AddBlock(SmoothnessEdgeCost::Create(EdgeWeight(v, u), options_.lambda_s,
-                                            options_.smoothness_l1_scale,
-                                            Reweighted(), &linearize_exact_),
-                 nullptr, pair, 2, &smoothness_terms_);
-    if (id != nullptr) smoothness_blocks_.push_back(id);
+    AddBlock(
+        std::unique_ptr<ceres::CostFunction>(SmoothnessEdgeCost::Create(
+            EdgeWeight(v, u), options_.lambda_s, options_.smoothness_l1_scale,
+            Reweighted(), &linearize_exact_)),
+        nullptr, pair, 2, &smoothness_blocks_, &smoothness_terms_);
   }
 }
 
@@ -276,9 +277,8 @@ void ElevationObjective::AddPhotometricTerms(int v, ceres::LossFunction* loss) {
             : PhotometricCost::Create(&warps_[s], &data_.sources[s].image, row,
                                       col, data_.target(row, col));
     double* const one[1] = {&phi_[v]};
-    const ceres::ResidualBlockId id =
-        AddBlock(cost, loss, one, 1, &photometric_terms_);
-    if (id != nullptr) photometric_blocks_.push_back(id);
+    AddBlock(std::unique_ptr<ceres::CostFunction>(cost), loss, one, 1,
+             &photometric_blocks_, &photometric_terms_);
   }
 }
 
@@ -306,9 +306,8 @@ void ElevationObjective::AddSsimTerms(int v) {
                   cache_.get(), slots, window.target, weight))
             : SsimCost::Create(&warps_[s], &data_.sources[s].image, rows, cols,
                                window.target, weight);
-    const ceres::ResidualBlockId id =
-        AddBlock(cost, nullptr, params.data(), 9, &ssim_terms_);
-    if (id != nullptr) ssim_blocks_.push_back(id);
+    AddBlock(std::unique_ptr<ceres::CostFunction>(cost), nullptr, params.data(),
+             9, &ssim_blocks_, &ssim_terms_);
   }
 }
 
@@ -319,10 +318,9 @@ void ElevationObjective::AddSmoothnessTerms(int v, ceres::LossFunction* loss) {
     const int u = NextUnknown(v, row_step, col_step);
     if (u < 0) continue;
     double* const pair[2] = {&phi_[v], &phi_[u]};
-    const ceres::ResidualBlockId id =
-        AddBlock(SmoothnessCost::Create(EdgeWeight(v, u)), loss, pair, 2,
-                 &smoothness_terms_);
-    if (id != nullptr) smoothness_blocks_.push_back(id);
+    AddBlock(std::unique_ptr<ceres::CostFunction>(
+                 SmoothnessCost::Create(EdgeWeight(v, u))),
+             loss, pair, 2, &smoothness_blocks_, &smoothness_terms_);
   }
 }
 

@@ -1,7 +1,8 @@
-// The Ceres problem of one frame (the paper's Eq. 15-17, as documented in
-// elevation_solver.h) over a given set of elevation unknowns: built by the
-// solver to refine a start, and by the diagnosis (elevation_diagnosis.h) to
-// take the problem's curvature at a solution or at the truth.
+// The cost of one frame (the paper's Eq. 15-17, as documented in
+// elevation_solver.h) over a given set of elevation unknowns: a Ceres
+// problem the solver refines a start with, or the same blocks as terms the
+// diagnosis (elevation_diagnosis.h) evaluates to take the cost's curvature
+// at a solution or at the truth.
 #ifndef FLS3D_SOLVER_ELEVATION_OBJECTIVE_H_
 #define FLS3D_SOLVER_ELEVATION_OBJECTIVE_H_
 
@@ -38,7 +39,7 @@ class ElevationObjective {
   // Where the residual blocks live. kCeresProblem: in a ceres::Problem, to
   // solve. kTermsOnly: only in the objective's own terms (below), evaluated
   // block by block; the diagnosis never runs Ceres, and adding 150k blocks
-  // to a Problem and destroying it again was about a fifth of its time.
+  // to a Problem and destroying it again was 12% of its instructions.
   enum class Holding { kCeresProblem, kTermsOnly };
 
   // One residual block as built: its cost, its loss (nullptr: none) and its
@@ -84,8 +85,8 @@ class ElevationObjective {
   const std::vector<ceres::ResidualBlockId>& data_blocks() const {
     return data_blocks_;
   }
-  // Per residual row of data_blocks() (in their order, as
-  // Problem::Evaluate lays them out): 1 where the row is an observation (a
+  // Per residual row of the data blocks, or the data terms (in their order,
+  // as Problem::Evaluate lays them out): 1 where the row is an observation (a
   // source that sees the pixel, with a term of non-zero weight), 0 where a
   // per-pixel block pads its fixed layout (an unseen source, a pixel
   // without a complete SSIM window) with a zero residual.
@@ -95,8 +96,8 @@ class ElevationObjective {
   const std::vector<ceres::ResidualBlockId>& smoothness_blocks() const {
     return smoothness_blocks_;
   }
-  // kTermsOnly: the same blocks as terms, in the same order (the block
-  // lists above are empty then; with kCeresProblem these are).
+  // kTermsOnly: the same blocks as terms, in the same order. The block
+  // lists above are empty with kTermsOnly, these with kCeresProblem.
   int num_data_terms() const { return static_cast<int>(data_terms_.size()); }
   Term data_term(int i) const { return MakeTerm(data_terms_[i]); }
   int num_smoothness_terms() const {
@@ -159,12 +160,13 @@ class ElevationObjective {
   // Construction stages, in order.
   void MakeWarpCache(const std::vector<Rigid3d>& motion_start);
   void MakeProblem(Holding holding);
-  // Takes `cost` into costs_ and adds a residual block to the problem (its
-  // id), or with kTermsOnly its term to `terms` (nullptr).
-  ceres::ResidualBlockId AddBlock(ceres::CostFunction* cost,
-                                  ceres::LossFunction* loss,
-                                  double* const* parameters, int num_parameters,
-                                  std::vector<TermRecord>* terms);
+  // Keeps `cost` in costs_ and adds its residual block: to the problem (the
+  // id to `blocks`), or with kTermsOnly as a term to `terms` (none when
+  // null).
+  void AddBlock(std::unique_ptr<ceres::CostFunction> cost,
+                ceres::LossFunction* loss, double* const* parameters,
+                int num_parameters, std::vector<ceres::ResidualBlockId>* blocks,
+                std::vector<TermRecord>* terms);
   void FindSeenSources();
   void AddPerPixelBlocks();
   void AddPerTermBlocks();
@@ -208,7 +210,7 @@ class ElevationObjective {
   std::unique_ptr<ceres::Problem> problem_;  // null with kTermsOnly
   std::vector<double*> term_parameters_;
   std::vector<TermRecord> photometric_terms_, ssim_terms_, smoothness_terms_,
-      data_terms_, motion_prior_terms_;
+      data_terms_;
   // Per unknown, the sources that see it at its start elevation.
   std::vector<std::vector<int>> seen_by_;
   // Constant-elevation SSIM windows (the cache's EnableWindows): their

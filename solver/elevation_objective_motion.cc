@@ -37,12 +37,11 @@ void ElevationObjective::AddMotionBlocks(
     losses_.emplace_back(loss);
     motion_prior_losses_.push_back(loss);
     motion_prior_weights_.push_back(1.0);
-    const ceres::ResidualBlockId id =
-        AddBlock(MotionPriorCost::Create(
-                     source.source_from_target,
-                     sigma / std::sqrt(options_.motion_prior_weight)),
-                 loss, &block, 1, &motion_prior_terms_);
-    if (id != nullptr) motion_prior_blocks_.push_back(id);
+    // No term: the diagnosis holds the motions fixed and reads no prior.
+    AddBlock(std::unique_ptr<ceres::CostFunction>(MotionPriorCost::Create(
+                 source.source_from_target,
+                 sigma / std::sqrt(options_.motion_prior_weight))),
+             loss, &block, 1, &motion_prior_blocks_, nullptr);
     blocks.push_back(block);
   }
   cache_->EnableMotion(std::move(blocks));

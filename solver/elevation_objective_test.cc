@@ -11,28 +11,23 @@
 namespace fls3d {
 namespace {
 
-SonarGeometry Geometry(int rows, int cols) {
-  SonarGeometry g;
-  g.num_range_bins = rows;
-  g.num_beams = cols;
-  return g;
-}
-
 // A noisy 20x10 plane seen with a 6° roll, every mask pixel with a finite
 // truth an unknown, started off the truth.
 struct Scene {
-  explicit Scene(const SonarModel& sonar) {
-    Twist roll;
-    roll.rotation_rad.x() = DegToRad(6.0);
-    test_util::MakePlaneTriplet(sonar, roll, &data, &truth);
+  Scene() : sonar(Geometry()) {
+    test_util::MakePlaneTriplet(sonar, test_util::Roll(6.0), &data, &truth);
     test_util::AddGaussianNoise(0.02, 5, &data);
-    index = UnknownIndex(truth.rows(), truth.cols());
-    for (size_t p = 0; p < truth.size(); ++p) {
-      if (!data.mask[p] || !std::isfinite(truth.data()[p])) continue;
-      index.Add(p);
-      start.push_back(truth.data()[p] + 0.01 * std::cos(0.7 * p));
-    }
+    test_util::UnknownsAtTruth(data, truth, &index, &start);
+    for (size_t v = 0; v < start.size(); ++v)
+      start[v] += 0.01 * std::cos(0.7 * v);
   }
+  static SonarGeometry Geometry() {
+    SonarGeometry g;
+    g.num_range_bins = 20;
+    g.num_beams = 10;
+    return g;
+  }
+  SonarModel sonar;
   ElevationProblemData data;
   Image truth;
   UnknownIndex index;
@@ -57,8 +52,7 @@ std::vector<double> Evaluate(const ElevationObjective::Term& term) {
 // terms: the same count and order, residuals, Jacobians and losses, each
 // on the same unknowns of its own elevations.
 void ExpectSameTerms(const ElevationSolverOptions& options) {
-  const SonarModel sonar(Geometry(20, 10));
-  Scene scene(sonar);
+  Scene scene;
   ElevationObjective with_problem(options, scene.data, scene.index,
                                   scene.start);
   ElevationObjective terms_only(options, scene.data, scene.index, scene.start,
@@ -106,7 +100,6 @@ void ExpectSameTerms(const ElevationSolverOptions& options) {
   for (int t = 0; t < terms_only.num_smoothness_terms(); ++t) {
     check(terms_only.smoothness_term(t), with_problem.smoothness_blocks()[t]);
   }
-  EXPECT_DEATH(terms_only.problem(), "has no problem");
 }
 
 TEST(ElevationObjectiveTest, TermsOnlyHoldsTheProblemsPerPixelBlocks) {
@@ -120,6 +113,17 @@ TEST(ElevationObjectiveTest, TermsOnlyHoldsTheProblemsPerTermBlocks) {
   ElevationSolverOptions options;
   options.ssim_constant_elevation_window = false;  // 9-parameter SSIM blocks
   ExpectSameTerms(options);
+  options.use_warp_cache = false;  // the plain autodiff functors
+  ExpectSameTerms(options);
+}
+
+TEST(ElevationObjectiveDeathTest, TermsOnlyHasNoProblem) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  Scene scene;
+  ElevationObjective terms_only(ElevationSolverOptions(), scene.data,
+                                scene.index, scene.start, {},
+                                ElevationObjective::Holding::kTermsOnly);
+  EXPECT_DEATH(terms_only.problem(), "has no problem");
 }
 
 }  // namespace
