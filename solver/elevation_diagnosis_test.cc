@@ -17,13 +17,6 @@
 namespace fls3d {
 namespace {
 
-SonarGeometry Geometry(int rows, int cols) {
-  SonarGeometry g;
-  g.num_range_bins = rows;
-  g.num_beams = cols;
-  return g;
-}
-
 // A 24x12 plane seen with an 8° roll, Gaussian noise 0.02 (seed `seed`).
 void NoisyRollScene(const SonarModel& sonar, int seed,
                     ElevationProblemData* data, Image* truth) {
@@ -65,7 +58,7 @@ struct PriorCost {
 // priors, times the temperature T, inflated by F(N) for the pooled pixels,
 // no larger than the pixel's own data give, bounded by the aperture.
 TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   NoisyRollScene(sonar, 3, &data, &truth);
@@ -164,7 +157,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaIsTheStatedLaplaceApproximation) {
 // Ceres's corrector), s² over the observed rows; the diagnosis evaluates
 // the blocks itself, in both layouts (per-term blocks carry Ceres losses).
 TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   NoisyRollScene(sonar, 5, &data, &truth);
@@ -219,7 +212,7 @@ TEST(ElevationDiagnosisTest, DataSigmaIsTheCostsOwnCurvature) {
 // bounds' prior everywhere (aperture / √12 at the centre, more towards a
 // bound), NaN where not solved, whatever the data said.
 TEST(ElevationDiagnosisTest, DiscardDataInformationLeavesTheBoundsPrior) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   NoisyRollScene(sonar, 3, &data, &truth);
@@ -259,7 +252,7 @@ TEST(ElevationDiagnosisTest, DiscardDataInformationLeavesTheBoundsPrior) {
 // an informative frame 'unexplained' with the bounds' prior as σ, and
 // leaves a degenerate frame's verdict alone.
 TEST(ElevationDiagnosisTest, ApplyPhotometricFitOnlyActsOnAPoorFit) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   NoisyRollScene(sonar, 3, &data, &truth);
@@ -292,7 +285,7 @@ TEST(ElevationDiagnosisTest, ApplyPhotometricFitOnlyActsOnAPoorFit) {
 // Where the fit is poor the discrepancy is skipped, and σ after the fit's
 // rule is what the full options give: the bounds' prior either way.
 TEST(ElevationDiagnosisTest, OptionsForAPoorFitSkipOnlyWhatTheFitDiscards) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   NoisyRollScene(sonar, 3, &data, &truth);
@@ -348,7 +341,7 @@ TEST(ElevationDiagnosisTest, BoundedMeanSquareLimits) {
 // the roll reveals elevation, and large where a sway cannot (the old σ
 // claimed a pooled certainty there and covered a fifth of the errors).
 TEST(ElevationDiagnosisTest, PosteriorSigmaPredictsTheSolveError) {
-  const SonarModel sonar(Geometry(96, 48));
+  const SonarModel sonar(test_util::SonarOfSize(96, 48));
   Twist roll, sway;
   roll.rotation_rad.x() = DegToRad(8.0);
   sway.translation_m.y() = 0.1;
@@ -394,7 +387,7 @@ TEST(ElevationDiagnosisTest, PosteriorSigmaPredictsTheSolveError) {
 // A roll reveals elevation; a sway (t_y) does not (Eq. 11): the data give
 // no information and the verdict says so, at the truth and anywhere else.
 TEST(ElevationDiagnosisTest, RollIsObservableSwayIsDegenerate) {
-  const SonarModel sonar(Geometry(64, 32));
+  const SonarModel sonar(test_util::SonarOfSize(64, 32));
   ElevationProblemData roll_data, sway_data;
   Image truth;
   Twist roll, sway;
@@ -438,7 +431,7 @@ TEST(ElevationDiagnosisTest, RollIsObservableSwayIsDegenerate) {
 // it; d is the solution minus the coarse level's optimum near it, finite
 // on the solved pixels, and not computed on a degenerate frame.
 TEST(ElevationDiagnosisTest, ScaleDiscrepancyAddsTheScalesModelError) {
-  const SonarModel sonar(Geometry(48, 24));
+  const SonarModel sonar(test_util::SonarOfSize(48, 24));
   ElevationProblemData data;
   Image truth;
   NoisyRollScene(sonar, 5, &data, &truth);
@@ -507,7 +500,7 @@ TEST(ElevationDiagnosisTest, ScaleDiscrepancyAddsTheScalesModelError) {
 // iteration of the same objective (the solver's, reweighted steps and all)
 // from the same start off the optimum.
 TEST(ElevationDiagnosisTest, GaussNewtonStepIsCeresFirstIteration) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   NoisyRollScene(sonar, 3, &data, &truth);
@@ -541,7 +534,7 @@ TEST(ElevationDiagnosisTest, GaussNewtonStepIsCeresFirstIteration) {
 }
 
 TEST(ElevationDiagnosisTest, BadInputNamesTheField) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   test_util::MakePlaneTriplet(sonar, Twist(), &data, &truth);
@@ -592,7 +585,7 @@ namespace {
 // pixel, a pixel without a complete window): they are exactly zero, and the
 // per-pixel blocks observe as many rows as the per-term blocks hold.
 TEST(ElevationObjectiveTest, SaysWhichDataRowsAreObserved) {
-  const SonarModel sonar(Geometry(24, 12));
+  const SonarModel sonar(test_util::SonarOfSize(24, 12));
   ElevationProblemData data;
   Image truth;
   Twist roll;

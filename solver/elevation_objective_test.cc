@@ -14,18 +14,12 @@ namespace {
 // A noisy 20x10 plane seen with a 6° roll, every mask pixel with a finite
 // truth an unknown, started off the truth.
 struct Scene {
-  Scene() : sonar(Geometry()) {
+  Scene() : sonar(test_util::SonarOfSize(20, 10)) {
     test_util::MakePlaneTriplet(sonar, test_util::Roll(6.0), &data, &truth);
     test_util::AddGaussianNoise(0.02, 5, &data);
     test_util::UnknownsAtTruth(data, truth, &index, &start);
     for (size_t v = 0; v < start.size(); ++v)
       start[v] += 0.01 * std::cos(0.7 * v);
-  }
-  static SonarGeometry Geometry() {
-    SonarGeometry g;
-    g.num_range_bins = 20;
-    g.num_beams = 10;
-    return g;
   }
   SonarModel sonar;
   ElevationProblemData data;

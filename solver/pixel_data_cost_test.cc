@@ -40,6 +40,26 @@ class PixelDataCostTest : public ::testing::Test {
   std::unique_ptr<WarpCache> WindowAt(double* phi, int num_threads) {
     std::vector<WarpCache::Pixel> pixels;
     for (int m = 0; m < 9; ++m) pixels.push_back({rows_[m], cols_[m], phi});
+    return WindowCache(std::move(pixels), num_threads);
+  }
+  // The window's nine elevations off the truth by step (m - centre).
+  std::vector<double> ElevationsOffTruth(double step, int centre) const {
+    std::vector<double> phi(9);
+    for (int m = 0; m < 9; ++m) {
+      phi[m] = truth_(rows_[m], cols_[m]) + step * (m - centre);
+    }
+    return phi;
+  }
+  // A cache over the window's nine pixels at elevations (*phi)[m], filled.
+  std::unique_ptr<WarpCache> WindowOver(std::vector<double>* phi) {
+    std::vector<WarpCache::Pixel> pixels;
+    for (int m = 0; m < 9; ++m) {
+      pixels.push_back({rows_[m], cols_[m], &(*phi)[m]});
+    }
+    return WindowCache(std::move(pixels), 1);
+  }
+  std::unique_ptr<WarpCache> WindowCache(std::vector<WarpCache::Pixel> pixels,
+                                         int num_threads) {
     auto cache =
         std::make_unique<WarpCache>(&warps_, &images_, pixels, num_threads);
     cache->EnableWindows({window_});
@@ -114,14 +134,9 @@ TEST_F(PixelDataCostTest, EqualsTheTermFunctorsAtEqualElevations) {
 // cache, window expansion, robust L1, SSIM), with unequal window
 // elevations; a source that does not see the pixel contributes zeros.
 TEST_F(PixelDataCostTest, JacobianMatchesCentralDifferences) {
-  std::vector<double> phi(9);
-  std::vector<WarpCache::Pixel> pixels;
-  for (int m = 0; m < 9; ++m) {
-    phi[m] = truth_(rows_[m], cols_[m]) + 0.002 * (m - 4);
-    pixels.push_back({rows_[m], cols_[m], &phi[m]});
-  }
-  WarpCache cache(&warps_, &images_, pixels, 1);
-  cache.EnableWindows({window_});
+  std::vector<double> phi = ElevationsOffTruth(0.002, 4);
+  const std::unique_ptr<WarpCache> window = WindowOver(&phi);
+  WarpCache& cache = *window;
   PixelDataCost::Weights weights;
   weights.photometric = 0.7;
   weights.ssim = 0.3;
@@ -158,15 +173,9 @@ TEST_F(PixelDataCostTest, JacobianMatchesCentralDifferences) {
 // SSIM's differences of moments amplify to ~1e-13), in both
 // layouts, with and without SSIM, away from the optimum.
 TEST_F(PixelDataCostTest, ResidualsAloneEqualThoseWithTheJacobian) {
-  std::vector<double> phi(9);
-  std::vector<WarpCache::Pixel> pixels;
-  for (int m = 0; m < 9; ++m) {
-    phi[m] = truth_(rows_[m], cols_[m]) + 0.004 * (m - 3);
-    pixels.push_back({rows_[m], cols_[m], &phi[m]});
-  }
-  WarpCache cache(&warps_, &images_, pixels, 1);
-  cache.EnableWindows({window_});
-  cache.Update();
+  std::vector<double> phi = ElevationsOffTruth(0.004, 3);
+  const std::unique_ptr<WarpCache> window = WindowOver(&phi);
+  const WarpCache& cache = *window;
   for (const bool reweighted : {false, true}) {
     for (const double ssim : {0.0, 0.6}) {
       PixelDataCost::Weights weights = TestWeights();

@@ -127,13 +127,16 @@ inline void AddGaussianNoise(double sigma, unsigned seed,
   for (ElevationSource& source : data->sources) add(&source.image);
 }
 
-// A 128x32 sonar of the default geometry, for fast solver tests.
-inline SonarGeometry SmallSonar() {
+// The default geometry with `num_range_bins` x `num_beams` pixels.
+inline SonarGeometry SonarOfSize(int num_range_bins, int num_beams) {
   SonarGeometry g;
-  g.num_range_bins = 128;
-  g.num_beams = 32;
+  g.num_range_bins = num_range_bins;
+  g.num_beams = num_beams;
   return g;
 }
+
+// A 128x32 sonar of the default geometry, for fast solver tests.
+inline SonarGeometry SmallSonar() { return SonarOfSize(128, 32); }
 
 // A pure roll (ω_x) of `deg` degrees.
 inline Twist Roll(double deg) {
