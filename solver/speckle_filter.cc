@@ -22,46 +22,74 @@ std::vector<double> HalfKernel(double sigma_px) {
   return kernel;
 }
 
-// One separable pass: along rows (a column's pixels) or along columns.
-// Each output pixel sums its taps in the order k = -radius..radius, as a
-// plain loop over k would; the loops run over whole lines of pixels per
-// tap so that they vectorize (σ = 8 px has 49 taps).
+// How many output pixels of a line one pass sums at a time: their partial
+// sums stay in registers across all taps instead of being loaded and
+// stored once per tap (16 doubles are eight SSE2 registers).
+constexpr int kSmoothBlock = 16;
+
+// Output pixels [c0, c0 + count) of one line: tap k reads lines[k + radius]
+// (each padded to whole blocks), summed in the order k = -radius..radius as
+// a plain loop over k would.
+void SmoothBlock(const std::vector<double>& kernel,
+                 const std::vector<const double*>& lines, int c0, int count,
+                 float* out) {
+  const int radius = static_cast<int>(kernel.size()) - 1;
+  double sum[kSmoothBlock] = {};
+  for (int k = -radius; k <= radius; ++k) {
+    const double weight = kernel[std::abs(k)];
+    const double* line = lines[k + radius] + c0;
+    for (int b = 0; b < kSmoothBlock; ++b) sum[b] += weight * line[b];
+  }
+  for (int b = 0; b < count; ++b) out[c0 + b] = static_cast<float>(sum[b]);
+}
+
+// One output line from its taps' lines, block by block.
+void SmoothLine(const std::vector<double>& kernel,
+                const std::vector<const double*>& lines, int cols, float* out) {
+  for (int c0 = 0; c0 < cols; c0 += kSmoothBlock) {
+    SmoothBlock(kernel, lines, c0, std::min(kSmoothBlock, cols - c0), out);
+  }
+}
+
+// One separable pass: along rows (a column's pixels) or along columns. The
+// input is read as doubles once, in lines padded to whole blocks (σ = 8 px
+// has 49 taps, each of which read every pixel as a float before).
 void SmoothAxis(const std::vector<double>& kernel, bool along_rows,
                 Image* image) {
-  const Image input = *image;
-  const int rows = input.rows(), cols = input.cols();
+  const int rows = image->rows(), cols = image->cols();
   const int radius = static_cast<int>(kernel.size()) - 1;
-  std::vector<double> sum(cols);
+  const int padded_cols =
+      (cols + kSmoothBlock - 1) / kSmoothBlock * kSmoothBlock;
+  std::vector<const double*> lines(2 * radius + 1);
   if (along_rows) {
+    std::vector<double> input(static_cast<size_t>(rows) * padded_cols, 0.0);
     for (int r = 0; r < rows; ++r) {
-      std::fill(sum.begin(), sum.end(), 0.0);
+      std::copy_n(image->data() + static_cast<size_t>(r) * cols, cols,
+                  input.data() + static_cast<size_t>(r) * padded_cols);
+    }
+    for (int r = 0; r < rows; ++r) {
       for (int k = -radius; k <= radius; ++k) {
-        const double weight = kernel[std::abs(k)];
-        const float* line =
+        lines[k + radius] =
             input.data() +
-            static_cast<size_t>(std::clamp(r + k, 0, rows - 1)) * cols;
-        for (int c = 0; c < cols; ++c) sum[c] += weight * line[c];
+            static_cast<size_t>(std::clamp(r + k, 0, rows - 1)) * padded_cols;
       }
-      float* out = image->data() + static_cast<size_t>(r) * cols;
-      for (int c = 0; c < cols; ++c) out[c] = static_cast<float>(sum[c]);
+      SmoothLine(kernel, lines, cols,
+                 image->data() + static_cast<size_t>(r) * cols);
     }
     return;
   }
-  // Along columns: each row padded by its edge values.
-  std::vector<double> padded(cols + 2 * radius);
+  // Along columns: each row padded by its edge values; tap k reads it
+  // shifted by k.
+  std::vector<double> padded(padded_cols + 2 * radius);
+  for (int k = -radius; k <= radius; ++k) {
+    lines[k + radius] = padded.data() + radius + k;
+  }
   for (int r = 0; r < rows; ++r) {
-    const float* line = input.data() + static_cast<size_t>(r) * cols;
-    for (int c = -radius; c < cols + radius; ++c) {
+    float* line = image->data() + static_cast<size_t>(r) * cols;
+    for (int c = -radius; c < padded_cols + radius; ++c) {
       padded[c + radius] = line[std::clamp(c, 0, cols - 1)];
     }
-    std::fill(sum.begin(), sum.end(), 0.0);
-    for (int k = -radius; k <= radius; ++k) {
-      const double weight = kernel[std::abs(k)];
-      const double* tap = padded.data() + radius + k;
-      for (int c = 0; c < cols; ++c) sum[c] += weight * tap[c];
-    }
-    float* out = image->data() + static_cast<size_t>(r) * cols;
-    for (int c = 0; c < cols; ++c) out[c] = static_cast<float>(sum[c]);
+    SmoothLine(kernel, lines, cols, line);
   }
 }
 
