@@ -1,15 +1,20 @@
-// jemalloc's settings for the fls3d program, read at its first allocation.
+// jemalloc's settings for the fls3d program, read at its first allocation
+// (MALLOC_CONF in the environment overrides them).
 //
 // A solve allocates and frees the same large buffers at every pyramid level
 // and Ceres iteration (Jacobians, the normal equations, their factor).
-// glibc's malloc returns such buffers to the kernel and faults them in
-// again page by page: 54k page faults per 512x128 solve, a fifth of its CPU
-// on this machine's virtualized page tables. jemalloc keeps freed memory
-// for reuse, and with transparent huge pages it maps 2 MiB at a time: 2.6k
-// faults, and 20% less CPU per solve (docs/speed.md). The machine's
-// transparent_hugepage setting is "madvise"; thp:always makes jemalloc ask
-// for huge pages itself. Peak memory grows by about 6%.
+// glibc's malloc returned such buffers to the kernel and faulted them in
+// again page by page; jemalloc keeps freed memory for reuse.
+//
+// No transparent huge pages. They once cut a solve's page faults from 54k
+// to 2.6k and its CPU by a fifth (docs/speed.md). On this project's virtual
+// machines, though, the kernel prepares each fresh 2 MiB page at a cost
+// (init_pages_in_batches, a quarter of a fresh solve's perf samples in one
+// run): with thp:always a fresh 512x128 solve spent 0.35-0.56 s in the
+// kernel against 0.13-0.21 s without, and took 0.865 of the time per pair
+// (20 interleaved solves, 2026-12-24). "default" leaves the choice to the
+// system's transparent_hugepage setting ("madvise" there: none).
 extern "C" {
 // NOLINTNEXTLINE: the name and type are jemalloc's interface.
-const char* malloc_conf = "thp:always,metadata_thp:always";
+const char* malloc_conf = "thp:default";
 }
