@@ -14,7 +14,15 @@
 // kernel against 0.13-0.21 s without, and took 0.865 of the time per pair
 // (20 interleaved solves, 2026-12-24). "default" leaves the choice to the
 // system's transparent_hugepage setting ("madvise" there: none).
+//
+// No separate arena for allocations above 8 MiB (oversize_threshold:0).
+// jemalloc returns those to the kernel as soon as they are freed, and
+// `label` allocates the same ones for every frame: 633k page faults per 10
+// frames with it, 191k without, and 1.5-1.7 s of kernel time against
+// 0.6-0.8 s. Freed, they now wait out jemalloc's decay (10 s) like any
+// other: `label --threads 2` peaked at 337-445 MB against 299-337 MB; a
+// fresh solve is unchanged (171 against 173 MB, the same time per pair).
 extern "C" {
 // NOLINTNEXTLINE: the name and type are jemalloc's interface.
-const char* malloc_conf = "thp:default";
+const char* malloc_conf = "thp:default,oversize_threshold:0";
 }
