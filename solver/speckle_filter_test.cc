@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "solver/elevation_solver.h"
 #include "test_support/test_scene.h"
@@ -102,6 +105,64 @@ TEST(SpeckleFilterTest, GaussianSmoothKeepsLevelAndAveragesNoise) {
   const double before = InteriorVariance(noise, 3);
   GaussianSmooth(1.0, &noise);
   EXPECT_NEAR(InteriorVariance(noise, 3) / before, 1.0 / (4.0 * M_PI), 0.01);
+}
+
+// GaussianSmooth against the convolution written plainly: per pixel, the
+// taps k = -radius..radius of each pass summed in doubles in that order,
+// the borders clamped. The blocked passes sum the same products in the
+// same order, so every float agrees exactly: on sizes that are not whole
+// blocks and on images shorter than the kernel (a wrong border or block
+// tail shows as a differing pixel).
+TEST(SpeckleFilterTest, GaussianSmoothEqualsThePlainConvolution) {
+  auto plain = [](double sigma_px, const Image& image) {
+    const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma_px)));
+    std::vector<double> weight(radius + 1);
+    double total = 0.0;
+    for (int k = 0; k <= radius; ++k) {
+      weight[k] = std::exp(-0.5 * k * k / (sigma_px * sigma_px));
+      total += k == 0 ? weight[k] : 2.0 * weight[k];
+    }
+    for (double& w : weight) w /= total;
+    const int rows = image.rows(), cols = image.cols();
+    Image down(rows, cols, 0.0f), out(rows, cols, 0.0f);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        double sum = 0.0;
+        for (int k = -radius; k <= radius; ++k) {
+          sum += weight[std::abs(k)] * image(std::clamp(r + k, 0, rows - 1), c);
+        }
+        down(r, c) = static_cast<float>(sum);
+      }
+    }
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        double sum = 0.0;
+        for (int k = -radius; k <= radius; ++k) {
+          sum += weight[std::abs(k)] * down(r, std::clamp(c + k, 0, cols - 1));
+        }
+        out(r, c) = static_cast<float>(sum);
+      }
+    }
+    return out;
+  };
+  std::mt19937 random(9);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  for (const auto& [rows, cols] :
+       {std::pair<int, int>{37, 21}, {5, 40}, {64, 16}, {1, 3}}) {
+    Image image(rows, cols, 0.0f);
+    for (size_t p = 0; p < image.size(); ++p) {
+      image.data()[p] = uniform(random);
+    }
+    for (double sigma_px : {0.4, 1.0, 8.0}) {
+      Image smoothed = image;
+      GaussianSmooth(sigma_px, &smoothed);
+      const Image expected = plain(sigma_px, image);
+      for (size_t p = 0; p < image.size(); ++p) {
+        ASSERT_EQ(smoothed.data()[p], expected.data()[p])
+            << rows << "x" << cols << ", sigma " << sigma_px << ", pixel " << p;
+      }
+    }
+  }
 }
 
 // On a speckled plane triplet the solver smooths the finest level (and
