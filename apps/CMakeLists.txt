@@ -28,7 +28,7 @@ if(FLS3D_WITH_TORCH)
 endif()
 
 # The allocator of the programs (not of the libraries or the Python
-# module): jemalloc with transparent huge pages, apps/jemalloc_config.cc.
+# module): jemalloc, its settings in apps/jemalloc_config.cc.
 add_library(fls3d_allocator INTERFACE)
 if(JEMALLOC_FOUND)
   target_sources(fls3d_allocator INTERFACE

@@ -26,8 +26,8 @@ PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev
 PACKAGES+=(libnanoflann-dev)
 # PNG decoding and encoding with our own error handlers (io/png_image.cc).
 PACKAGES+=(libpng-dev)
-# The program's allocator: huge pages, 20% less CPU per solve
-# (apps/jemalloc_config.cc).
+# The program's allocator: freed buffers kept for reuse instead of faulted
+# in again at every level and frame (apps/jemalloc_config.cc).
 PACKAGES+=(libjemalloc-dev)
 # The test of the README's Python snippet (tests/label_readme_test.cc).
 PACKAGES+=(python3-numpy)
