@@ -49,14 +49,19 @@ find_package(nanoflann REQUIRED)
 # The program's allocator (apps/jemalloc_config.cc says why). Not under the
 # sanitizers, which bring their own; without the package fls3d still builds,
 # with glibc's malloc and slower solves.
+# FLS3D_LINK_JEMALLOC says whether it is linked: JEMALLOC_FOUND alone stays
+# cached when a build folder is configured again with the option off.
+set(FLS3D_LINK_JEMALLOC OFF)
 if(FLS3D_WITH_JEMALLOC AND NOT FLS3D_SANITIZE)
   find_package(PkgConfig)
   if(PkgConfig_FOUND)
     pkg_check_modules(JEMALLOC IMPORTED_TARGET jemalloc)
   endif()
-  if(NOT JEMALLOC_FOUND)
+  if(JEMALLOC_FOUND)
+    set(FLS3D_LINK_JEMALLOC ON)
+  else()
     message(WARNING "jemalloc not found (Debian: libjemalloc-dev): fls3d "
-                    "uses glibc's malloc, and solves take ~20% more CPU")
+                    "uses glibc's malloc (docs/speed.md)")
   endif()
 endif()
 

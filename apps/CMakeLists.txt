@@ -30,7 +30,7 @@ endif()
 # The allocator of the programs (not of the libraries or the Python
 # module): jemalloc, its settings in apps/jemalloc_config.cc.
 add_library(fls3d_allocator INTERFACE)
-if(JEMALLOC_FOUND)
+if(FLS3D_LINK_JEMALLOC)
   target_sources(fls3d_allocator INTERFACE
     ${CMAKE_CURRENT_SOURCE_DIR}/jemalloc_config.cc)
   target_link_libraries(fls3d_allocator INTERFACE PkgConfig::JEMALLOC)
