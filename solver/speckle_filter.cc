@@ -9,19 +9,6 @@
 namespace fls3d {
 namespace {
 
-// Half of a normalized Gaussian kernel: weights for offsets 0..3σ.
-std::vector<double> HalfKernel(double sigma_px) {
-  const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * sigma_px)));
-  std::vector<double> kernel(radius + 1);
-  double total = 0.0;
-  for (int k = 0; k <= radius; ++k) {
-    kernel[k] = std::exp(-0.5 * k * k / (sigma_px * sigma_px));
-    total += k == 0 ? kernel[k] : 2.0 * kernel[k];
-  }
-  for (double& weight : kernel) weight /= total;
-  return kernel;
-}
-
 // How many output pixels of a line one pass sums at a time: their partial
 // sums stay in registers across all taps instead of being loaded and
 // stored once per tap (16 doubles are eight SSE2 registers).
@@ -113,8 +100,20 @@ double RelativeNoise(const Image& image, const Mask& mask,
   return kMadToSigma * Median(&steps) / std::sqrt(2.0);
 }
 
+std::vector<double> GaussianHalfKernel(double sigma_px) {
+  const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * sigma_px)));
+  std::vector<double> kernel(radius + 1);
+  double total = 0.0;
+  for (int k = 0; k <= radius; ++k) {
+    kernel[k] = std::exp(-0.5 * k * k / (sigma_px * sigma_px));
+    total += k == 0 ? kernel[k] : 2.0 * kernel[k];
+  }
+  for (double& weight : kernel) weight /= total;
+  return kernel;
+}
+
 void GaussianSmooth(double sigma_px, Image* image) {
-  const std::vector<double> kernel = HalfKernel(sigma_px);
+  const std::vector<double> kernel = GaussianHalfKernel(sigma_px);
   SmoothAxis(kernel, true, image);
   SmoothAxis(kernel, false, image);
 }

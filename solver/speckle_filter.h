@@ -9,6 +9,8 @@
 #ifndef FLS3D_SOLVER_SPECKLE_FILTER_H_
 #define FLS3D_SOLVER_SPECKLE_FILTER_H_
 
+#include <vector>
+
 #include "solver/elevation_problem.h"
 #include "solver/image.h"
 #include "solver/mask.h"
@@ -27,6 +29,11 @@ constexpr double kSpeckleMinIntensity = 0.05;
 // texture adds to it (clean renders give 0.04-0.07). 0 without any pair.
 double RelativeNoise(const Image& image, const Mask& mask,
                      double min_intensity);
+
+// GaussianSmooth's kernel for `sigma_px` (> 0), its non-negative half: the
+// weights of offsets 0..radius, radius = max(1, ceil(3σ)), normalized so
+// that the taps -radius..radius sum to 1.
+std::vector<double> GaussianHalfKernel(double sigma_px);
 
 // `image` convolved with a normalized Gaussian of `sigma_px` (> 0) along
 // both axes, the borders clamped (replicated).

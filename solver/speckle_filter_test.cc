@@ -107,38 +107,27 @@ TEST(SpeckleFilterTest, GaussianSmoothKeepsLevelAndAveragesNoise) {
   EXPECT_NEAR(InteriorVariance(noise, 3) / before, 1.0 / (4.0 * M_PI), 0.01);
 }
 
-// GaussianSmooth against the convolution written plainly: per pixel, the
-// taps k = -radius..radius of each pass summed in doubles in that order,
-// the borders clamped. The blocked passes sum the same products in the
-// same order, so every float agrees exactly: on sizes that are not whole
-// blocks and on images shorter than the kernel (a wrong border or block
-// tail shows as a differing pixel).
+// GaussianSmooth against the convolution written plainly with its kernel
+// (GaussianSmoothKeepsLevelAndAveragesNoise checks the kernel): per pixel,
+// the taps k = -radius..radius of each pass summed in doubles in that
+// order, the borders clamped. The blocked passes sum the same products in
+// the same order, so every float agrees exactly: on sizes that are not
+// whole blocks and on images shorter than the kernel (a wrong border or
+// block tail shows as a differing pixel).
 TEST(SpeckleFilterTest, GaussianSmoothEqualsThePlainConvolution) {
-  auto plain = [](double sigma_px, const Image& image) {
-    const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma_px)));
-    std::vector<double> weight(radius + 1);
-    double total = 0.0;
-    for (int k = 0; k <= radius; ++k) {
-      weight[k] = std::exp(-0.5 * k * k / (sigma_px * sigma_px));
-      total += k == 0 ? weight[k] : 2.0 * weight[k];
-    }
-    for (double& w : weight) w /= total;
+  // One pass along rows (dr = 1) or columns (dc = 1).
+  auto pass = [](const std::vector<double>& weight, int dr, int dc,
+                 const Image& image) {
+    const int radius = static_cast<int>(weight.size()) - 1;
     const int rows = image.rows(), cols = image.cols();
-    Image down(rows, cols, 0.0f), out(rows, cols, 0.0f);
+    Image out(rows, cols, 0.0f);
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < cols; ++c) {
         double sum = 0.0;
         for (int k = -radius; k <= radius; ++k) {
-          sum += weight[std::abs(k)] * image(std::clamp(r + k, 0, rows - 1), c);
-        }
-        down(r, c) = static_cast<float>(sum);
-      }
-    }
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        double sum = 0.0;
-        for (int k = -radius; k <= radius; ++k) {
-          sum += weight[std::abs(k)] * down(r, std::clamp(c + k, 0, cols - 1));
+          sum +=
+              weight[std::abs(k)] * image(std::clamp(r + dr * k, 0, rows - 1),
+                                          std::clamp(c + dc * k, 0, cols - 1));
         }
         out(r, c) = static_cast<float>(sum);
       }
@@ -156,7 +145,8 @@ TEST(SpeckleFilterTest, GaussianSmoothEqualsThePlainConvolution) {
     for (double sigma_px : {0.4, 1.0, 8.0}) {
       Image smoothed = image;
       GaussianSmooth(sigma_px, &smoothed);
-      const Image expected = plain(sigma_px, image);
+      const std::vector<double> weight = GaussianHalfKernel(sigma_px);
+      const Image expected = pass(weight, 0, 1, pass(weight, 1, 0, image));
       for (size_t p = 0; p < image.size(); ++p) {
         ASSERT_EQ(smoothed.data()[p], expected.data()[p])
             << rows << "x" << cols << ", sigma " << sigma_px << ", pixel " << p;
